@@ -1,0 +1,45 @@
+// lidarmap-cli: the headless tool. Everything the GUI does can be done from here.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "cli_args.h"
+#include "commands.h"
+
+namespace {
+
+const char* kUsage =
+    "usage: lidarmap-cli <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  emulate   run the built-in LMS100 emulator (a TCP server speaking CoLa-A)\n"
+    "  scan      connect to an LMS100, optionally configure it, and print scans\n"
+    "  config    print a scanner's identity, status and configuration\n"
+    "\n"
+    "'lidarmap-cli <command> --help' describes each command.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::fputs(kUsage, args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  const std::string cmd = args[0];
+  args.erase(args.begin());
+  try {
+    if (cmd == "emulate") return lidarmap::cli::runEmulate(args);
+    if (cmd == "scan") return lidarmap::cli::runScan(args);
+    if (cmd == "config") return lidarmap::cli::runConfig(args);
+    std::fprintf(stderr, "lidarmap-cli: unknown command '%s'\n\n%s", cmd.c_str(), kUsage);
+    return 2;
+  } catch (const lidarmap::cli::UsageError& e) {
+    std::fprintf(stderr, "lidarmap-cli %s: %s (see 'lidarmap-cli %s --help')\n", cmd.c_str(), e.what(), cmd.c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lidarmap-cli %s: error: %s\n", cmd.c_str(), e.what());
+    return 1;
+  }
+}

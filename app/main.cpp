@@ -1,0 +1,172 @@
+// lidarmap: the LidarMap Workstation GUI.
+//
+//   lidarmap [--connect HOST:PORT | --emulator] [--world NAME] [--no-connect]
+//            [--screenshot FILE [--after SECONDS]]
+//
+// By default the window opens connected to the built-in emulator (a simulated LMS100 on
+// 127.0.0.1) scanning the "lab" world.
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QDir>
+#include <QFileInfo>
+#include <QPixmap>
+#include <QTimer>
+#include <cstdio>
+#include <cstdlib>
+
+#include "app_info.h"
+#include "main_window.h"
+#include "session/source_spec.h"
+#include "theme.h"
+
+namespace {
+
+constexpr int kUsageError = 2;
+constexpr int kNoDisplay = 3;
+
+bool envSet(const char* name) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0';
+}
+
+void printError(const QString& message) {
+  std::fprintf(stderr, "lidarmap: %s\n", message.toLocal8Bit().constData());
+}
+
+}  // namespace
+
+int main(int argc, char* argv[]) {
+  using lidarmap::app::kAppName;
+  using lidarmap::app::kAppVersion;
+
+  // Parse before QApplication exists: --help, --version and usage errors must work without a
+  // display.
+  QStringList args;
+  for (int i = 0; i < argc; ++i) args << QString::fromLocal8Bit(argv[i]);
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      QStringLiteral("%1: map indoor spaces with a SICK LMS100 laser scanner.\n"
+                     "Without options, opens connected to the built-in emulator (world \"lab\").\n"
+                     "For headless use (record, replay, map, export) run lidarmap-cli.")
+          .arg(QString::fromLatin1(kAppName)));
+  const QCommandLineOption help_opt({QStringLiteral("h"), QStringLiteral("help")},
+                                    QStringLiteral("Show this help and exit."));
+  const QCommandLineOption version_opt(QStringLiteral("version"),
+                                       QStringLiteral("Show the version and exit."));
+  const QCommandLineOption connect_opt(
+      QStringLiteral("connect"), QStringLiteral("Connect to the LMS100 at HOST:PORT (port 2111)."),
+      QStringLiteral("HOST:PORT"));
+  const QCommandLineOption emulator_opt(
+      QStringLiteral("emulator"), QStringLiteral("Connect to the built-in emulator (the default)."));
+  const QCommandLineOption world_opt(
+      QStringLiteral("world"),
+      QStringLiteral("The emulator's world: lab, corridor, room, wall, or a map yaml (default lab)."),
+      QStringLiteral("NAME"), QStringLiteral("lab"));
+  const QCommandLineOption no_connect_opt(QStringLiteral("no-connect"),
+                                          QStringLiteral("Open the window without connecting."));
+  const QCommandLineOption screenshot_opt(
+      QStringLiteral("screenshot"),
+      QStringLiteral("Save the window as a PNG after --after seconds, then quit."),
+      QStringLiteral("FILE"));
+  const QCommandLineOption after_opt(
+      QStringLiteral("after"), QStringLiteral("Seconds before the screenshot (default 3)."),
+      QStringLiteral("SECONDS"), QStringLiteral("3"));
+  parser.addOptions({help_opt, version_opt, connect_opt, emulator_opt, world_opt, no_connect_opt,
+                     screenshot_opt, after_opt});
+
+  if (!parser.parse(args)) {
+    printError(parser.errorText() + QStringLiteral(" (see lidarmap --help)"));
+    return kUsageError;
+  }
+  if (parser.isSet(help_opt)) {
+    std::fputs(parser.helpText().toLocal8Bit().constData(), stdout);
+    return 0;
+  }
+  if (parser.isSet(version_opt)) {
+    std::printf("lidarmap %s\n", kAppVersion);
+    return 0;
+  }
+  if (!parser.positionalArguments().isEmpty()) {
+    printError(QStringLiteral("unexpected argument \"%1\" (see lidarmap --help)")
+                   .arg(parser.positionalArguments().first()));
+    return kUsageError;
+  }
+  if (parser.isSet(connect_opt) && parser.isSet(emulator_opt)) {
+    printError(QStringLiteral("--connect and --emulator exclude each other"));
+    return kUsageError;
+  }
+  if (parser.isSet(connect_opt) && parser.isSet(world_opt)) {
+    printError(QStringLiteral("--world applies to the built-in emulator, not to --connect"));
+    return kUsageError;
+  }
+  if (parser.isSet(no_connect_opt) && (parser.isSet(connect_opt) || parser.isSet(emulator_opt))) {
+    printError(QStringLiteral("--no-connect excludes --connect and --emulator"));
+    return kUsageError;
+  }
+
+  lidarmap::app::MainWindowOptions options;
+  if (parser.isSet(connect_opt)) {
+    const QString text = parser.value(connect_opt);
+    const auto spec = lidarmap::session::parseSourceSpec(text.toStdString());
+    if (!spec) {
+      printError(QStringLiteral("--connect: %1").arg(QString::fromStdString(spec.error())));
+      return kUsageError;
+    }
+    options.source = text;
+  }
+  options.world = parser.value(world_opt);
+  options.connect_at_start = !parser.isSet(no_connect_opt);
+
+  const QString screenshot = parser.value(screenshot_opt);
+  bool after_ok = false;
+  const double after_s = parser.value(after_opt).toDouble(&after_ok);
+  if (!after_ok || after_s < 0.0 || after_s > 3600.0) {
+    printError(QStringLiteral("--after: \"%1\" is not a number of seconds (0..3600)")
+                   .arg(parser.value(after_opt)));
+    return kUsageError;
+  }
+  if (parser.isSet(after_opt) && screenshot.isEmpty()) {
+    printError(QStringLiteral("--after needs --screenshot FILE"));
+    return kUsageError;
+  }
+
+  // Without a display QApplication would abort with a terse message; say what to do instead.
+  if (!envSet("QT_QPA_PLATFORM") && !envSet("DISPLAY") && !envSet("WAYLAND_DISPLAY")) {
+    printError(QStringLiteral(
+        "no display: neither DISPLAY nor WAYLAND_DISPLAY is set, so the window cannot open.\n"
+        "  For headless work use the command-line tool: lidarmap-cli --help\n"
+        "  (record, replay, map, costmap, export, emulate, rmse).\n"
+        "  To run the GUI without a screen: xvfb-run -a lidarmap ...  or  "
+        "QT_QPA_PLATFORM=offscreen lidarmap ..."));
+    return kNoDisplay;
+  }
+
+  QApplication app(argc, argv);
+  QApplication::setApplicationName(QStringLiteral("lidarmap"));
+  QApplication::setApplicationDisplayName(QString::fromLatin1(kAppName));
+  QApplication::setApplicationVersion(QString::fromLatin1(kAppVersion));
+  QApplication::setOrganizationName(QString::fromLatin1(lidarmap::app::kOrganisation));
+  lidarmap::app::applyDarkTheme(app);
+  QApplication::setWindowIcon(lidarmap::app::appIcon());
+
+  lidarmap::app::MainWindow window(options);
+  window.show();
+
+  if (!screenshot.isEmpty()) {
+    QTimer::singleShot(static_cast<int>(after_s * 1000.0), &window, [&window, screenshot] {
+      const bool ok = window.grab().save(screenshot, "PNG");
+      if (ok) {
+        std::printf("lidarmap: saved %s\n",
+                    QDir::toNativeSeparators(QFileInfo(screenshot).absoluteFilePath())
+                        .toLocal8Bit()
+                        .constData());
+      } else {
+        printError(QStringLiteral("could not write the screenshot to %1").arg(screenshot));
+      }
+      QApplication::exit(ok ? 0 : 1);
+    });
+  }
+  return app.exec();
+}

@@ -1,0 +1,19 @@
+#pragma once
+
+#include <QIcon>
+
+class QApplication;
+
+namespace lidarmap::app {
+
+// The application's look: Qt's Fusion style with a dark palette that matches the scan view.
+// Called once, after the QApplication exists (by main() and by the GUI tests).
+void applyDarkTheme(QApplication& app);
+
+// Icons drawn in code, so they need no image plug-in and scale to any size.
+QIcon appIcon();
+QIcon connectIcon();
+QIcon disconnectIcon();
+QIcon fitIcon();
+
+}  // namespace lidarmap::app

@@ -1,0 +1,443 @@
+#include "sensor/lms100_emulator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "sensor/cola_commands.h"
+#include "sensor/cola_framer.h"
+#include "sensor/cola_tokenizer.h"
+#include "sensor/scan_data_telegram.h"
+#include "sensor/tcp_socket.h"
+
+namespace lidarmap::sensor {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+// The part of the device state a connection can change.
+struct DeviceModel {
+  DeviceScanConfig config;
+  MeanFilterConfig mean_filter;
+  ScanDataContent content;
+  OutputRange output_range;
+  bool measuring = true;  // the LMS100 measures after power-up
+};
+
+OutputRange fullRange(const DeviceScanConfig& c) {
+  return OutputRange{c.resolution, c.start_angle, c.stop_angle};
+}
+
+}  // namespace
+
+struct Lms100Emulator::Impl {
+  Lms100Emulator* owner;
+  TcpListener listener;
+  std::thread thread;
+  std::atomic<bool> stop{false};
+  mutable std::mutex mutex;  // guards stats, faults, device
+  EmulatorStats stats;
+  EmulatorFaults faults;
+  DeviceModel device;
+  std::mt19937_64 rng;
+
+  // Timing: the device clock (µs since power-up) advances by the scan period per measured scan.
+  uint64_t measured_scans = 0;   // scans measured since power-up (drives the robot path)
+  uint32_t telegram_counter = 0;
+  uint32_t scan_counter = 0;
+  double device_time_s = 12.5;   // device powered up 12.5 s before the emulator started
+  // Mean filter accumulation.
+  std::vector<double> sum;
+  std::vector<uint32_t> count;
+  std::vector<double> rssi_sum;
+  uint32_t accumulated = 0;
+
+  void run();
+  void serve(TcpSocket& sock);
+  std::string handle(const std::string& req, bool& logged_in, bool& streaming);
+  // Measures one scan; returns a telegram payload when one is due for output (mean filter).
+  // The caller passes a copy of (or, holding the mutex, a reference to) the device model.
+  std::optional<std::string> measure(const DeviceModel& dev);
+  void sendTelegram(TcpSocket& sock, const std::string& payload, bool split);
+};
+
+Lms100Emulator::Lms100Emulator(EmulatorOptions options) : options_(std::move(options)) {
+  sim::World world = sim::World::fromSpec(options_.world);
+  sim::RobotPath path = sim::RobotPath::builtinFor(world.name());
+  scanner_ = std::make_unique<sim::SimulatedScanner>(std::move(world), std::move(path), options_.sim);
+}
+
+Lms100Emulator::~Lms100Emulator() { stop(); }
+
+Status Lms100Emulator::start() {
+  if (impl_) return Status::failure("emulator already running");
+  auto impl = std::make_unique<Impl>();
+  impl->owner = this;
+  impl->faults = options_.faults;
+  impl->device.config = options_.config;
+  impl->device.output_range = fullRange(options_.config);
+  impl->rng.seed(options_.sim.seed * 7919 + 17);
+  impl->stats.config = options_.config;
+  if (auto s = impl->listener.listen(options_.host, options_.port); !s) return s;
+  port_ = impl->listener.port();
+  impl_ = std::move(impl);
+  impl_->thread = std::thread([this] { impl_->run(); });
+  return Status::success();
+}
+
+void Lms100Emulator::stop() {
+  if (!impl_) return;
+  impl_->stop = true;
+  if (impl_->thread.joinable()) impl_->thread.join();
+  impl_->listener.close();
+  impl_.reset();
+}
+
+EmulatorStats Lms100Emulator::stats() const {
+  if (!impl_) return {};
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  EmulatorStats s = impl_->stats;
+  s.config = impl_->device.config;
+  s.mean_filter = impl_->device.mean_filter;
+  s.rssi = impl_->device.content.remission;
+  return s;
+}
+
+void Lms100Emulator::setFaults(const EmulatorFaults& f) {
+  options_.faults = f;
+  if (!impl_) return;
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->faults = f;
+}
+
+void Lms100Emulator::Impl::run() {
+  while (!stop) {
+    auto acc = listener.accept(milliseconds(50));
+    if (!acc || !acc->isOpen()) continue;
+    TcpSocket sock = std::move(acc.value());
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++stats.connections;
+    }
+    serve(sock);
+  }
+}
+
+void Lms100Emulator::Impl::sendTelegram(TcpSocket& sock, const std::string& payload, bool split) {
+  const std::string framed = cola::frame(payload);
+  if (!split) {
+    (void)sock.sendAll(framed);
+    return;
+  }
+  std::size_t pos = 0;
+  while (pos < framed.size()) {
+    const std::size_t n = std::min<std::size_t>(framed.size() - pos, 1 + rng() % 700);
+    if (!sock.sendAll(framed.data() + pos, n)) return;
+    pos += n;
+    std::this_thread::sleep_for(std::chrono::microseconds(150));
+  }
+}
+
+void Lms100Emulator::Impl::serve(TcpSocket& sock) {
+  cola::Framer framer;
+  bool logged_in = false;
+  bool streaming = false;
+  uint64_t sent_on_link = 0;
+  bool stalled = false;
+  Clock::time_point stall_until{};
+  const double speed = owner->options_.speed;
+  Clock::time_point next_due = Clock::now();
+  char buf[8192];
+  while (!stop) {
+    // A new client replaces this one (the device's CoLa port serves one host in practice).
+    if (auto acc = listener.accept(milliseconds(0)); acc && acc->isOpen()) {
+      sock = std::move(acc.value());
+      framer.reset();
+      logged_in = streaming = false;
+      sent_on_link = 0;
+      std::lock_guard<std::mutex> lock(mutex);
+      ++stats.connections;
+    }
+    // Commands.
+    const auto now = Clock::now();
+    milliseconds wait(20);
+    if (streaming) {
+      if (speed <= 0) {
+        wait = milliseconds(0);
+      } else if (next_due > now) {
+        wait = std::min(wait, std::chrono::duration_cast<milliseconds>(next_due - now));
+      } else {
+        wait = milliseconds(0);
+      }
+    }
+    auto n = sock.receive(buf, sizeof buf, wait);
+    if (!n) break;  // client went away
+    if (*n > 0) framer.feed(buf, *n);
+    while (auto f = framer.next()) {
+      const std::string reply = handle(*f, logged_in, streaming);
+      if (!reply.empty()) {
+        sendTelegram(sock, reply, false);
+        if (reply.rfind("sEA LMDscandata 1", 0) == 0) next_due = Clock::now();
+      }
+    }
+    if (!streaming) continue;
+    // Scans, on the device's schedule.
+    const auto t = Clock::now();
+    if (speed > 0 && t < next_due) continue;
+    EmulatorFaults fl;
+    DeviceModel dev;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      fl = faults;
+      dev = device;
+    }
+    const bool measuring = dev.measuring;
+    const double period = 100.0 / dev.config.frequency;
+    next_due += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period / (speed > 0 ? speed : 1)));
+    if (speed > 0 && next_due < t - milliseconds(200)) next_due = t;  // we fell far behind: resync
+    if (stalled) {
+      if (t < stall_until) continue;
+      stalled = false;
+    }
+    if (!measuring) continue;
+    std::optional<std::string> telegram = measure(dev);
+    if (!telegram) continue;
+    if (fl.stall_after_scans >= 0 && sent_on_link >= static_cast<uint64_t>(fl.stall_after_scans)) {
+      stalled = true;
+      stall_until = t + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(fl.stall_seconds));
+      std::lock_guard<std::mutex> lock(mutex);
+      faults.stall_after_scans = -1;  // once
+      continue;
+    }
+    if (fl.garbage_every > 0 && (telegram_counter % fl.garbage_every) == 0) {
+      std::string junk(5 + rng() % 40, ' ');
+      for (char& c : junk) {
+        c = static_cast<char>(rng() % 256);
+        if (c == cola::kStx) c = 'x';
+      }
+      (void)sock.sendAll(junk);
+    }
+    sendTelegram(sock, *telegram, fl.split_frames);
+    ++sent_on_link;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      ++stats.scans_sent;
+    }
+    if (fl.drop_link_after_scans >= 0 && sent_on_link >= static_cast<uint64_t>(fl.drop_link_after_scans)) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        faults.drop_link_after_scans = -1;  // once
+      }
+      sock.close();
+      break;
+    }
+  }
+  std::lock_guard<std::mutex> lock(mutex);
+  stats.streaming = false;
+  stats.logged_in = false;
+}
+
+std::optional<std::string> Lms100Emulator::Impl::measure(const DeviceModel& dev) {
+  const DeviceScanConfig& c = dev.config;
+  const double period = 100.0 / c.frequency;
+  sim::BeamGeometry g;
+  g.angle_min = (c.start_angle / 10000.0 - 90.0) * M_PI / 180.0;
+  g.angle_increment = c.resolution / 10000.0 * M_PI / 180.0;
+  g.count = c.beamCount();
+  g.scan_period = period;
+  // The robot path is driven by the measured-scan count at the current period.
+  const uint64_t index = static_cast<uint64_t>(std::llround(device_time_s / period));
+  sim::SimulatedScan s = owner->scanner_->scan(index, g);
+  const double scan_start_s = device_time_s;
+  device_time_s += period;
+  ++measured_scans;
+  ++scan_counter;
+
+  const std::size_t nb = s.scan.ranges.size();
+  if (sum.size() != nb) {
+    sum.assign(nb, 0.0);
+    count.assign(nb, 0);
+    rssi_sum.assign(nb, 0.0);
+    accumulated = 0;
+  }
+  for (std::size_t i = 0; i < nb; ++i) {
+    const float r = s.scan.ranges[i];
+    if (r > 0.0f) {
+      sum[i] += r * 1000.0;
+      ++count[i];
+      rssi_sum[i] += s.scan.intensities.empty() ? 0.0 : s.scan.intensities[i];
+    }
+  }
+  ++accumulated;
+  const uint32_t n_avg = dev.mean_filter.enabled ? dev.mean_filter.scans : 1;
+  if (accumulated < n_avg) return std::nullopt;
+
+  // The output sector (LMPoutputRange) selects beams of the scan.
+  const int64_t first = std::max<int64_t>(0, (static_cast<int64_t>(dev.output_range.start_angle) - c.start_angle + c.resolution / 2) / c.resolution);
+  const int64_t last = std::min<int64_t>(static_cast<int64_t>(nb) - 1, (static_cast<int64_t>(dev.output_range.stop_angle) - c.start_angle + c.resolution / 2) / c.resolution);
+
+  cola::ScanDataTelegram t;
+  t.serial_number = owner->options_.serial_number;
+  t.telegram_counter = (++telegram_counter) & 0xFFFF;
+  t.scan_counter = scan_counter & 0xFFFF;
+  // Stamped with the time of the last averaged scan's first beam, as the device does.
+  t.time_since_startup_us = static_cast<uint32_t>(static_cast<uint64_t>(scan_start_s * 1e6) & 0xFFFFFFFFu);
+  t.time_of_transmission_us = static_cast<uint32_t>(static_cast<uint64_t>((scan_start_s + period * 0.8) * 1e6) & 0xFFFFFFFFu);
+  t.output_status[0] = 7;
+  t.scan_frequency = c.frequency;
+  t.measurement_frequency = 360;
+  cola::Channel dist;
+  dist.content = "DIST1";
+  dist.start_angle = static_cast<int32_t>(c.start_angle + first * static_cast<int64_t>(c.resolution));
+  dist.angular_step = c.resolution;
+  cola::Channel rssi = dist;
+  rssi.content = "RSSI1";
+  for (int64_t i = first; i <= last; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const uint32_t mm = count[k] ? static_cast<uint32_t>(std::lround(sum[k] / count[k])) : 0;
+    dist.values.push_back(std::min<uint32_t>(mm, 0xFFFF));
+    const uint32_t rv = count[k] ? static_cast<uint32_t>(std::lround(rssi_sum[k] / count[k])) : 0;
+    rssi.values.push_back(std::min<uint32_t>(rv, 0xFFFF));
+  }
+  t.channels16.push_back(std::move(dist));
+  if (dev.content.remission) t.channels16.push_back(std::move(rssi));
+  t.device_name = std::string("not defined");
+  std::fill(sum.begin(), sum.end(), 0.0);
+  std::fill(count.begin(), count.end(), 0);
+  std::fill(rssi_sum.begin(), rssi_sum.end(), 0.0);
+  accumulated = 0;
+  return cola::encodeScanData(t);
+}
+
+std::string Lms100Emulator::Impl::handle(const std::string& req, bool& logged_in, bool& streaming) {
+  auto head = cola::commandHead(req);
+  std::lock_guard<std::mutex> lock(mutex);
+  ++stats.commands;
+  if (!head) return cola::reply::error(0xC);
+  const std::string& type = head->type;
+  const std::string& name = head->name;
+  const auto& opts = owner->options_;
+
+  if (type == "sMN" && name == "SetAccessMode") {
+    // Level 3 with the client password, or level 4 with the service password.
+    const bool ok = !faults.reject_login &&
+                    (req == cola::encodeSetAccessMode(3, cola::kPasswordAuthorisedClient) ||
+                     req == cola::encodeSetAccessMode(4, cola::kPasswordService));
+    logged_in = ok;
+    stats.logged_in = ok;
+    return cola::reply::setAccessMode(ok);
+  }
+  if (type == "sRN") {
+    if (name == "LMPscancfg") return cola::reply::scanConfig(device.config);
+    if (name == "LMPoutputRange") return cola::reply::outputRange(device.output_range);
+    if (name == "LFPmeanfilter") return cola::reply::meanFilter(device.mean_filter);
+    if (name == "DeviceIdent") return cola::reply::deviceIdent({opts.device_name, opts.firmware});
+    if (name == "STlms") {
+      DeviceStatus s;
+      s.state = device.measuring ? DeviceState::kMeasurement : DeviceState::kIdle;
+      s.time = "00:00:00";
+      s.date = "01.01.06";
+      return cola::reply::status(s);
+    }
+    if (name == "LMDscandata") {
+      // A poll for one scan: measure now and answer sRA.
+      auto t = measure(device);
+      if (!t) return cola::reply::error(4);  // the mean filter has not filled yet
+      t->replace(0, 3, "sRA");
+      return *t;
+    }
+    ++stats.unknown_commands;
+    return cola::reply::error(3);  // VARIABLE_UNKNOWNINDEX
+  }
+  if (type == "sEN" && name == "LMDscandata") {
+    cola::Tokenizer tk(req);
+    (void)tk.token("");
+    (void)tk.token("");
+    auto on = tk.integer("on", 0, 1);
+    if (!on) return cola::reply::error(5);
+    streaming = *on == 1;
+    stats.streaming = streaming;
+    return cola::reply::subscription(streaming);
+  }
+  if (type == "sMN") {
+    if (name == "mLMPsetscancfg") {
+      if (!logged_in) return cola::reply::error(1);  // METHODIN_ACCESSDENIED
+      cola::Tokenizer tk(req);
+      (void)tk.token("");
+      (void)tk.token("");
+      DeviceScanConfig c;
+      auto f = tk.u32("frequency");
+      auto sec = tk.integer("sectors", 0, 0xFF);
+      auto r = tk.u32("resolution");
+      auto a = tk.i32("start");
+      auto b = tk.i32("stop");
+      if (!f || !sec || !r || !a || !b || !tk.atEnd()) return cola::reply::error(5);
+      c.frequency = *f;
+      c.resolution = *r;
+      c.start_angle = *a;
+      c.stop_angle = *b;
+      SetScanConfigError e = validateScanConfig(c);
+      if (*sec != 1 && e == SetScanConfigError::kOk) e = SetScanConfigError::kInvalidScanArea;
+      if (e == SetScanConfigError::kOk) {
+        device.config = c;
+        device.output_range = fullRange(c);
+        stats.config = c;
+      }
+      return cola::reply::setScanConfig(e, device.config);
+    }
+    if (name == "mEEwriteall") {
+      if (!logged_in) return cola::reply::error(1);
+      ++stats.eeprom_writes;
+      return cola::reply::method(name, 1);
+    }
+    if (name == "Run") {
+      logged_in = false;  // Run ends the configuration session
+      stats.logged_in = false;
+      return cola::reply::method(name, 1);
+    }
+    if (name == "LMCstartmeas") {
+      device.measuring = true;
+      return cola::reply::method(name, 0);
+    }
+    if (name == "LMCstopmeas") {
+      device.measuring = false;
+      return cola::reply::method(name, 0);
+    }
+    ++stats.unknown_commands;
+    return cola::reply::error(2);  // METHODIN_UNKNOWNINDEX
+  }
+  if (type == "sWN") {
+    if (name != "LMDscandatacfg" && name != "LMPoutputRange" && name != "LFPmeanfilter") {
+      ++stats.unknown_commands;
+      return cola::reply::error(3);
+    }
+    if (!logged_in) return cola::reply::error(0xA);  // VARIABLE_WRITE_ACCESSDENIED
+    if (name == "LMDscandatacfg") {
+      auto c = cola::decodeScanDataContentRequest(req);
+      if (!c) return cola::reply::error(5);
+      device.content = *c;
+    } else if (name == "LMPoutputRange") {
+      auto r = cola::decodeWriteOutputRangeRequest(req);
+      if (!r) return cola::reply::error(5);
+      if (r->resolution != device.config.resolution || r->start_angle < device.config.start_angle ||
+          r->stop_angle > device.config.stop_angle || r->start_angle >= r->stop_angle) {
+        return cola::reply::error(5);
+      }
+      device.output_range = *r;
+    } else {
+      auto m = cola::decodeMeanFilterRequest(req);
+      if (!m) return cola::reply::error(5);
+      device.mean_filter = *m;
+      accumulated = 0;
+      sum.clear();
+    }
+    return cola::reply::writeAck(name);
+  }
+  ++stats.unknown_commands;
+  return cola::reply::error(0xC);  // UNKNOWN_COLA_COMMAND
+}
+
+}  // namespace lidarmap::sensor

@@ -1,0 +1,216 @@
+#include "sim/simulated_scanner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace lidarmap::sim {
+namespace {
+
+// Independent random streams, so that e.g. the odometry noise does not depend on the beam count.
+enum Stream : uint64_t {
+  kSystematicStream = 1,
+  kRangeStream = 2,
+  kOdometryStream = 3,
+  kPeopleStream = 4,
+};
+
+// The SplitMix64 finaliser (Steele, Lea & Flood, "Fast splittable pseudorandom number
+// generators", OOPSLA 2014): a bijective 64-bit hash with good avalanche.
+uint64_t mix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+// The seed of the generator for scan `index` of one stream.
+uint64_t streamSeed(uint64_t seed, Stream stream, uint64_t index) {
+  return mix64(mix64(mix64(seed) ^ static_cast<uint64_t>(stream)) + index);
+}
+
+// A plausible LMS100 RSSI (8-bit scale) for a return at range r: strong up close, fading with
+// distance. The real value also depends on the surface and the incidence angle, which the
+// world does not model.
+double rssiAt(double r) { return 40.0 + 200.0 * std::exp(-r / 8.0); }
+
+constexpr double kLegRadius = 0.06;    // m
+constexpr double kLegSpacing = 0.20;   // m, between the leg centres, across the walk
+constexpr double kLegSwing = 0.15;     // m, amplitude of a leg's swing along the walk
+constexpr double kStrideLength = 1.4;  // m walked in one full gait cycle (two steps)
+
+}  // namespace
+
+SimulatedScanner::SimulatedScanner(World world, RobotPath path, SimOptions options)
+    : world_(std::move(world)), path_(std::move(path)), options_(options) {
+  const NoiseModel& n = options_.noise;
+  if (n.fixed_systematic) {
+    systematic_ = n.systematic;
+  } else if (n.systematic_limit > 0.0) {
+    std::mt19937_64 rng(streamSeed(options_.seed, kSystematicStream, 0));
+    systematic_ =
+        std::uniform_real_distribution<double>(-n.systematic_limit, n.systematic_limit)(rng);
+  }
+  placeWalkers();
+}
+
+// Each person is placed where the robot can see them from some point of its path: a start point
+// 1-5 m from the robot in free space and in line of sight, and a straight walk of 1-5 m that
+// stays clear of obstacles and of the robot's path. People are placed independently of each
+// other and may overlap.
+// A person for whom no place is found in a few hundred tries is left out.
+void SimulatedScanner::placeWalkers() {
+  if (options_.people <= 0) return;
+  std::mt19937_64 rng(streamSeed(options_.seed, kPeopleStream, 0));
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  constexpr double kClear = 0.4;  // m, from a leg's centre line to any obstacle
+
+  auto clearAt = [&](double x, double y, double radius) {
+    for (int k = 0; k < 12; ++k) {
+      const double a = k * M_PI / 6.0;
+      if (world_.raycast(x, y, std::cos(a), std::sin(a), radius) != kInf) return false;
+    }
+    return true;
+  };
+
+  // People keep out of the robot's way: their walks stay kPathClear from the path.
+  constexpr double kPathClear = 0.7;  // m
+  const double duration = path_.duration();
+  std::vector<Pose2D> path_samples;
+  for (double t = 0.0; t <= duration; t += 0.5) path_samples.push_back(path_.poseAt(t));
+  path_samples.push_back(path_.poseAt(duration));
+  auto awayFromPath = [&](double x0, double y0, double x1, double y1) {
+    const double ex = x1 - x0, ey = y1 - y0, l2 = ex * ex + ey * ey;
+    for (const Pose2D& q : path_samples) {
+      const double u = std::clamp(((q.x - x0) * ex + (q.y - y0) * ey) / l2, 0.0, 1.0);
+      if (std::hypot(x0 + u * ex - q.x, y0 + u * ey - q.y) < kPathClear) return false;
+    }
+    return true;
+  };
+
+  for (int p = 0; p < options_.people; ++p) {
+    for (int attempt = 0; attempt < 300; ++attempt) {
+      const Pose2D robot = path_.poseAt(unit(rng) * duration);
+      const double r = 1.0 + 4.0 * unit(rng);
+      const double a = (2.0 * unit(rng) - 1.0) * M_PI;
+      const double ca = std::cos(a), sa = std::sin(a);
+      if (world_.raycast(robot.x, robot.y, ca, sa, r + kClear) != kInf) continue;
+      const double ax = robot.x + r * ca, ay = robot.y + r * sa;
+      if (!clearAt(ax, ay, kClear)) continue;
+
+      const double b = (2.0 * unit(rng) - 1.0) * M_PI;
+      const double cb = std::cos(b), sb = std::sin(b);
+      double free_len = world_.raycast(ax, ay, cb, sb, 6.0);
+      if (free_len == kInf) free_len = 6.0;
+      const double len = std::min(1.0 + 4.0 * unit(rng), free_len - kClear - 0.2);
+      if (len < 1.0) continue;
+      bool clear = true;
+      for (double s = 0.25; s <= len && clear; s += 0.25) {
+        clear = clearAt(ax + s * cb, ay + s * sb, kClear);
+      }
+      if (!clear || !clearAt(ax + len * cb, ay + len * sb, kClear)) continue;
+      if (!awayFromPath(ax, ay, ax + len * cb, ay + len * sb)) continue;
+
+      const double speed = 0.8 + 0.6 * unit(rng);
+      const double phase = unit(rng) * 2.0 * len / speed;
+      walkers_.push_back({ax, ay, ax + len * cb, ay + len * sb, speed, phase});
+      break;
+    }
+  }
+}
+
+std::vector<Circle> SimulatedScanner::peopleAt(double t) const {
+  std::vector<Circle> legs;
+  legs.reserve(2 * walkers_.size());
+  for (const Walker& w : walkers_) {
+    const double ex = w.bx - w.ax, ey = w.by - w.ay;
+    const double len = std::hypot(ex, ey);
+    const double period = 2.0 * len / w.speed;  // there and back
+    const double walked = std::fmod(std::fmod(t + w.phase, period) + period, period) * w.speed;
+    const bool outward = walked <= len;
+    const double s = outward ? walked : 2.0 * len - walked;
+    const double ux = (outward ? ex : -ex) / len, uy = (outward ? ey : -ey) / len;
+    const double cx = w.ax + ex * (s / len), cy = w.ay + ey * (s / len);
+    // Legs side by side across the walk, swinging in opposition along it.
+    const double swing = kLegSwing * std::sin(2.0 * M_PI * walked / kStrideLength);
+    const double half = kLegSpacing / 2.0;
+    legs.push_back({cx - uy * half + ux * swing, cy + ux * half + uy * swing, kLegRadius});
+    legs.push_back({cx + uy * half - ux * swing, cy - ux * half - uy * swing, kLegRadius});
+  }
+  return legs;
+}
+
+SimulatedScan SimulatedScanner::scan(uint64_t index, const BeamGeometry& geometry) {
+  const NoiseModel& noise = options_.noise;
+  const double t = static_cast<double>(index) * geometry.scan_period;
+  SimulatedScan out;
+  out.truth = path_.poseAt(t).compose({options_.sensor_offset_x, 0.0, 0.0});
+  out.people = peopleAt(t);
+
+  LaserScan& s = out.scan;
+  s.stamp = t;
+  s.device_stamp = t;
+  s.scan_counter = static_cast<uint32_t>(index & 0xFFFF);
+  s.telegram_counter = s.scan_counter;
+  s.angle_min = static_cast<float>(geometry.angle_min);
+  s.angle_increment = static_cast<float>(geometry.angle_increment);
+  // The mirror turns once per scan period, whatever part of the turn is measured.
+  s.time_increment =
+      static_cast<float>(geometry.scan_period * std::abs(geometry.angle_increment) / (2.0 * M_PI));
+  s.scan_time = static_cast<float>(geometry.scan_period);
+  s.range_min = static_cast<float>(noise.range_min);
+  s.range_max = static_cast<float>(noise.range_max);
+
+  const std::size_t n = static_cast<std::size_t>(std::max(0, geometry.count));
+  s.ranges.assign(n, 0.0f);
+  s.intensities.assign(n, 0.0f);
+  std::mt19937_64 rng(streamSeed(options_.seed, kRangeStream, index));
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    // Every beam draws the same numbers whether or not it returns, so the noise of a beam does
+    // not depend on what the others hit.
+    const double z_range = gauss(rng);
+    const double z_rssi = gauss(rng);
+    const double u_drop = unit(rng);
+
+    const double a =
+        out.truth.theta + geometry.angle_min + static_cast<double>(i) * geometry.angle_increment;
+    const double d = world_.raycast(out.truth.x, out.truth.y, std::cos(a), std::sin(a),
+                                    noise.range_max, out.people);
+    if (!std::isfinite(d) || d < noise.range_min || d > noise.range_max) continue;
+    if (u_drop < noise.dropout_probability) continue;
+    const double r = d + systematic_ + noise.sigma * z_range;
+    // A reading outside the device's range is not reported either.
+    if (r < noise.range_min || r > noise.range_max) continue;
+    s.ranges[i] = static_cast<float>(r);
+    s.intensities[i] =
+        static_cast<float>(std::clamp(std::round(rssiAt(d) + 4.0 * z_rssi), 1.0, 255.0));
+  }
+
+  // Odometry: the ground-truth increment since the last requested scan, corrupted.
+  if (!have_last_) {
+    odom_ = out.truth;
+  } else {
+    const Pose2D d = last_truth_.inverse().compose(out.truth);
+    const OdometryNoise& on = options_.odometry;
+    std::mt19937_64 orng(streamSeed(options_.seed, kOdometryStream, index));
+    std::normal_distribution<double> ogauss(0.0, 1.0);  // a fresh one: no cached value
+    const double z_trans = ogauss(orng);
+    const double z_rot = ogauss(orng);
+    const double z_drift = ogauss(orng);
+    const double trans = std::hypot(d.x, d.y);
+    const double k = 1.0 + on.translation_slip * z_trans;
+    const double rot =
+        d.theta * (1.0 + on.rotation_slip * z_rot) + on.rotation_per_meter * trans * z_drift;
+    odom_ = odom_.compose({d.x * k, d.y * k, rot});
+  }
+  have_last_ = true;
+  last_index_ = index;
+  last_truth_ = out.truth;
+  out.odometry = odom_;
+  return out;
+}
+
+}  // namespace lidarmap::sim

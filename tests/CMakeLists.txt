@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where the tests find the real datasets (../shared/data) and our own small golden files.
+get_filename_component(LIDARMAP_SHARED_DIR ${CMAKE_SOURCE_DIR}/../shared ABSOLUTE)
+set(LIDARMAP_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# One GoogleTest binary for the engine; files mirror engine/ (tests/engine/<module>/*_test.cpp).
+file(GLOB_RECURSE ENGINE_TEST_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/engine/*_test.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/testing/*.cpp)
+add_executable(engine_tests ${ENGINE_TEST_SOURCES})
+target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(engine_tests PRIVATE
+  LIDARMAP_SHARED_DIR="${LIDARMAP_SHARED_DIR}"
+  LIDARMAP_TEST_DATA_DIR="${LIDARMAP_TEST_DATA_DIR}")
+target_link_libraries(engine_tests PRIVATE lidarmap_engine GTest::gtest GTest::gtest_main)
+gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+if(LIDARMAP_BUILD_GUI)
+  add_subdirectory(app)
+endif()
+add_subdirectory(bench)
+add_subdirectory(fuzz)

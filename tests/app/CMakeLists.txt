@@ -1,0 +1,29 @@
+# GUI tests: QtTest programs that drive the real main window, run under Xvfb (or Qt's offscreen
+# platform where xvfb-run is missing). They need the sensor emulator, so they run in-process
+# against 127.0.0.1.
+set(CMAKE_AUTOMOC ON)
+
+find_program(XVFB_RUN xvfb-run)
+
+set(LIDARMAP_SCREENSHOT_DIR ${CMAKE_CURRENT_BINARY_DIR}/screenshots)
+file(MAKE_DIRECTORY ${LIDARMAP_SCREENSHOT_DIR})
+
+# lidarmap_add_gui_test(NAME SOURCES...)
+function(lidarmap_add_gui_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE lidarmap_app Qt5::Test)
+  target_compile_definitions(${name} PRIVATE
+    LIDARMAP_SCREENSHOT_DIR="${LIDARMAP_SCREENSHOT_DIR}")
+  if(XVFB_RUN)
+    add_test(NAME ${name}
+      COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:${name}>)
+  else()
+    add_test(NAME ${name} COMMAND $<TARGET_FILE:${name}>)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT 120 LABELS gui)
+endfunction()
+
+lidarmap_add_gui_test(gui_main_window_test gui_main_window_test.cpp)
+lidarmap_add_gui_test(gui_scan_view_test gui_scan_view_test.cpp)
+lidarmap_add_gui_test(mapping_worker_test mapping_worker_test.cpp)

@@ -1,0 +1,294 @@
+// MappingWorker and MappingSession with a fake scan source: the worker on its own thread, the
+// publish rate limit, ordered shutdown, failures; and the source spec parser the GUI uses.
+
+#include <QSignalSpy>
+#include <QThread>
+#include <QtTest>
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <thread>
+
+#include "mapping_worker.h"
+#include "session/mapping_session.h"
+#include "session/source_spec.h"
+#include "test_support.h"
+
+using lidarmap::LaserScan;
+using lidarmap::Status;
+using lidarmap::app::MappingWorker;
+using lidarmap::session::MappingSession;
+using lidarmap::session::ScanSource;
+using lidarmap::session::Snapshot;
+using lidarmap::session::SourceSpec;
+using lidarmap::session::SourceStatus;
+using SnapshotPtr = std::shared_ptr<const Snapshot>;
+
+namespace {
+
+struct FakeSourceOptions {
+  std::chrono::microseconds period{0};  // between scans; 0 = as fast as asked
+  int64_t finish_after = -1;            // scans, then finished
+  bool fail_start = false;
+};
+
+// Scans of a 3 m circle, numbered by scan_counter; thread-safe status().
+class FakeSource : public ScanSource {
+ public:
+  explicit FakeSource(FakeSourceOptions o, std::atomic<int>* alive = nullptr)
+      : o_(o), alive_(alive) {
+    if (alive_) ++*alive_;
+  }
+  ~FakeSource() override {
+    if (alive_) --*alive_;
+  }
+  Status start() override {
+    if (o_.fail_start) return Status::failure("fake: the device said no");
+    started_ = true;
+    return Status::success();
+  }
+  void stop() override { started_ = false; }
+  std::optional<LaserScan> next(std::chrono::milliseconds timeout) override {
+    if (!started_ || finished()) {
+      std::this_thread::sleep_for(std::min<std::chrono::milliseconds>(timeout, std::chrono::milliseconds(2)));
+      return std::nullopt;
+    }
+    if (o_.period.count() > 0) std::this_thread::sleep_for(o_.period);
+    LaserScan s = lidarmap::testing::circleScan(3.0f);
+    s.scan_counter = static_cast<uint32_t>(++count_);
+    return s;
+  }
+  SourceStatus status() const override {
+    SourceStatus s;
+    s.state = finished() ? "finished" : (started_ ? "streaming" : "disconnected");
+    s.connected = started_ && !finished();
+    s.finished = finished();
+    s.scans = static_cast<uint64_t>(count_.load());
+    return s;
+  }
+  std::string describe() const override { return "fake source"; }
+
+ private:
+  bool finished() const { return o_.finish_after >= 0 && count_ >= o_.finish_after; }
+  const FakeSourceOptions o_;
+  std::atomic<int>* alive_;
+  std::atomic<bool> started_{false};
+  std::atomic<int64_t> count_{0};
+};
+
+// A worker on its own thread, shut down the way the main window does it.
+struct WorkerOnThread {
+  explicit WorkerOnThread(MappingWorker::SourceFactory f) : worker(new MappingWorker(std::move(f))) {
+    worker->moveToThread(&thread);
+    QObject::connect(&thread, &QThread::finished, worker, &QObject::deleteLater);
+    thread.start();
+  }
+  ~WorkerOnThread() {
+    thread.quit();
+    thread.wait();
+  }
+  void connectTo(const SourceSpec& spec) {
+    MappingWorker* w = worker;
+    QMetaObject::invokeMethod(worker, [w, spec] { w->connectToSource(spec); }, Qt::QueuedConnection);
+  }
+  void disconnect() {
+    MappingWorker* w = worker;
+    QMetaObject::invokeMethod(worker, [w] { w->disconnectSource(); }, Qt::QueuedConnection);
+  }
+  QThread thread;
+  MappingWorker* worker;
+};
+
+SnapshotPtr lastOf(const QSignalSpy& spy) {
+  return spy.isEmpty() ? nullptr : spy.last().at(0).value<SnapshotPtr>();
+}
+
+}  // namespace
+
+class MappingWorkerTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() { MappingWorker::registerMetaTypes(); }
+
+  void sessionVersionsAndScans() {
+    FakeSourceOptions o;
+    o.finish_after = 3;
+    MappingSession session(std::make_unique<FakeSource>(o));
+    QCOMPARE(session.snapshot()->version, uint64_t{0});
+    QVERIFY(!session.snapshot()->scan);
+    QVERIFY(session.start().ok());
+    const uint64_t v0 = session.snapshot()->version;
+    QVERIFY(session.step(std::chrono::milliseconds(10)));
+    SnapshotPtr a = session.snapshot();
+    QVERIFY(a->version > v0);
+    QVERIFY(a->scan);
+    QCOMPARE(a->scan_index, uint64_t{1});
+    QCOMPARE(a->total_scans, uint64_t{1});
+    QCOMPARE(a->source, std::string("fake source"));
+    QVERIFY(session.step(std::chrono::milliseconds(10)));
+    QVERIFY(session.step(std::chrono::milliseconds(10)));
+    SnapshotPtr b = session.snapshot();
+    QVERIFY(b->version > a->version);
+    QVERIFY(b->scan != a->scan);
+    QCOMPARE(b->scan->scan_counter, uint32_t{3});
+    QCOMPARE(a->total_scans, uint64_t{1});  // snapshots are immutable
+    QVERIFY(!session.step(std::chrono::milliseconds(10)));
+    QVERIFY(session.finished());
+    QVERIFY(session.snapshot()->source_status.finished);
+    QVERIFY(!session.snapshot()->running);
+    QCOMPARE(session.snapshot()->total_scans, uint64_t{3});
+  }
+
+  void publishesAtMostThirtyPerSecond() {
+    FakeSourceOptions o;
+    o.period = std::chrono::microseconds(500);  // 2000 scans/s
+    WorkerOnThread w([o](const SourceSpec&) { return std::make_unique<FakeSource>(o); });
+    QSignalSpy snaps(w.worker, &MappingWorker::snapshotReady);
+    QSignalSpy started(w.worker, &MappingWorker::sourceStarted);
+    w.connectTo(SourceSpec{});
+    QTRY_COMPARE(started.count(), 1);
+    QCOMPARE(started.first().at(0).toString(), QStringLiteral("fake source"));
+    snaps.clear();
+    QTest::qWait(1000);
+    const int n = snaps.count();
+    QVERIFY2(n >= 10 && n <= 32, qPrintable(QString::number(n)));
+    SnapshotPtr last = lastOf(snaps);
+    QVERIFY(last);
+    QVERIFY2(last->total_scans > 200, qPrintable(QString::number(last->total_scans)));
+    QVERIFY(last->scans_per_second > 200.0);
+    // Versions only grow.
+    uint64_t prev = 0;
+    for (const QList<QVariant>& args : snaps) {
+      const uint64_t v = args.at(0).value<SnapshotPtr>()->version;
+      QVERIFY(v > prev);
+      prev = v;
+    }
+  }
+
+  void disconnectStopsAndReportsFinalCounts() {
+    std::atomic<int> alive{0};
+    FakeSourceOptions o;
+    o.period = std::chrono::microseconds(2000);
+    WorkerOnThread w([o, &alive](const SourceSpec&) { return std::make_unique<FakeSource>(o, &alive); });
+    QSignalSpy snaps(w.worker, &MappingWorker::snapshotReady);
+    QSignalSpy stopped(w.worker, &MappingWorker::sourceStopped);
+    w.connectTo(SourceSpec{});
+    QTRY_VERIFY(lastOf(snaps) && lastOf(snaps)->total_scans > 10);
+    w.disconnect();
+    QTRY_COMPARE(stopped.count(), 1);
+    QCOMPARE(alive.load(), 0);  // the source is gone
+    SnapshotPtr last = lastOf(snaps);
+    QVERIFY(!last->running);
+    QVERIFY(!last->source_status.connected);
+    QCOMPARE(last->source_status.state, std::string("disconnected"));
+    const int count = snaps.count();
+    QTest::qWait(100);
+    QCOMPARE(snaps.count(), count);
+  }
+
+  void latestConnectWins() {
+    std::atomic<int> alive{0};
+    std::atomic<int> made{0};
+    WorkerOnThread w([&](const SourceSpec&) {
+      ++made;
+      FakeSourceOptions o;
+      o.period = std::chrono::microseconds(1000);
+      return std::make_unique<FakeSource>(o, &alive);
+    });
+    QSignalSpy started(w.worker, &MappingWorker::sourceStarted);
+    for (int i = 0; i < 5; ++i) w.connectTo(SourceSpec{});
+    QTRY_COMPARE(started.count(), 5);
+    QCOMPARE(made.load(), 5);
+    QCOMPARE(alive.load(), 1);  // each connect closed the previous source
+  }
+
+  void finishedSourceDeliversEveryScan() {
+    FakeSourceOptions o;
+    o.finish_after = 500;
+    WorkerOnThread w([o](const SourceSpec&) { return std::make_unique<FakeSource>(o); });
+    QSignalSpy snaps(w.worker, &MappingWorker::snapshotReady);
+    QSignalSpy stopped(w.worker, &MappingWorker::sourceStopped);
+    w.connectTo(SourceSpec{});
+    QTRY_COMPARE_WITH_TIMEOUT(stopped.count(), 1, 10000);
+    SnapshotPtr last = lastOf(snaps);
+    QCOMPARE(last->total_scans, uint64_t{500});  // the final snapshot is always published
+    QCOMPARE(last->scan->scan_counter, uint32_t{500});
+    QVERIFY(last->source_status.finished);
+  }
+
+  void startFailureIsReported() {
+    FakeSourceOptions o;
+    o.fail_start = true;
+    WorkerOnThread w([o](const SourceSpec&) { return std::make_unique<FakeSource>(o); });
+    QSignalSpy failed(w.worker, &MappingWorker::sourceFailed);
+    QSignalSpy snaps(w.worker, &MappingWorker::snapshotReady);
+    w.connectTo(SourceSpec{});
+    QTRY_COMPARE(failed.count(), 1);
+    QVERIFY(failed.first().at(0).toString().contains("the device said no"));
+    QVERIFY(lastOf(snaps));
+    QCOMPARE(lastOf(snaps)->source_status.state, std::string("error"));
+  }
+
+  void factoryExceptionIsReported() {
+    WorkerOnThread w([](const SourceSpec&) -> std::unique_ptr<ScanSource> {
+      throw std::runtime_error("cannot make it");
+    });
+    QSignalSpy failed(w.worker, &MappingWorker::sourceFailed);
+    w.connectTo(SourceSpec{});
+    QTRY_COMPARE(failed.count(), 1);
+    QCOMPARE(failed.first().at(0).toString(), QStringLiteral("cannot make it"));
+  }
+
+  // The parser behind the connection bar and --connect. (Engine code; kept here until
+  // tests/engine/session exists.)
+  void sourceSpecParsing_data() {
+    QTest::addColumn<QString>("text");
+    QTest::addColumn<bool>("ok");
+    QTest::addColumn<bool>("emulator");
+    QTest::addColumn<QString>("host");
+    QTest::addColumn<int>("port");
+    QTest::newRow("builtin") << "built-in emulator" << true << true << "" << 2111;
+    QTest::newRow("builtin case/space") << "  Built-in Emulator " << true << true << "" << 2111;
+    QTest::newRow("emulator") << "emulator" << true << true << "" << 2111;
+    QTest::newRow("empty") << "" << true << true << "" << 2111;
+    QTest::newRow("host:port") << "192.168.0.1:2111" << true << false << "192.168.0.1" << 2111;
+    QTest::newRow("name:port") << "lms.local:2112" << true << false << "lms.local" << 2112;
+    QTest::newRow("host only") << "10.1.2.3" << true << false << "10.1.2.3" << 2111;
+    QTest::newRow("ipv6") << "[::1]:2111" << true << false << "::1" << 2111;
+    QTest::newRow("ipv6 no port") << "[fe80::1]" << true << false << "fe80::1" << 2111;
+    QTest::newRow("bad port") << "10.0.0.1:99999" << false << false << "" << 0;
+    QTest::newRow("port 0") << "10.0.0.1:0" << false << false << "" << 0;
+    QTest::newRow("port text") << "10.0.0.1:abc" << false << false << "" << 0;
+    QTest::newRow("no port after colon") << "10.0.0.1:" << false << false << "" << 0;
+    QTest::newRow("no host") << ":2111" << false << false << "" << 0;
+    QTest::newRow("bare ipv6") << "::1:2111" << false << false << "" << 0;
+    QTest::newRow("space in host") << "my host:2111" << false << false << "" << 0;
+  }
+  void sourceSpecParsing() {
+    QFETCH(QString, text);
+    QFETCH(bool, ok);
+    QFETCH(bool, emulator);
+    QFETCH(QString, host);
+    QFETCH(int, port);
+    const auto r = lidarmap::session::parseSourceSpec(text.toStdString());
+    QCOMPARE(r.ok(), ok);
+    if (!ok) {
+      QVERIFY(!r.error().empty());
+      return;
+    }
+    QCOMPARE(r->kind == SourceSpec::Kind::kEmulator, emulator);
+    if (!emulator) {
+      QCOMPARE(QString::fromStdString(r->host), host);
+      QCOMPARE(int{r->port}, port);
+      // text() reads back to the same spec.
+      const auto again = lidarmap::session::parseSourceSpec(r->text());
+      QVERIFY(again.ok());
+      QCOMPARE(again->host, r->host);
+      QCOMPARE(again->port, r->port);
+    }
+  }
+};
+
+QTEST_GUILESS_MAIN(MappingWorkerTest)
+#include "mapping_worker_test.moc"

@@ -1,0 +1,310 @@
+// Client <-> emulator over loopback: the integration tests of the sensor link.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "sensor/lms100_client.h"
+#include "sensor/lms100_emulator.h"
+
+namespace lidarmap::sensor {
+namespace {
+
+using std::chrono::milliseconds;
+
+EmulatorOptions fastEmulator(const std::string& world = "lab") {
+  EmulatorOptions o;
+  o.port = 0;
+  o.world = world;
+  o.speed = 0;  // as fast as possible
+  return o;
+}
+
+ClientOptions clientFor(const Lms100Emulator& emu) {
+  ClientOptions c;
+  c.host = "127.0.0.1";
+  c.port = emu.port();
+  c.reply_timeout = milliseconds(2000);
+  c.silence_timeout = milliseconds(500);
+  c.startup_timeout = milliseconds(3000);
+  c.reconnect_backoff_min = milliseconds(20);
+  c.reconnect_backoff_max = milliseconds(200);
+  return c;
+}
+
+std::vector<ReceivedScan> collect(Lms100Client& c, std::size_t n, milliseconds budget = milliseconds(20000)) {
+  std::vector<ReceivedScan> out;
+  const auto end = std::chrono::steady_clock::now() + budget;
+  while (out.size() < n && std::chrono::steady_clock::now() < end) {
+    if (auto s = c.nextScan(milliseconds(100))) out.push_back(std::move(*s));
+  }
+  return out;
+}
+
+TEST(Lms100ClientEmulator, LoginIdentityAndConfiguration) {
+  Lms100Emulator emu(fastEmulator());
+  ASSERT_TRUE(emu.start());
+  ASSERT_NE(emu.port(), 0);
+  Lms100Client c(clientFor(emu));
+  ASSERT_TRUE(c.connect());
+  auto id = c.deviceIdent();
+  ASSERT_TRUE(id.ok()) << id.error();
+  EXPECT_EQ(id->name, "LMS10x_FieldEval");
+  ASSERT_TRUE(c.login());
+  EXPECT_TRUE(emu.stats().logged_in);
+  auto cfg = c.readScanConfig();
+  ASSERT_TRUE(cfg.ok()) << cfg.error();
+  EXPECT_EQ(cfg->frequency, 5000u);
+  EXPECT_EQ(cfg->beamCount(), 541);
+  auto st = c.readStatus();
+  ASSERT_TRUE(st.ok()) << st.error();
+  EXPECT_EQ(st->state, DeviceState::kMeasurement);
+  auto range = c.readOutputRange();
+  ASSERT_TRUE(range.ok());
+  EXPECT_EQ(range->start_angle, -450000);
+}
+
+TEST(Lms100ClientEmulator, ConfigurationNeedsLoginAndSfaIsSurfaced) {
+  Lms100Emulator emu(fastEmulator());
+  ASSERT_TRUE(emu.start());
+  Lms100Client c(clientFor(emu));
+  ASSERT_TRUE(c.connect());
+  DeviceScanConfig cfg{2500, 2500, -450000, 2250000};
+  auto r = c.setScanConfig(cfg);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("METHODIN_ACCESSDENIED"), std::string::npos) << r.error();
+  auto m = c.setMeanFilter({true, 10});
+  ASSERT_FALSE(m.ok());
+  EXPECT_NE(m.error().find("VARIABLE_WRITE_ACCESSDENIED"), std::string::npos) << m.error();
+  auto unknown = c.request("sRN NoSuchVariable", "NoSuchVariable");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.error().find("VARIABLE_UNKNOWNINDEX"), std::string::npos);
+}
+
+TEST(Lms100ClientEmulator, RejectedCombinationGivesTheDeviceErrorCode) {
+  Lms100Emulator emu(fastEmulator());
+  ASSERT_TRUE(emu.start());
+  Lms100Client c(clientFor(emu));
+  ASSERT_TRUE(c.connect());
+  ASSERT_TRUE(c.login());
+  auto r = c.setScanConfig({5000, 2500, -450000, 2250000});  // 50 Hz at 0.25 deg
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("invalid combination of scan frequency and angular resolution"), std::string::npos) << r.error();
+  auto area = c.setScanConfig({5000, 5000, -600000, 2250000});
+  ASSERT_FALSE(area.ok());
+  EXPECT_NE(area.error().find("invalid scan area"), std::string::npos);
+  EXPECT_EQ(emu.stats().config.frequency, 5000u);  // unchanged
+}
+
+TEST(Lms100ClientEmulator, ChangeTo25HzQuarterDegreeYields1081BeamScans) {
+  Lms100Emulator emu(fastEmulator());
+  ASSERT_TRUE(emu.start());
+  ClientOptions o = clientFor(emu);
+  o.settings.scan = DeviceScanConfig{2500, 2500, -450000, 2250000};
+  Lms100Client c(o);
+  c.start();
+  auto scans = collect(c, 20);
+  c.stop();
+  ASSERT_EQ(scans.size(), 20u);
+  for (const auto& s : scans) {
+    ASSERT_EQ(s.scan.size(), 1081u);
+    EXPECT_NEAR(s.scan.angle_increment, M_PI / 720.0, 1e-7);
+    EXPECT_NEAR(s.scan.scan_time, 0.04, 1e-6);
+    EXPECT_GT(s.scan.validCount(), 500u);
+  }
+  EXPECT_EQ(emu.stats().config.frequency, 2500u);
+  EXPECT_EQ(c.status().config.beamCount(), 1081);
+  // Device time advances by the 25 Hz period.
+  EXPECT_NEAR(scans[1].scan.device_stamp - scans[0].scan.device_stamp, 0.04, 1e-5);
+}
+
+TEST(Lms100ClientEmulator, DeviceMeanFilterDividesTheRate) {
+  Lms100Emulator emu(fastEmulator("wall"));
+  ASSERT_TRUE(emu.start());
+  ClientOptions o = clientFor(emu);
+  o.settings.mean_filter = MeanFilterConfig{true, 10};
+  Lms100Client c(o);
+  c.start();
+  auto scans = collect(c, 12);
+  c.stop();
+  ASSERT_EQ(scans.size(), 12u);
+  EXPECT_TRUE(emu.stats().mean_filter.enabled);
+  EXPECT_EQ(c.status().mean_filter.scans, 10u);
+  for (std::size_t i = 1; i < scans.size(); ++i) {
+    // One telegram per 10 measured scans: 5 Hz out of 50 Hz, in device time and counters.
+    EXPECT_EQ((scans[i].scan.scan_counter - scans[i - 1].scan.scan_counter) & 0xFFFF, 10u);
+    EXPECT_EQ((scans[i].scan.telegram_counter - scans[i - 1].scan.telegram_counter) & 0xFFFF, 1u);
+    EXPECT_NEAR(scans[i].scan.device_stamp - scans[i - 1].scan.device_stamp, 0.2, 1e-5);
+  }
+  // Averaging 10 scans shrinks the spread of the straight-ahead beam (a wall at 1 m).
+  double sum = 0, sum2 = 0;
+  for (const auto& s : scans) {
+    const double r = s.scan.ranges[270];
+    sum += r;
+    sum2 += r * r;
+  }
+  const double mean = sum / scans.size();
+  const double sd = std::sqrt(std::max(0.0, sum2 / scans.size() - mean * mean));
+  EXPECT_NEAR(mean, 1.0, 0.035);  // systematic error within 30 mm + mm quantisation
+  EXPECT_LT(sd, 0.008);           // 12 mm / sqrt(10) = 3.8 mm
+}
+
+TEST(Lms100ClientEmulator, ThousandScansWithContiguousCounters) {
+  Lms100Emulator emu(fastEmulator());
+  ASSERT_TRUE(emu.start());
+  Lms100Client c(clientFor(emu));
+  c.start();
+  auto scans = collect(c, 1000, milliseconds(60000));
+  c.stop();
+  ASSERT_EQ(scans.size(), 1000u);
+  for (std::size_t i = 1; i < scans.size(); ++i) {
+    ASSERT_EQ((scans[i].scan.telegram_counter - scans[i - 1].scan.telegram_counter) & 0xFFFF, 1u) << i;
+    ASSERT_EQ((scans[i].scan.scan_counter - scans[i - 1].scan.scan_counter) & 0xFFFF, 1u) << i;
+    ASSERT_GT(scans[i].scan.device_stamp, scans[i - 1].scan.device_stamp);
+    ASSERT_EQ(scans[i].scan.size(), 541u);
+  }
+  const ClientStatus st = c.status();
+  EXPECT_EQ(st.dropped, 0u);
+  EXPECT_EQ(st.rejected, 0u);
+  EXPECT_EQ(st.queue_overflows, 0u);
+  EXPECT_GE(st.scans, 1000u);
+  EXPECT_FALSE(scans[0].raw.empty());
+}
+
+TEST(Lms100ClientEmulator, ReconnectsAfterTheEmulatorDropsTheLink) {
+  EmulatorOptions eo = fastEmulator();
+  eo.faults.drop_link_after_scans = 50;
+  Lms100Emulator emu(eo);
+  ASSERT_TRUE(emu.start());
+  ClientOptions o = clientFor(emu);
+  o.settings.scan = DeviceScanConfig{2500, 5000, -450000, 2250000};
+  Lms100Client c(o);
+  std::vector<ClientState> states;
+  std::mutex m;
+  c.setStateCallback([&](const ClientStatus& s) {
+    std::lock_guard<std::mutex> l(m);
+    states.push_back(s.state);
+  });
+  c.start();
+  auto scans = collect(c, 150);
+  const ClientStatus st = c.status();
+  c.stop();
+  ASSERT_EQ(scans.size(), 150u);
+  EXPECT_GE(st.reconnects, 1u);
+  EXPECT_EQ(st.state, ClientState::kStreaming);
+  EXPECT_GE(emu.stats().connections, 2u);
+  // The configuration was applied again after the reconnect.
+  EXPECT_EQ(scans.back().scan.scan_time, 0.04f);
+  std::lock_guard<std::mutex> l(m);
+  EXPECT_NE(std::find(states.begin(), states.end(), ClientState::kReconnecting), states.end());
+}
+
+TEST(Lms100ClientEmulator, SilenceTriggersReconnect) {
+  EmulatorOptions eo = fastEmulator();
+  eo.speed = 1.0;
+  eo.faults.stall_after_scans = 10;
+  eo.faults.stall_seconds = 1.5;
+  Lms100Emulator emu(eo);
+  ASSERT_TRUE(emu.start());
+  ClientOptions o = clientFor(emu);
+  o.silence_timeout = milliseconds(300);
+  Lms100Client c(o);
+  c.start();
+  auto scans = collect(c, 30);
+  const ClientStatus st = c.status();
+  c.stop();
+  ASSERT_EQ(scans.size(), 30u);
+  EXPECT_GE(st.reconnects, 1u);
+}
+
+TEST(Lms100ClientEmulator, GarbageAndSplitFramesDoNotLoseScans) {
+  EmulatorOptions eo = fastEmulator();
+  eo.faults.garbage_every = 3;
+  eo.faults.split_frames = true;
+  Lms100Emulator emu(eo);
+  ASSERT_TRUE(emu.start());
+  Lms100Client c(clientFor(emu));
+  c.start();
+  auto scans = collect(c, 60);
+  const ClientStatus st = c.status();
+  c.stop();
+  ASSERT_EQ(scans.size(), 60u);
+  EXPECT_GT(st.garbage_bytes, 0u);
+  EXPECT_EQ(st.rejected, 0u);
+  EXPECT_EQ(st.dropped, 0u);
+}
+
+TEST(Lms100ClientEmulator, ApplySettingsWhileStreamingAndSaveToDevice) {
+  Lms100Emulator emu(fastEmulator());
+  ASSERT_TRUE(emu.start());
+  Lms100Client c(clientFor(emu));
+  c.start();
+  ASSERT_EQ(collect(c, 5).size(), 5u);
+  DeviceSettings s;
+  s.scan = DeviceScanConfig{2500, 2500, -450000, 2250000};
+  s.rssi = true;
+  s.save_to_eeprom = true;
+  auto fut = c.applySettings(s);
+  ASSERT_EQ(fut.wait_for(std::chrono::seconds(10)), std::future_status::ready);
+  Status applied = fut.get();
+  ASSERT_TRUE(applied) << applied.error();
+  // Scans queued before the change may still be 541 beams; the new ones have 1081 and RSSI.
+  std::vector<ReceivedScan> after;
+  for (int i = 0; i < 2000 && after.size() < 5; ++i) {
+    auto sc = c.nextScan(milliseconds(100));
+    if (sc && sc->scan.size() == 1081) after.push_back(std::move(*sc));
+  }
+  c.stop();
+  ASSERT_EQ(after.size(), 5u);
+  EXPECT_EQ(after[0].scan.intensities.size(), 1081u);
+  EXPECT_EQ(emu.stats().eeprom_writes, 1u);
+  EXPECT_TRUE(emu.stats().rssi);
+}
+
+TEST(Lms100ClientEmulator, RefusedLoginIsAnErrorState) {
+  EmulatorOptions eo = fastEmulator();
+  eo.faults.reject_login = true;
+  Lms100Emulator emu(eo);
+  ASSERT_TRUE(emu.start());
+  ClientOptions o = clientFor(emu);
+  o.settings.scan = DeviceScanConfig{};
+  Lms100Client c(o);
+  c.start();
+  for (int i = 0; i < 100 && c.status().state != ClientState::kError; ++i) {
+    std::this_thread::sleep_for(milliseconds(20));
+  }
+  const ClientStatus st = c.status();
+  c.stop();
+  EXPECT_EQ(st.state, ClientState::kError);
+  EXPECT_NE(st.message.find("login refused"), std::string::npos) << st.message;
+}
+
+TEST(Lms100ClientEmulator, NothingListeningIsAClearError) {
+  ClientOptions o;
+  o.port = 1;  // nothing listens on port 1
+  o.connect_timeout = milliseconds(500);
+  Lms100Client c(o);
+  auto s = c.connect();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().find("cannot connect to 127.0.0.1:1"), std::string::npos) << s.error();
+}
+
+TEST(Lms100ClientEmulator, RealTimeStreamingMapsDeviceTimeToHostTime) {
+  EmulatorOptions eo = fastEmulator();
+  eo.speed = 1.0;
+  Lms100Emulator emu(eo);
+  ASSERT_TRUE(emu.start());
+  Lms100Client c(clientFor(emu));
+  c.start();
+  auto scans = collect(c, 25);
+  c.stop();
+  ASSERT_EQ(scans.size(), 25u);
+  for (std::size_t i = 1; i < scans.size(); ++i) {
+    // Stamps follow the device clock (20 ms apart at 50 Hz) and never lie after the receipt.
+    EXPECT_NEAR(scans[i].scan.stamp - scans[i - 1].scan.stamp, 0.02, 2e-4);
+    EXPECT_LE(scans[i].scan.stamp, scans[i].host_receive + 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace lidarmap::sensor

@@ -1,0 +1,563 @@
+#include "scan_view.h"
+
+#include <QFontMetricsF>
+#include <QLineF>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QRadialGradient>
+#include <QResizeEvent>
+#include <QVector>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+
+namespace lidarmap::widgets {
+
+namespace {
+
+// The LMS100's field of view in the robot frame: device -45..225 deg with 90 deg ahead.
+constexpr double kDefaultFovFrom = -135.0 * M_PI / 180.0;
+constexpr double kDefaultFovTo = 135.0 * M_PI / 180.0;
+constexpr double kMinScale = 1.0;     // px/m: 20 m fits in 40 px
+constexpr double kMaxScale = 8000.0;  // px/m: 1 mm is 8 px
+constexpr double kWheelStep = 1.2;    // zoom factor per wheel notch
+constexpr double kFitMargin = 1.08;   // fit leaves 8 % around the data
+
+// Palette of the view (dark, like an instrument display).
+const QColor kBackgroundCentre(0x1d, 0x22, 0x2a);
+const QColor kBackgroundEdge(0x12, 0x15, 0x1a);
+const QColor kBand(0x4a, 0x8f, 0xd8, 26);
+const QColor kBandEdge(0x4a, 0x8f, 0xd8, 90);
+const QColor kRingMinor(0xff, 0xff, 0xff, 22);
+const QColor kRingMajor(0xff, 0xff, 0xff, 52);
+const QColor kRingLabel(0x9a, 0xa5, 0xb4);
+const QColor kAxis(0xff, 0xff, 0xff, 34);
+const QColor kFov(0xe0, 0xa8, 0x3c, 190);
+const QColor kPoint(0x38, 0xe0, 0xa0);
+const QColor kPointStale(0x80, 0x88, 0x94);
+const QColor kText(0xd4, 0xda, 0xe3);
+const QColor kTextDim(0x8d, 0x97, 0xa5);
+const QColor kPanel(0x0b, 0x0d, 0x11, 190);
+
+double deg(double rad) { return rad * 180.0 / M_PI; }
+
+// A "nice" step (1, 2 or 5 times a power of ten) of at least `min_value`.
+double niceStep(double min_value) {
+  const double p = std::pow(10.0, std::floor(std::log10(std::max(min_value, 1e-6))));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * p >= min_value) return m * p;
+  }
+  return 10.0 * p;
+}
+
+QString metres(double m) {
+  if (m < 1.0) return QStringLiteral("%1 cm").arg(m * 100.0, 0, 'f', 0);
+  return QStringLiteral("%1 m").arg(m, 0, 'f', m == std::floor(m) ? 0 : 1);
+}
+
+QString signedDeg(double d) {
+  // U+2212 minus sign reads better than a hyphen in figures.
+  const QString v = QString::number(std::abs(d), 'f', std::abs(d - std::round(d)) < 0.05 ? 0 : 1);
+  return (d < -0.05 ? QStringLiteral("\u2212") : (d > 0.05 ? QStringLiteral("+") : QString())) + v +
+         QStringLiteral("\u00b0");
+}
+
+void drawPanel(QPainter& p, const QRectF& r) {
+  p.setPen(QPen(QColor(255, 255, 255, 24), 1.0));
+  p.setBrush(kPanel);
+  p.drawRoundedRect(r, 5, 5);
+}
+
+}  // namespace
+
+ScanView::ScanView(QWidget* parent) : QWidget(parent) {
+  setAttribute(Qt::WA_OpaquePaintEvent);
+  setMouseTracking(true);
+  setFocusPolicy(Qt::StrongFocus);
+  setCursor(Qt::CrossCursor);
+  placeholder_ = tr("No scan yet \u2014 connect a source");
+  setToolTip(QString());
+}
+
+void ScanView::setScan(const LaserScan& scan) {
+  scan_ = scan;
+  has_scan_ = true;
+  ++scans_received_;
+  if (auto_fit_) {
+    // Refit only when the data leaves the view or shrinks well inside it.
+    const double r = dataRadius();
+    if (fitted_radius_ <= 0.0 || r > fitted_radius_ || r < 0.6 * fitted_radius_) fitToRadius(r);
+  }
+  update();
+}
+
+void ScanView::clearScan() {
+  has_scan_ = false;
+  scan_ = LaserScan();
+  update();
+}
+
+void ScanView::setStale(bool stale, const QString& reason) {
+  if (stale == stale_ && reason == stale_reason_) return;
+  stale_ = stale;
+  stale_reason_ = reason;
+  update();
+}
+
+void ScanView::setPlaceholderText(const QString& text) {
+  placeholder_ = text;
+  update();
+}
+
+void ScanView::setShowRangeRings(bool on) {
+  show_rings_ = on;
+  update();
+}
+void ScanView::setShowFieldOfView(bool on) {
+  show_fov_ = on;
+  update();
+}
+void ScanView::setShowValidBand(bool on) {
+  show_band_ = on;
+  update();
+}
+void ScanView::setShowContour(bool on) {
+  show_contour_ = on;
+  update();
+}
+
+QPointF ScanView::toWidget(double x, double y) const {
+  const QPointF origin = QPointF(width() / 2.0, height() / 2.0) + pan_;
+  return origin + QPointF(-y * scale_, -x * scale_);
+}
+
+QPointF ScanView::toRobot(const QPointF& w) const {
+  const QPointF d = w - QPointF(width() / 2.0, height() / 2.0) - pan_;
+  return {-d.y() / scale_, -d.x() / scale_};
+}
+
+void ScanView::fit() {
+  auto_fit_ = true;
+  pan_ = QPointF();
+  fitToRadius(dataRadius());
+  update();
+  emit viewChanged();
+}
+
+void ScanView::zoomIn() {
+  zoomAbout(QPointF(width() / 2.0, height() / 2.0), kWheelStep * kWheelStep);
+}
+
+void ScanView::zoomOut() {
+  zoomAbout(QPointF(width() / 2.0, height() / 2.0), 1.0 / (kWheelStep * kWheelStep));
+}
+
+double ScanView::rangeMin() const { return has_scan_ ? scan_.range_min : 0.5; }
+double ScanView::rangeMax() const { return has_scan_ ? scan_.range_max : 20.0; }
+
+void ScanView::fieldOfView(double& from, double& to) const {
+  if (has_scan_ && scan_.size() >= 2) {
+    from = std::min(scan_.angle_min, scan_.angleMax());
+    to = std::max(scan_.angle_min, scan_.angleMax());
+  } else {
+    from = kDefaultFovFrom;
+    to = kDefaultFovTo;
+  }
+}
+
+double ScanView::dataRadius() const {
+  double r = 0.0;
+  if (has_scan_) {
+    for (std::size_t i = 0; i < scan_.size(); ++i) {
+      if (scan_.valid(i)) r = std::max(r, static_cast<double>(scan_.ranges[i]));
+    }
+  }
+  if (r <= 0.0) r = rangeMax();  // nothing valid: show the whole band
+  return std::max(r, 1.0);
+}
+
+void ScanView::fitToRadius(double radius_m) {
+  fitted_radius_ = radius_m;
+  const double half = std::max(40.0, std::min(width(), height()) / 2.0 - 8.0);
+  scale_ = std::clamp(half / (radius_m * kFitMargin), kMinScale, kMaxScale);
+  pan_ = QPointF();
+}
+
+void ScanView::zoomAbout(const QPointF& pos, double factor) {
+  const double next = std::clamp(scale_ * factor, kMinScale, kMaxScale);
+  if (next == scale_) return;
+  // Keep the robot-frame point under `pos` where it is.
+  const QPointF robot = toRobot(pos);
+  scale_ = next;
+  const QPointF moved = toWidget(robot.x(), robot.y());
+  pan_ += pos - moved;
+  userTookOver();
+  update();
+  emit viewChanged();
+}
+
+void ScanView::userTookOver() { auto_fit_ = false; }
+
+// ---- events ----
+
+void ScanView::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  if (auto_fit_) fitToRadius(fitted_radius_ > 0.0 ? fitted_radius_ : dataRadius());
+}
+
+void ScanView::wheelEvent(QWheelEvent* event) {
+  const double notches = event->angleDelta().y() / 120.0;
+  if (notches != 0.0) zoomAbout(event->position(), std::pow(kWheelStep, notches));
+  event->accept();
+}
+
+void ScanView::mousePressEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton || event->button() == Qt::MiddleButton) {
+    dragging_ = true;
+    drag_last_ = event->localPos();
+    setCursor(Qt::ClosedHandCursor);
+    event->accept();
+    return;
+  }
+  QWidget::mousePressEvent(event);
+}
+
+void ScanView::mouseMoveEvent(QMouseEvent* event) {
+  hovering_ = true;
+  hover_pos_ = event->localPos();
+  if (dragging_) {
+    const QPointF delta = event->localPos() - drag_last_;
+    drag_last_ = event->localPos();
+    if (!delta.isNull()) {
+      pan_ += delta;
+      userTookOver();
+      emit viewChanged();
+    }
+  }
+  emit cursorMoved(toRobot(hover_pos_));
+  update();
+}
+
+void ScanView::mouseReleaseEvent(QMouseEvent* event) {
+  if (dragging_ && (event->button() == Qt::LeftButton || event->button() == Qt::MiddleButton)) {
+    dragging_ = false;
+    setCursor(Qt::CrossCursor);
+    event->accept();
+    return;
+  }
+  QWidget::mouseReleaseEvent(event);
+}
+
+void ScanView::mouseDoubleClickEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton) {
+    fit();
+    event->accept();
+    return;
+  }
+  QWidget::mouseDoubleClickEvent(event);
+}
+
+void ScanView::leaveEvent(QEvent* event) {
+  hovering_ = false;
+  update();
+  QWidget::leaveEvent(event);
+}
+
+// ---- painting ----
+
+void ScanView::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing, true);
+  p.setRenderHint(QPainter::TextAntialiasing, true);
+  paintBackground(p);
+  if (show_band_) paintValidBand(p);
+  if (show_rings_) paintRings(p);
+  if (show_fov_) paintFieldOfView(p);
+  if (has_scan_) paintScan(p);
+  paintRobot(p);
+  paintOverlay(p);
+}
+
+void ScanView::paintBackground(QPainter& p) const {
+  const QPointF c(width() / 2.0, height() / 2.0);
+  QRadialGradient g(c, std::hypot(width(), height()) / 2.0);
+  g.setColorAt(0.0, kBackgroundCentre);
+  g.setColorAt(1.0, kBackgroundEdge);
+  p.fillRect(rect(), g);
+}
+
+void ScanView::paintValidBand(QPainter& p) const {
+  double from = 0, to = 0;
+  fieldOfView(from, to);
+  const QPointF o = toWidget(0, 0);
+  const double rin = rangeMin() * scale_;
+  const double rout = rangeMax() * scale_;
+  const QRectF outer(o.x() - rout, o.y() - rout, 2 * rout, 2 * rout);
+  const QRectF inner(o.x() - rin, o.y() - rin, 2 * rin, 2 * rin);
+  // Qt's arc angles run counter-clockwise from 3 o'clock; robot angle 0 points up (90 there).
+  const double start = 90.0 + deg(from);
+  const double span = deg(to - from);
+  QPainterPath band;
+  band.arcMoveTo(outer, start);
+  band.arcTo(outer, start, span);
+  band.arcTo(inner, start + span, -span);
+  band.closeSubpath();
+  p.setPen(Qt::NoPen);
+  p.setBrush(kBand);
+  p.drawPath(band);
+
+  QPen edge(kBandEdge, 1.2);
+  p.setPen(edge);
+  p.setBrush(Qt::NoBrush);
+  QPainterPath arcs;
+  arcs.arcMoveTo(outer, start);
+  arcs.arcTo(outer, start, span);
+  arcs.arcMoveTo(inner, start);
+  arcs.arcTo(inner, start, span);
+  p.drawPath(arcs);
+}
+
+void ScanView::paintRings(QPainter& p) const {
+  const QPointF o = toWidget(0, 0);
+  const double rmax = rangeMax();
+  // The farthest widget corner: rings beyond it are invisible.
+  double reach = 0.0;
+  for (const QPointF& corner : {QPointF(0, 0), QPointF(width(), 0), QPointF(0, height()),
+                                QPointF(width(), height())}) {
+    reach = std::max(reach, QLineF(o, corner).length());
+  }
+  const double ring_step = scale_ >= 6.0 ? 1.0 : 5.0;  // keep rings at least ~6 px apart
+  const double label_step = std::max(1.0, niceStep(34.0 / scale_));
+
+  QFont f = font();
+  f.setPixelSize(11);
+  p.setFont(f);
+  const QFontMetricsF fm(f);
+
+  // Axes: x forward (up) and y left, faint.
+  p.setPen(QPen(kAxis, 1.0, Qt::DashLine));
+  const double axis = std::min(rmax * scale_, reach);
+  p.drawLine(QPointF(o.x(), o.y() - axis), QPointF(o.x(), o.y() + axis));
+  p.drawLine(QPointF(o.x() - axis, o.y()), QPointF(o.x() + axis, o.y()));
+
+  const int rings = static_cast<int>(std::floor(rmax / ring_step + 1e-9));
+  for (int k = 1; k <= rings; ++k) {
+    const double r = k * ring_step;
+    const double rp = r * scale_;
+    if (rp > reach + 1.0) break;
+    const bool major = std::fmod(r + 1e-9, 5.0) < 1e-6;
+    p.setPen(QPen(major ? kRingMajor : kRingMinor, major ? 1.2 : 1.0));
+    p.setBrush(Qt::NoBrush);
+    p.drawEllipse(o, rp, rp);
+  }
+  // Labels straight behind the robot: the scanner's blind sector, so no points hide them.
+  for (int k = 1; k <= static_cast<int>(std::floor(rmax / label_step + 1e-9)); ++k) {
+    const double r = k * label_step;
+    if (r * scale_ > reach + 1.0) break;
+    const QPointF at = toWidget(-r, 0);
+    const QString text = metres(r);
+    const QRectF box(at.x() - fm.horizontalAdvance(text) / 2.0 - 3, at.y() - fm.height() / 2.0,
+                     fm.horizontalAdvance(text) + 6, fm.height());
+    p.setPen(Qt::NoPen);
+    p.setBrush(kBackgroundEdge);
+    p.drawRoundedRect(box, 3, 3);
+    p.setPen(kRingLabel);
+    p.drawText(box, Qt::AlignCenter, text);
+  }
+}
+
+void ScanView::paintFieldOfView(QPainter& p) const {
+  double from = 0, to = 0;
+  fieldOfView(from, to);
+  const double r = rangeMax();
+  QPen pen(kFov, 1.3, Qt::DashLine);
+  pen.setDashPattern({6, 4});
+  QFont f = font();
+  f.setPixelSize(11);
+  p.setFont(f);
+  const QFontMetricsF fm(f);
+  for (double a : {from, to}) {
+    const QPointF a0 = toWidget(rangeMin() * std::cos(a), rangeMin() * std::sin(a));
+    const QPointF a1 = toWidget(r * std::cos(a), r * std::sin(a));
+    p.setPen(pen);
+    p.drawLine(a0, a1);
+    // Label a little way out along the boundary, where it is on screen.
+    const double lr = std::min(r, 0.8 * std::min(width(), height()) / 2.0 / scale_);
+    const QPointF at = toWidget(lr * std::cos(a), lr * std::sin(a));
+    const QString text = signedDeg(deg(a));
+    const double w = fm.horizontalAdvance(text);
+    // Offset the label to the outside of the field of view.
+    const QPointF outward = (a < 0 ? QPointF(10, 0) : QPointF(-10 - w, 0));
+    p.setPen(kFov);
+    p.drawText(at + outward + QPointF(0, fm.ascent() / 2.0), text);
+  }
+}
+
+void ScanView::paintScan(QPainter& p) const {
+  const QColor colour = stale_ ? kPointStale : kPoint;
+  QVector<QPointF> points;
+  points.reserve(static_cast<int>(scan_.size()));
+  QVector<QLineF> contour;
+  bool have_prev = false;
+  QPointF prev;
+  float prev_r = 0.0f;
+  for (std::size_t i = 0; i < scan_.size(); ++i) {
+    if (!scan_.valid(i)) {
+      have_prev = false;
+      continue;
+    }
+    const float r = scan_.ranges[i];
+    const double a = scan_.angle(i);
+    const QPointF w = toWidget(r * std::cos(a), r * std::sin(a));
+    points.push_back(w);
+    // Neighbouring beams on one surface: the jump is small against the arc between them.
+    if (have_prev && std::abs(r - prev_r) < 0.08f + 0.06f * r) contour.push_back(QLineF(prev, w));
+    prev = w;
+    prev_r = r;
+    have_prev = true;
+  }
+  if (show_contour_ && !contour.isEmpty()) {
+    QColor c = colour;
+    c.setAlpha(90);
+    p.setPen(QPen(c, 1.2));
+    p.drawLines(contour);
+  }
+  const double dot = std::clamp(scale_ * 0.03, 2.6, 5.0);  // ~3 cm, readable at any zoom
+  p.setPen(QPen(colour, dot, Qt::SolidLine, Qt::RoundCap));
+  p.drawPoints(points.constData(), points.size());
+}
+
+void ScanView::paintRobot(QPainter& p) const {
+  const QPointF o = toWidget(0, 0);
+  // The LMS100 housing (105 x 102 mm) to scale when it is large enough to see.
+  const double body = 0.105 * scale_;
+  if (body > 18.0) {
+    p.setPen(QPen(QColor(255, 255, 255, 60), 1.0));
+    p.setBrush(QColor(0x30, 0x36, 0x40, 200));
+    p.drawRoundedRect(QRectF(o.x() - body / 2, o.y() - body / 2, body, body), body * 0.12,
+                      body * 0.12);
+  }
+  // A chevron pointing forward (screen up), constant size.
+  QPainterPath chevron;
+  chevron.moveTo(o + QPointF(0, -13));
+  chevron.lineTo(o + QPointF(8.5, 9));
+  chevron.lineTo(o + QPointF(0, 4.5));
+  chevron.lineTo(o + QPointF(-8.5, 9));
+  chevron.closeSubpath();
+  p.setPen(QPen(QColor(0, 0, 0, 170), 2.0));
+  p.setBrush(QColor(0xf2, 0xf4, 0xf7));
+  p.drawPath(chevron);
+}
+
+void ScanView::paintOverlay(QPainter& p) const {
+  QFont f = font();
+  f.setPixelSize(12);
+  QFont bold = f;
+  bold.setBold(true);
+  const QFontMetricsF fm(f);
+  const double pad = 8.0;
+  const double line = fm.height() + 2.0;
+
+  // Top left: what is shown.
+  QStringList lines;
+  QString title;
+  if (has_scan_) {
+    double from = 0, to = 0;
+    fieldOfView(from, to);
+    const std::size_t valid = scan_.validCount();
+    double nearest = 0.0;
+    for (std::size_t i = 0; i < scan_.size(); ++i) {
+      if (scan_.valid(i) && (nearest == 0.0 || scan_.ranges[i] < nearest)) nearest = scan_.ranges[i];
+    }
+    title = stale_ ? tr("Last scan") : tr("Live scan");
+    lines << tr("%1 beams \u00b7 %2\u00b0 step \u00b7 %3 \u2026 %4")
+                 .arg(scan_.size())
+                 .arg(deg(scan_.angle_increment), 0, 'f', 2)
+                 .arg(signedDeg(deg(from)), signedDeg(deg(to)));
+    lines << tr("valid %1 (%2 %) \u00b7 nearest %3")
+                 .arg(valid)
+                 .arg(scan_.size() ? 100.0 * valid / scan_.size() : 0.0, 0, 'f', 0)
+                 .arg(nearest > 0 ? QStringLiteral("%1 m").arg(nearest, 0, 'f', 2) : tr("\u2014"));
+    lines << tr("scan #%1 \u00b7 band %2\u2013%3 m")
+                 .arg(scan_.scan_counter)
+                 .arg(scan_.range_min, 0, 'f', 1)
+                 .arg(scan_.range_max, 0, 'f', 0);
+  } else {
+    title = tr("Scan view");
+    lines << tr("robot frame \u00b7 x forward (up) \u00b7 y left");
+  }
+  double w = QFontMetricsF(bold).horizontalAdvance(title);
+  for (const QString& s : lines) w = std::max(w, fm.horizontalAdvance(s));
+  const QRectF info(pad, pad, w + 2 * pad, line * (lines.size() + 1) + pad);
+  drawPanel(p, info);
+  p.setFont(bold);
+  p.setPen(stale_ ? kTextDim : kText);
+  p.drawText(QPointF(info.left() + pad, info.top() + pad / 2 + fm.ascent() + 1), title);
+  p.setFont(f);
+  p.setPen(kTextDim);
+  for (int i = 0; i < lines.size(); ++i) {
+    p.drawText(QPointF(info.left() + pad, info.top() + pad / 2 + fm.ascent() + 1 + line * (i + 1)),
+               lines[i]);
+  }
+
+  // Top right: the frame convention.
+  {
+    const QString text = tr("x \u2191 forward   y \u2190 left");
+    const double tw = fm.horizontalAdvance(text);
+    const QRectF box(width() - pad - tw - 2 * pad, pad, tw + 2 * pad, line + pad / 2);
+    drawPanel(p, box);
+    p.setPen(kTextDim);
+    p.drawText(box, Qt::AlignCenter, text);
+  }
+
+  // Bottom right: a scale bar.
+  {
+    const double bar_m = niceStep(80.0 / scale_);
+    const double bar_px = bar_m * scale_;
+    const QString text = metres(bar_m);
+    const double bw = std::max(bar_px, fm.horizontalAdvance(text)) + 2 * pad;
+    const QRectF box(width() - pad - bw, height() - pad - (line + 14), bw, line + 14);
+    drawPanel(p, box);
+    const double y = box.bottom() - 8;
+    const double x0 = box.right() - pad - bar_px;
+    p.setPen(QPen(kText, 1.6));
+    p.drawLine(QPointF(x0, y), QPointF(x0 + bar_px, y));
+    p.drawLine(QPointF(x0, y - 4), QPointF(x0, y + 1));
+    p.drawLine(QPointF(x0 + bar_px, y - 4), QPointF(x0 + bar_px, y + 1));
+    p.drawText(QRectF(box.left(), box.top() + 2, box.width(), line), Qt::AlignCenter, text);
+  }
+
+  // Bottom left: the cursor position.
+  if (hovering_) {
+    const QPointF r = toRobot(hover_pos_);
+    const double range = std::hypot(r.x(), r.y());
+    const QString text = tr("x %1 m   y %2 m   r %3 m   %4")
+                             .arg(r.x(), 0, 'f', 2)
+                             .arg(r.y(), 0, 'f', 2)
+                             .arg(range, 0, 'f', 2)
+                             .arg(signedDeg(deg(std::atan2(r.y(), r.x()))));
+    const double tw = fm.horizontalAdvance(text);
+    const QRectF box(pad, height() - pad - line - pad / 2, tw + 2 * pad, line + pad / 2);
+    drawPanel(p, box);
+    p.setPen(kText);
+    p.drawText(box, Qt::AlignCenter, text);
+  }
+
+  // Centre: why nothing (new) is shown.
+  const QString banner = !has_scan_ ? placeholder_ : (stale_ ? stale_reason_ : QString());
+  if (!banner.isEmpty()) {
+    QFont big = f;
+    big.setPixelSize(15);
+    const QFontMetricsF bm(big);
+    const double tw = bm.horizontalAdvance(banner);
+    const QRectF box(width() / 2.0 - tw / 2 - 14, has_scan_ ? pad : height() * 0.28,
+                     tw + 28, bm.height() + 14);
+    drawPanel(p, box);
+    p.setFont(big);
+    p.setPen(kText);
+    p.drawText(box, Qt::AlignCenter, banner);
+  }
+}
+
+}  // namespace lidarmap::widgets
