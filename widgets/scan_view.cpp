@@ -86,8 +86,8 @@ void ScanView::setScan(const LaserScan& scan) {
   ++scans_received_;
   if (auto_fit_) {
     // Refit only when the data leaves the view or shrinks well inside it.
-    const double r = dataRadius();
-    if (fitted_radius_ <= 0.0 || r > fitted_radius_ || r < 0.6 * fitted_radius_) fitToRadius(r);
+    const double wanted = fitScale();
+    if (!fitted_ || wanted < scale_ || wanted > scale_ / 0.6) applyFit(wanted);
   }
   update();
 }
@@ -95,6 +95,8 @@ void ScanView::setScan(const LaserScan& scan) {
 void ScanView::clearScan() {
   has_scan_ = false;
   scan_ = LaserScan();
+  fitted_ = false;
+  if (auto_fit_) applyFit(fitScale());
   update();
 }
 
@@ -139,8 +141,7 @@ QPointF ScanView::toRobot(const QPointF& w) const {
 
 void ScanView::fit() {
   auto_fit_ = true;
-  pan_ = QPointF();
-  fitToRadius(dataRadius());
+  applyFit(fitScale());
   update();
   emit viewChanged();
 }
@@ -166,22 +167,30 @@ void ScanView::fieldOfView(double& from, double& to) const {
   }
 }
 
-double ScanView::dataRadius() const {
-  double r = 0.0;
+double ScanView::fitScale() const {
+  // Half extents the view must show around the robot: forward/back (screen vertical) and
+  // left/right (screen horizontal). With no valid point, the whole valid band.
+  double ex = 0.0, ey = 0.0;
   if (has_scan_) {
     for (std::size_t i = 0; i < scan_.size(); ++i) {
-      if (scan_.valid(i)) r = std::max(r, static_cast<double>(scan_.ranges[i]));
+      if (!scan_.valid(i)) continue;
+      const double a = scan_.angle(i);
+      ex = std::max(ex, std::abs(scan_.ranges[i] * std::cos(a)));
+      ey = std::max(ey, std::abs(scan_.ranges[i] * std::sin(a)));
     }
   }
-  if (r <= 0.0) r = rangeMax();  // nothing valid: show the whole band
-  return std::max(r, 1.0);
+  if (ex <= 0.0 && ey <= 0.0) ex = ey = rangeMax();
+  ex = std::max(ex, 1.0) * kFitMargin;
+  ey = std::max(ey, 1.0) * kFitMargin;
+  const double half_w = std::max(40.0, width() / 2.0 - 8.0);
+  const double half_h = std::max(40.0, height() / 2.0 - 8.0);
+  return std::clamp(std::min(half_h / ex, half_w / ey), kMinScale, kMaxScale);
 }
 
-void ScanView::fitToRadius(double radius_m) {
-  fitted_radius_ = radius_m;
-  const double half = std::max(40.0, std::min(width(), height()) / 2.0 - 8.0);
-  scale_ = std::clamp(half / (radius_m * kFitMargin), kMinScale, kMaxScale);
+void ScanView::applyFit(double scale) {
+  scale_ = scale;
   pan_ = QPointF();
+  fitted_ = true;
 }
 
 void ScanView::zoomAbout(const QPointF& pos, double factor) {
@@ -203,7 +212,7 @@ void ScanView::userTookOver() { auto_fit_ = false; }
 
 void ScanView::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
-  if (auto_fit_) fitToRadius(fitted_radius_ > 0.0 ? fitted_radius_ : dataRadius());
+  if (auto_fit_) applyFit(fitScale());
 }
 
 void ScanView::wheelEvent(QWheelEvent* event) {
@@ -411,8 +420,9 @@ void ScanView::paintScan(QPainter& p) const {
     const double a = scan_.angle(i);
     const QPointF w = toWidget(r * std::cos(a), r * std::sin(a));
     points.push_back(w);
-    // Neighbouring beams on one surface: the jump is small against the arc between them.
-    if (have_prev && std::abs(r - prev_r) < 0.08f + 0.06f * r) contour.push_back(QLineF(prev, w));
+    // Neighbouring beams on one surface: a range jump of at most 5 cm plus 3 % (a wall seen at
+    // 70 deg incidence); larger jumps are edges between objects and stay open.
+    if (have_prev && std::abs(r - prev_r) < 0.05f + 0.03f * r) contour.push_back(QLineF(prev, w));
     prev = w;
     prev_r = r;
     have_prev = true;
@@ -423,7 +433,7 @@ void ScanView::paintScan(QPainter& p) const {
     p.setPen(QPen(c, 1.2));
     p.drawLines(contour);
   }
-  const double dot = std::clamp(scale_ * 0.03, 2.6, 5.0);  // ~3 cm, readable at any zoom
+  const double dot = std::clamp(scale_ * 0.03, 3.0, 5.0);  // ~3 cm, readable at any zoom
   p.setPen(QPen(colour, dot, Qt::SolidLine, Qt::RoundCap));
   p.drawPoints(points.constData(), points.size());
 }

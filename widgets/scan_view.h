@@ -78,8 +78,8 @@ class ScanView : public QWidget {
   void leaveEvent(QEvent* event) override;
 
  private:
-  double dataRadius() const;  // m, how far the view must reach to show the data
-  void fitToRadius(double radius_m);
+  double fitScale() const;  // px/m that shows all valid points with the robot at the centre
+  void applyFit(double scale);
   void zoomAbout(const QPointF& widget_pos, double factor);
   void userTookOver();
   // Field of view in robot angles (rad): the scan's, or the LMS100's -135..+135 deg.
@@ -110,7 +110,7 @@ class ScanView : public QWidget {
   double scale_ = 20.0;  // pixels per metre
   QPointF pan_;          // widget offset of the robot from the widget's centre, px
   bool auto_fit_ = true;
-  double fitted_radius_ = 0.0;  // m, the radius the last fit used
+  bool fitted_ = false;  // a fit has been applied since the last scan was cleared
 
   bool dragging_ = false;
   QPointF drag_last_;

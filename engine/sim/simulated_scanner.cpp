@@ -39,6 +39,23 @@ constexpr double kLegSpacing = 0.20;   // m, between the leg centres, across the
 constexpr double kLegSwing = 0.15;     // m, amplitude of a leg's swing along the walk
 constexpr double kStrideLength = 1.4;  // m walked in one full gait cycle (two steps)
 
+// Where a person walking back and forth between A and B is at time t: centre (m), unit walking
+// direction, and the distance walked in the current round trip (m).
+struct WalkState {
+  double x, y, ux, uy, walked;
+};
+
+WalkState walkAt(double ax, double ay, double bx, double by, double speed, double phase, double t) {
+  const double ex = bx - ax, ey = by - ay;
+  const double len = std::hypot(ex, ey);
+  const double period = 2.0 * len / speed;  // there and back
+  const double walked = std::fmod(std::fmod(t + phase, period) + period, period) * speed;
+  const bool outward = walked <= len;
+  const double s = outward ? walked : 2.0 * len - walked;
+  const double sign = outward ? 1.0 : -1.0;
+  return {ax + ex * (s / len), ay + ey * (s / len), sign * ex / len, sign * ey / len, walked};
+}
+
 }  // namespace
 
 SimulatedScanner::SimulatedScanner(World world, RobotPath path, SimOptions options)
@@ -56,15 +73,20 @@ SimulatedScanner::SimulatedScanner(World world, RobotPath path, SimOptions optio
 
 // Each person is placed where the robot can see them from some point of its path: a start point
 // 1-5 m from the robot in free space and in line of sight, and a straight walk of 1-5 m that
-// stays clear of obstacles and of the robot's path. People are placed independently of each
-// other and may overlap.
-// A person for whom no place is found in a few hundred tries is left out.
+// stays clear of obstacles. The first tries also want the walk kPathClear away from the whole
+// robot path, so that people walk beside the robot rather than into it; where the path leaves
+// no such room (a corridor driven on its centre line), later tries let the walk cross the path:
+// people do not avoid the robot then, and a leg close to the laser reads as no return. People
+// are placed independently of each other and may overlap; a person for whom no place is found
+// is left out.
 void SimulatedScanner::placeWalkers() {
   if (options_.people <= 0) return;
   std::mt19937_64 rng(streamSeed(options_.seed, kPeopleStream, 0));
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  constexpr double kClear = 0.4;  // m, from a leg's centre line to any obstacle
+  constexpr double kClear = 0.4;      // m, from a person's walk line to any obstacle
+  constexpr double kPathClear = 0.8;  // m, from the walk line to the robot path, when wanted
+  constexpr int kTries = 400, kTriesAwayFromPath = 250;
 
   auto clearAt = [&](double x, double y, double radius) {
     for (int k = 0; k < 12; ++k) {
@@ -74,11 +96,9 @@ void SimulatedScanner::placeWalkers() {
     return true;
   };
 
-  // People keep out of the robot's way: their walks stay kPathClear from the path.
-  constexpr double kPathClear = 0.7;  // m
   const double duration = path_.duration();
-  std::vector<Pose2D> path_samples;
-  for (double t = 0.0; t <= duration; t += 0.5) path_samples.push_back(path_.poseAt(t));
+  std::vector<Pose2D> path_samples;  // 0.1 m apart at 0.4 m/s
+  for (double t = 0.0; t <= duration; t += 0.25) path_samples.push_back(path_.poseAt(t));
   path_samples.push_back(path_.poseAt(duration));
   auto awayFromPath = [&](double x0, double y0, double x1, double y1) {
     const double ex = x1 - x0, ey = y1 - y0, l2 = ex * ex + ey * ey;
@@ -90,7 +110,7 @@ void SimulatedScanner::placeWalkers() {
   };
 
   for (int p = 0; p < options_.people; ++p) {
-    for (int attempt = 0; attempt < 300; ++attempt) {
+    for (int attempt = 0; attempt < kTries; ++attempt) {
       const Pose2D robot = path_.poseAt(unit(rng) * duration);
       const double r = 1.0 + 4.0 * unit(rng);
       const double a = (2.0 * unit(rng) - 1.0) * M_PI;
@@ -105,16 +125,17 @@ void SimulatedScanner::placeWalkers() {
       if (free_len == kInf) free_len = 6.0;
       const double len = std::min(1.0 + 4.0 * unit(rng), free_len - kClear - 0.2);
       if (len < 1.0) continue;
-      bool clear = true;
-      for (double s = 0.25; s <= len && clear; s += 0.25) {
+      const double bx = ax + len * cb, by = ay + len * sb;
+      bool clear = clearAt(bx, by, kClear);
+      for (double s = 0.25; s < len && clear; s += 0.25) {
         clear = clearAt(ax + s * cb, ay + s * sb, kClear);
       }
-      if (!clear || !clearAt(ax + len * cb, ay + len * sb, kClear)) continue;
-      if (!awayFromPath(ax, ay, ax + len * cb, ay + len * sb)) continue;
+      if (!clear) continue;
+      if (attempt < kTriesAwayFromPath && !awayFromPath(ax, ay, bx, by)) continue;
 
       const double speed = 0.8 + 0.6 * unit(rng);
       const double phase = unit(rng) * 2.0 * len / speed;
-      walkers_.push_back({ax, ay, ax + len * cb, ay + len * sb, speed, phase});
+      walkers_.push_back({ax, ay, bx, by, speed, phase});
       break;
     }
   }
@@ -124,19 +145,14 @@ std::vector<Circle> SimulatedScanner::peopleAt(double t) const {
   std::vector<Circle> legs;
   legs.reserve(2 * walkers_.size());
   for (const Walker& w : walkers_) {
-    const double ex = w.bx - w.ax, ey = w.by - w.ay;
-    const double len = std::hypot(ex, ey);
-    const double period = 2.0 * len / w.speed;  // there and back
-    const double walked = std::fmod(std::fmod(t + w.phase, period) + period, period) * w.speed;
-    const bool outward = walked <= len;
-    const double s = outward ? walked : 2.0 * len - walked;
-    const double ux = (outward ? ex : -ex) / len, uy = (outward ? ey : -ey) / len;
-    const double cx = w.ax + ex * (s / len), cy = w.ay + ey * (s / len);
+    const WalkState s = walkAt(w.ax, w.ay, w.bx, w.by, w.speed, w.phase, t);
     // Legs side by side across the walk, swinging in opposition along it.
-    const double swing = kLegSwing * std::sin(2.0 * M_PI * walked / kStrideLength);
+    const double swing = kLegSwing * std::sin(2.0 * M_PI * s.walked / kStrideLength);
     const double half = kLegSpacing / 2.0;
-    legs.push_back({cx - uy * half + ux * swing, cy + ux * half + uy * swing, kLegRadius});
-    legs.push_back({cx + uy * half - ux * swing, cy - ux * half - uy * swing, kLegRadius});
+    legs.push_back(
+        {s.x - s.uy * half + s.ux * swing, s.y + s.ux * half + s.uy * swing, kLegRadius});
+    legs.push_back(
+        {s.x + s.uy * half - s.ux * swing, s.y - s.ux * half - s.uy * swing, kLegRadius});
   }
   return legs;
 }

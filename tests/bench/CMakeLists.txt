@@ -1,0 +1,6 @@
+# Benchmarks: built with the tests, run by hand (figures, not pass/fail). See README "Figures".
+find_package(benchmark REQUIRED)
+
+add_executable(bench_cola_decode bench_cola_decode.cpp)
+target_link_libraries(bench_cola_decode PRIVATE lidarmap_engine benchmark::benchmark)
+target_compile_definitions(bench_cola_decode PRIVATE LIDARMAP_TEST_DATA_DIR="${LIDARMAP_TEST_DATA_DIR}")

@@ -25,11 +25,18 @@ struct Stats {
   double mean, stddev;
 };
 
-Stats aheadStats(SimulatedScanner& sim, int scans) {
-  const BeamGeometry g;
+// Mean and standard deviation of the beam straight ahead over `scans` scans, with the LMS100's
+// 541 beams or (faster) a single beam straight ahead.
+Stats aheadStats(SimulatedScanner& sim, int scans, bool all_beams = true) {
+  BeamGeometry g;
+  if (!all_beams) {
+    g.count = 1;
+    g.angle_min = 0.0;
+  }
+  const std::size_t beam = all_beams ? kAhead : 0;
   double sum = 0.0, sum2 = 0.0;
   for (int k = 0; k < scans; ++k) {
-    const double r = sim.scan(static_cast<uint64_t>(k), g).scan.ranges[kAhead];
+    const double r = sim.scan(static_cast<uint64_t>(k), g).scan.ranges[beam];
     sum += r;
     sum2 += r * r;
   }
@@ -77,7 +84,7 @@ TEST(SimScannerTest, SystematicErrorIsDrawnPerDeviceAndReported) {
     o.seed = seed;
     SimulatedScanner sim = wallScanner(o);
     EXPECT_LE(std::abs(sim.systematicError()), 0.030);
-    const Stats st = aheadStats(sim, 2000);
+    const Stats st = aheadStats(sim, 2000, false);
     EXPECT_LE(std::abs(st.mean - 1.0), 0.030 + 0.001);
     EXPECT_NEAR(st.mean - 1.0, sim.systematicError(), 0.001) << "seed " << seed;
     differs = differs || (sim.systematicError() != previous);

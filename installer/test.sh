@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Installs what is missing (build + test packages: Xvfb, clang/libFuzzer), builds, and runs the
+# whole CTest suite. GUI tests start their own Xvfb; no display is needed.
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build=${LIDARMAP_BUILD_DIR:-$here/build}
+"$here/installer/deps.sh" test
+"$here/installer/build.sh"
+cd "$build"
+ctest --output-on-failure -j "${LIDARMAP_TEST_JOBS:-2}" --timeout 900

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Builds the CoLa-A fuzz target with clang's libFuzzer (+ASan/UBSan) and runs it for a bounded
+# time on a copy of the seed corpus. Usage: run_fuzz.sh SOURCE_DIR WORK_DIR SECONDS
+set -euo pipefail
+src=$1
+work=$2
+seconds=${3:-30}
+mkdir -p "$work"
+cxx=$(command -v clang++ || true)
+if [ -z "$cxx" ]; then
+  echo "run_fuzz: clang++ not found (installer/deps.sh test installs it)" >&2
+  exit 1
+fi
+launcher=$(command -v ccache || true)
+bin="$work/cola_fuzz"
+sources=(sensor/cola_framer.cpp sensor/cola_tokenizer.cpp sensor/cola_commands.cpp
+         sensor/scan_data_telegram.cpp sensor/lms100_types.cpp)
+objs=()
+for s in "${sources[@]}"; do
+  o="$work/$(basename "${s%.cpp}").o"
+  $launcher "$cxx" -std=c++17 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -I"$src/engine" -c "$src/engine/$s" -o "$o"
+  objs+=("$o")
+done
+$launcher "$cxx" -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -I"$src/engine" \
+  "$src/tests/fuzz/cola_fuzz.cpp" "${objs[@]}" -o "$bin"
+# Work on a copy: the committed seed corpus is never rewritten.
+rm -rf "$work/corpus" && mkdir -p "$work/corpus"
+cp "$src"/tests/data/fuzz/* "$work/corpus/"
+cd "$work"
+UBSAN_OPTIONS=halt_on_error=1 "$bin" -max_total_time="$seconds" -rss_limit_mb=1024 -max_len=16384 \
+  -timeout=10 -print_final_stats=1 corpus 2>&1 | tail -n 25
+rc=${PIPESTATUS[0]}
+echo "run_fuzz: libFuzzer exit code $rc"
+exit "$rc"
