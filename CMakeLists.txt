@@ -21,6 +21,12 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 option(LIDARMAP_BUILD_TESTS "Build tests and benchmarks" ON)
 option(LIDARMAP_BUILD_GUI "Build the Qt GUI (widgets, lidarmap)" ON)
 
+# Debian's ROS CMake configs (rosbag_storage) run Python with the ROS modules: that is
+# /usr/bin/python3, not another python3 that may come first on PATH.
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python with Debian's ROS modules")
+endif()
+
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

@@ -12,12 +12,16 @@
 #include <QFileInfo>
 #include <QPixmap>
 #include <QTimer>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
+#include <vector>
 
 #include "app_info.h"
 #include "main_window.h"
 #include "session/source_spec.h"
+#include "sim/world.h"
 #include "theme.h"
 
 namespace {
@@ -59,10 +63,12 @@ int main(int argc, char* argv[]) {
       QStringLiteral("connect"), QStringLiteral("Connect to the LMS100 at HOST:PORT (port 2111)."),
       QStringLiteral("HOST:PORT"));
   const QCommandLineOption emulator_opt(
-      QStringLiteral("emulator"), QStringLiteral("Connect to the built-in emulator (the default)."));
+      QStringLiteral("emulator"),
+      QStringLiteral("Connect to the built-in emulator (the default)."));
   const QCommandLineOption world_opt(
       QStringLiteral("world"),
-      QStringLiteral("The emulator's world: lab, corridor, room, wall, or a map yaml (default lab)."),
+      QStringLiteral(
+          "The emulator's world: lab, corridor, room, wall, or a map yaml (default lab)."),
       QStringLiteral("NAME"), QStringLiteral("lab"));
   const QCommandLineOption no_connect_opt(QStringLiteral("no-connect"),
                                           QStringLiteral("Open the window without connecting."));
@@ -70,9 +76,9 @@ int main(int argc, char* argv[]) {
       QStringLiteral("screenshot"),
       QStringLiteral("Save the window as a PNG after --after seconds, then quit."),
       QStringLiteral("FILE"));
-  const QCommandLineOption after_opt(
-      QStringLiteral("after"), QStringLiteral("Seconds before the screenshot (default 3)."),
-      QStringLiteral("SECONDS"), QStringLiteral("3"));
+  const QCommandLineOption after_opt(QStringLiteral("after"),
+                                     QStringLiteral("Seconds before the screenshot (default 3)."),
+                                     QStringLiteral("SECONDS"), QStringLiteral("3"));
   parser.addOptions({help_opt, version_opt, connect_opt, emulator_opt, world_opt, no_connect_opt,
                      screenshot_opt, after_opt});
 
@@ -81,6 +87,7 @@ int main(int argc, char* argv[]) {
     return kUsageError;
   }
   if (parser.isSet(help_opt)) {
+    const QCoreApplication core(argc, argv);  // helpText() names the program from it
     std::fputs(parser.helpText().toLocal8Bit().constData(), stdout);
     return 0;
   }
@@ -117,6 +124,18 @@ int main(int argc, char* argv[]) {
     options.source = text;
   }
   options.world = parser.value(world_opt);
+  {
+    const std::vector<std::string> worlds = lidarmap::sim::World::builtinNames();
+    const bool builtin =
+        std::find(worlds.begin(), worlds.end(), options.world.toStdString()) != worlds.end();
+    if (!builtin && !QFileInfo(options.world).isFile()) {
+      QStringList names;
+      for (const std::string& n : worlds) names << QString::fromStdString(n);
+      printError(QStringLiteral("--world: \"%1\" is neither a built-in world (%2) nor a map yaml")
+                     .arg(options.world, names.join(QStringLiteral(", "))));
+      return kUsageError;
+    }
+  }
   options.connect_at_start = !parser.isSet(no_connect_opt);
 
   const QString screenshot = parser.value(screenshot_opt);

@@ -267,10 +267,10 @@ bool MainWindow::connectToSource(const QString& source, const QString& world) {
   state_label_->setText(QStringLiteral("<span style=\"color:%1\">\u25cf</span> %2")
                             .arg(stateColour("connecting", false), state_text_));
   scan_view_->setPlaceholderText(
-      tr("Connecting to %1\u2026").arg(QString::fromStdString(spec.kind ==
-                                                                      session::SourceSpec::Kind::kEmulator
-                                                                  ? "the built-in emulator"
-                                                                  : spec.text())));
+      tr("Connecting to %1\u2026")
+          .arg(QString::fromStdString(spec.kind == session::SourceSpec::Kind::kEmulator
+                                          ? "the built-in emulator"
+                                          : spec.text())));
   updateConnectionUi();
   MappingWorker* worker = worker_;
   QMetaObject::invokeMethod(
@@ -297,13 +297,23 @@ void MainWindow::onSnapshot(std::shared_ptr<const session::Snapshot> snapshot) {
     shown_scan_ = s.scan;
     scan_view_->setScan(*s.scan);
   }
-  if (s.scan && !s.source_status.connected) {
-    scan_view_->setStale(true, source_open_
-                                   ? tr("%1 \u2014 showing the last scan")
-                                         .arg(QString::fromStdString(s.source_status.state))
+  // A scan is live only while its source streams; otherwise the last one stays, dimmed (also
+  // while a newly opened source has not delivered yet).
+  const bool live = s.scan && s.scan == shown_scan_ && s.source_status.connected;
+  if (scan_view_->hasScan() && !live) {
+    QString state = QString::fromStdString(s.source_status.state);
+    if (!state.isEmpty()) state[0] = state[0].toUpper();
+    scan_view_->setStale(true, source_open_ && s.running
+                                   ? tr("%1 \u2014 showing the last scan").arg(state)
                                    : tr("Disconnected \u2014 showing the last scan"));
   } else {
     scan_view_->setStale(false);
+  }
+  if (!s.scan && source_open_ && !s.source_status.message.empty()) {
+    // Nothing to show yet: say why (e.g. "reconnecting — connection refused").
+    scan_view_->setPlaceholderText(QStringLiteral("%1 \u2014 %2")
+                                       .arg(QString::fromStdString(s.source_status.state),
+                                            QString::fromStdString(s.source_status.message)));
   }
   updateStatus(s);
 }
@@ -315,9 +325,8 @@ void MainWindow::updateStatus(const session::Snapshot& s) {
                             .arg(stateColour(st.state, st.connected), state_text_));
   state_label_->setToolTip(QString::fromStdString(st.message));
   setStyleIfChanged(source_label_, QStringLiteral("color: #9aa5b4;"));
-  source_label_->setText(QString::fromStdString(st.message.empty() ? s.source
-                                                                   : s.source + " \u2014 " +
-                                                                         st.message));
+  source_label_->setText(
+      QString::fromStdString(st.message.empty() ? s.source : s.source + " \u2014 " + st.message));
   rate_label_->setText(tr("%1 scans/s").arg(s.scans_per_second, 0, 'f', 1));
   dropped_label_->setText(tr("dropped %1").arg(s.dropped));
   setStyleIfChanged(dropped_label_, s.dropped > 0 ? QStringLiteral("color: #e0a83c;") : QString());
@@ -353,6 +362,8 @@ void MainWindow::onSourceStopped() {
   source_open_ = false;
   setWindowTitle(QString::fromLatin1(kAppName));
   scan_view_->setPlaceholderText(tr("Disconnected \u2014 connect a source"));
+  if (scan_view_->hasScan())
+    scan_view_->setStale(true, tr("Disconnected \u2014 showing the last scan"));
   updateConnectionUi();
 }
 
@@ -368,10 +379,9 @@ void MainWindow::updateConnectionUi() {
 }
 
 void MainWindow::saveScreenshot() {
-  const QString suggested =
-      QDir::home().filePath(QStringLiteral("lidarmap-%1.png")
-                                .arg(QDateTime::currentDateTime().toString(
-                                    QStringLiteral("yyyyMMdd-HHmmss"))));
+  const QString suggested = QDir::home().filePath(
+      QStringLiteral("lidarmap-%1.png")
+          .arg(QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"))));
   const QString path = QFileDialog::getSaveFileName(this, tr("Save Screenshot"), suggested,
                                                     tr("PNG images (*.png)"));
   if (path.isEmpty()) return;

@@ -43,12 +43,12 @@ void applyDarkTheme(QApplication& app) {
   }
   p.setColor(QPalette::Disabled, QPalette::Highlight, QColor(0x3a, 0x40, 0x4a));
   app.setPalette(p);
-  app.setStyleSheet(QStringLiteral(
-      "QToolBar { border: none; spacing: 6px; padding: 4px 6px; }"
-      "QToolBar QLabel { padding-left: 4px; color: #9aa5b4; }"
-      "QStatusBar { border-top: 1px solid #15171b; }"
-      "QStatusBar QLabel { padding: 0 8px; }"
-      "QStatusBar::item { border: none; }"));
+  app.setStyleSheet(
+      QStringLiteral("QToolBar { border: none; spacing: 6px; padding: 4px 6px; }"
+                     "QToolBar QLabel { padding-left: 4px; color: #9aa5b4; }"
+                     "QStatusBar { border-top: 1px solid #15171b; }"
+                     "QStatusBar QLabel { padding: 0 8px; }"
+                     "QStatusBar::item { border: none; }"));
 }
 
 namespace {

@@ -4,4 +4,12 @@ file(GLOB_RECURSE ENGINE_SOURCES CONFIGURE_DEPENDS
 add_library(lidarmap_engine STATIC ${ENGINE_SOURCES})
 target_include_directories(lidarmap_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lidarmap_engine PUBLIC Threads::Threads Eigen3::Eigen yaml-cpp)
+
+# ROS 1 bags: written with Debian's librosbag-storage (io/ros_bag_writer.cpp is the only file
+# that includes its headers), read by our own record walker (bz2 and ROS lz4 chunks).
+find_package(rosbag_storage REQUIRED)
+find_package(BZip2 REQUIRED)
+target_include_directories(lidarmap_engine PRIVATE ${rosbag_storage_INCLUDE_DIRS})
+target_link_libraries(lidarmap_engine PRIVATE ${rosbag_storage_LIBRARIES} rostime
+  roscpp_serialization cpp_common roslz4 BZip2::BZip2)
 set_target_properties(lidarmap_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -16,7 +16,7 @@ packages=(
   dpkg-dev fakeroot file
 )
 if [ "$mode" = test ]; then
-  packages+=(xvfb xauth libgl1-mesa-dri x11-apps imagemagick clang libclang-rt-14-dev python3-rosbag)
+  packages+=(xvfb xauth libgl1-mesa-dri x11-apps imagemagick clang libclang-rt-14-dev python3-rosbag python3-sensor-msgs)
 fi
 
 missing=()

@@ -77,7 +77,6 @@ ScanView::ScanView(QWidget* parent) : QWidget(parent) {
   setFocusPolicy(Qt::StrongFocus);
   setCursor(Qt::CrossCursor);
   placeholder_ = tr("No scan yet \u2014 connect a source");
-  setToolTip(QString());
 }
 
 void ScanView::setScan(const LaserScan& scan) {
@@ -332,8 +331,8 @@ void ScanView::paintRings(QPainter& p) const {
   const double rmax = rangeMax();
   // The farthest widget corner: rings beyond it are invisible.
   double reach = 0.0;
-  for (const QPointF& corner : {QPointF(0, 0), QPointF(width(), 0), QPointF(0, height()),
-                                QPointF(width(), height())}) {
+  for (const QPointF& corner :
+       {QPointF(0, 0), QPointF(width(), 0), QPointF(0, height()), QPointF(width(), height())}) {
     reach = std::max(reach, QLineF(o, corner).length());
   }
   const double ring_step = scale_ >= 6.0 ? 1.0 : 5.0;  // keep rings at least ~6 px apart
@@ -478,7 +477,8 @@ void ScanView::paintOverlay(QPainter& p) const {
     const std::size_t valid = scan_.validCount();
     double nearest = 0.0;
     for (std::size_t i = 0; i < scan_.size(); ++i) {
-      if (scan_.valid(i) && (nearest == 0.0 || scan_.ranges[i] < nearest)) nearest = scan_.ranges[i];
+      if (scan_.valid(i) && (nearest == 0.0 || scan_.ranges[i] < nearest))
+        nearest = scan_.ranges[i];
     }
     title = stale_ ? tr("Last scan") : tr("Live scan");
     lines << tr("%1 beams \u00b7 %2\u00b0 step \u00b7 %3 \u2026 %4")
@@ -561,8 +561,10 @@ void ScanView::paintOverlay(QPainter& p) const {
     big.setPixelSize(15);
     const QFontMetricsF bm(big);
     const double tw = bm.horizontalAdvance(banner);
-    const QRectF box(width() / 2.0 - tw / 2 - 14, has_scan_ ? pad : height() * 0.28,
-                     tw + 28, bm.height() + 14);
+    // Over a stale scan the banner sits at the bottom, in the blind sector behind the robot.
+    const double bh = bm.height() + 14;
+    const QRectF box(width() / 2.0 - tw / 2 - 14, has_scan_ ? height() - pad - bh : height() * 0.28,
+                     tw + 28, bh);
     drawPanel(p, box);
     p.setFont(big);
     p.setPen(kText);

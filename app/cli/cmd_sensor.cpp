@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "cli_args.h"
+#include "io/recording_io.h"
 #include "commands.h"
 #include "sensor/lms100_client.h"
 #include "sensor/lms100_emulator.h"
@@ -19,11 +20,6 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 
 void onSignal(int) { g_interrupted = true; }
-
-void installSignalHandlers() {
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
-}
 
 std::string joinWorlds() {
   std::string s;
@@ -84,15 +80,24 @@ void printConfig(const sensor::ClientStatus& st) {
 
 }  // namespace
 
+void installSignalHandlers() {
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+}
+
+bool interrupted() { return g_interrupted; }
+
 int runEmulate(const std::vector<std::string>& argv) {
-  Args a(argv, {"host", "port", "world", "speed", "seed", "people"}, {});
+  Args a(argv, {"host", "port", "world", "speed", "seed", "people", "recording", "topic"}, {"once"});
   if (a.help()) {
     std::printf(
         "usage: lidarmap-cli emulate [--host 127.0.0.1] [--port 2111] [--world NAME|MAP.yaml]\n"
         "                            [--speed X] [--seed N] [--people N]\n"
+        "       lidarmap-cli emulate --recording FILE [--topic T] [--once] [--port 2111] [--speed X]\n"
         "Runs the built-in LMS100 emulator: a CoLa-A server on TCP that streams a simulated world\n"
         "with the datasheet noise. Built-in worlds: %s. --speed 0 streams as fast as possible.\n"
-        "Stops on Ctrl-C.\n",
+        "With --recording it serves a recording instead (raw telegrams byte for byte when it has\n"
+        "them), in a loop unless --once. Stops on Ctrl-C.\n",
         joinWorlds().c_str());
     return 0;
   }
@@ -103,14 +108,26 @@ int runEmulate(const std::vector<std::string>& argv) {
   o.speed = a.getDouble("speed", 1.0, 0.0, 1000.0);
   o.sim.seed = static_cast<uint64_t>(a.getInt("seed", 1, 0, 1L << 40));
   o.sim.people = static_cast<int>(a.getInt("people", 0, 0, 20));
+  if (a.has("recording")) {
+    io::OpenOptions oo;
+    oo.scan_topic = a.get("topic");
+    auto rec = io::openRecording(a.get("recording"), oo);
+    if (!rec) {
+      std::fprintf(stderr, "lidarmap-cli emulate: %s\n", rec.error().c_str());
+      return 1;
+    }
+    o.recording = std::make_shared<io::Recording>(std::move(rec.value()));
+    o.loop = !a.has("once");
+    o.world = "room";  // unused while a recording plays
+  }
   sensor::Lms100Emulator emu(o);
   if (auto s = emu.start(); !s) {
     std::fprintf(stderr, "lidarmap-cli emulate: %s\n", s.error().c_str());
     return 1;
   }
   installSignalHandlers();
-  std::printf("LMS100 emulator listening on %s:%u (world %s, speed %g)\n", o.host.c_str(), emu.port(),
-              o.world.c_str(), o.speed);
+  std::printf("LMS100 emulator listening on %s:%u (%s%s, speed %g)\n", o.host.c_str(), emu.port(),
+              o.recording ? "recording " : "world ", o.recording ? a.get("recording").c_str() : o.world.c_str(), o.speed);
   std::fflush(stdout);
   uint64_t last_connections = 0;
   while (!g_interrupted) {

@@ -9,5 +9,14 @@ namespace lidarmap::cli {
 int runEmulate(const std::vector<std::string>& args);
 int runScan(const std::vector<std::string>& args);
 int runConfig(const std::vector<std::string>& args);
+int runRecord(const std::vector<std::string>& args);
+int runInfo(const std::vector<std::string>& args);
+int runConvert(const std::vector<std::string>& args);
+int runSimulate(const std::vector<std::string>& args);
+int runRmse(const std::vector<std::string>& args);
+
+// Shared by the commands: Ctrl-C / SIGTERM set this flag.
+void installSignalHandlers();
+bool interrupted();
 
 }  // namespace lidarmap::cli

@@ -16,6 +16,11 @@ const char* kUsage =
     "  emulate   run the built-in LMS100 emulator (a TCP server speaking CoLa-A)\n"
     "  scan      connect to an LMS100, optionally configure it, and print scans\n"
     "  config    print a scanner's identity, status and configuration\n"
+    "  record    record an LMS100 stream as a ROS 1 bag (scans + raw telegrams)\n"
+    "  simulate  write a simulated recording (world, robot path, datasheet noise, ground truth)\n"
+    "  info      describe a recording (ROS bag or CARMEN log)\n"
+    "  convert   convert a recording (e.g. CARMEN log -> ROS bag)\n"
+    "  rmse      the wall RMSE test of the scanner's statistical error, raw and mean-filtered\n"
     "\n"
     "'lidarmap-cli <command> --help' describes each command.\n";
 
@@ -33,6 +38,11 @@ int main(int argc, char** argv) {
     if (cmd == "emulate") return lidarmap::cli::runEmulate(args);
     if (cmd == "scan") return lidarmap::cli::runScan(args);
     if (cmd == "config") return lidarmap::cli::runConfig(args);
+    if (cmd == "record") return lidarmap::cli::runRecord(args);
+    if (cmd == "simulate") return lidarmap::cli::runSimulate(args);
+    if (cmd == "info") return lidarmap::cli::runInfo(args);
+    if (cmd == "convert") return lidarmap::cli::runConvert(args);
+    if (cmd == "rmse") return lidarmap::cli::runRmse(args);
     std::fprintf(stderr, "lidarmap-cli: unknown command '%s'\n\n%s", cmd.c_str(), kUsage);
     return 2;
   } catch (const lidarmap::cli::UsageError& e) {

@@ -22,7 +22,9 @@ class Result {
   T& value() & { return *value_; }
   T&& value() && { return std::move(*value_); }
   const T& operator*() const { return *value_; }
+  T& operator*() { return *value_; }
   const T* operator->() const { return &*value_; }
+  T* operator->() { return &*value_; }
   const std::string& error() const { return error_; }
 
  private:

@@ -55,7 +55,12 @@ struct Lms100Emulator::Impl {
   std::vector<double> rssi_sum;
   uint32_t accumulated = 0;
 
+  std::size_t rec_index = 0;  // next recording scan to send
+
   void run();
+  std::optional<std::string> recordedTelegram();
+  // Seconds from the telegram just sent to the next one.
+  double periodAfter(const DeviceModel& dev) const;
   void serve(TcpSocket& sock);
   std::string handle(const std::string& req, bool& logged_in, bool& streaming);
   // Measures one scan; returns a telegram payload when one is due for output (mean filter).
@@ -64,7 +69,23 @@ struct Lms100Emulator::Impl {
   void sendTelegram(TcpSocket& sock, const std::string& payload, bool split);
 };
 
+namespace {
+// The device configuration a recorded scan implies (device angles = robot angles + 90 deg).
+DeviceScanConfig configOf(const LaserScan& s) {
+  DeviceScanConfig c;
+  const double res_deg = s.angle_increment * 180.0 / M_PI;
+  c.resolution = static_cast<uint32_t>(std::lround(res_deg * 10000.0));
+  c.start_angle = static_cast<int32_t>(std::lround((s.angle_min * 180.0 / M_PI + 90.0) * 10000.0));
+  c.stop_angle = static_cast<int32_t>(c.start_angle + static_cast<int64_t>(c.resolution) * (static_cast<int64_t>(s.size()) - 1));
+  c.frequency = s.scan_time > 0 ? static_cast<uint32_t>(std::lround(100.0 / s.scan_time)) : 5000;
+  return c;
+}
+}  // namespace
+
 Lms100Emulator::Lms100Emulator(EmulatorOptions options) : options_(std::move(options)) {
+  if (options_.recording && !options_.recording->scans.empty()) {
+    options_.config = configOf(options_.recording->scans.front().scan);
+  }
   sim::World world = sim::World::fromSpec(options_.world);
   sim::RobotPath path = sim::RobotPath::builtinFor(world.name());
   scanner_ = std::make_unique<sim::SimulatedScanner>(std::move(world), std::move(path), options_.sim);
@@ -195,15 +216,22 @@ void Lms100Emulator::Impl::serve(TcpSocket& sock) {
       dev = device;
     }
     const bool measuring = dev.measuring;
-    const double period = 100.0 / dev.config.frequency;
-    next_due += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period / (speed > 0 ? speed : 1)));
-    if (speed > 0 && next_due < t - milliseconds(200)) next_due = t;  // we fell far behind: resync
+    auto advance = [&] {
+      const double period = periodAfter(dev);
+      next_due += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period / (speed > 0 ? speed : 1)));
+      if (speed > 0 && next_due < t - milliseconds(200)) next_due = t;  // fell far behind: resync
+    };
     if (stalled) {
+      advance();
       if (t < stall_until) continue;
       stalled = false;
     }
-    if (!measuring) continue;
+    if (!measuring) {
+      advance();
+      continue;
+    }
     std::optional<std::string> telegram = measure(dev);
+    advance();
     if (!telegram) continue;
     if (fl.stall_after_scans >= 0 && sent_on_link >= static_cast<uint64_t>(fl.stall_after_scans)) {
       stalled = true;
@@ -240,7 +268,33 @@ void Lms100Emulator::Impl::serve(TcpSocket& sock) {
   stats.logged_in = false;
 }
 
+double Lms100Emulator::Impl::periodAfter(const DeviceModel& dev) const {
+  const auto& rec = owner->options_.recording;
+  if (!rec || rec->scans.size() < 2) return 100.0 / dev.config.frequency;
+  const std::size_t i = rec_index;  // the next scan to send
+  if (i == 0 || i >= rec->scans.size()) return 100.0 / dev.config.frequency;  // wrap: one period
+  const double dt = rec->scans[i].scan.stamp - rec->scans[i - 1].scan.stamp;
+  return dt > 0 && dt < 10.0 ? dt : 100.0 / dev.config.frequency;
+}
+
+std::optional<std::string> Lms100Emulator::Impl::recordedTelegram() {
+  const auto& rec = *owner->options_.recording;
+  if (rec_index >= rec.scans.size()) {
+    if (!owner->options_.loop || rec.scans.empty()) return std::nullopt;
+    rec_index = 0;
+  }
+  const io::RecordedScan& r = rec.scans[rec_index++];
+  ++scan_counter;
+  ++telegram_counter;
+  if (!r.raw_telegram.empty()) return r.raw_telegram;  // byte for byte
+  const double since = r.scan.stamp - rec.scans.front().scan.stamp + 12.5;
+  const auto t = cola::telegramFromScan(r.scan, owner->options_.serial_number, telegram_counter, scan_counter,
+                                        static_cast<uint32_t>(static_cast<uint64_t>(since * 1e6) & 0xFFFFFFFFu));
+  return cola::encodeScanData(t);
+}
+
 std::optional<std::string> Lms100Emulator::Impl::measure(const DeviceModel& dev) {
+  if (owner->options_.recording) return recordedTelegram();
   const DeviceScanConfig& c = dev.config;
   const double period = 100.0 / c.frequency;
   sim::BeamGeometry g;
@@ -380,6 +434,7 @@ std::string Lms100Emulator::Impl::handle(const std::string& req, bool& logged_in
       c.start_angle = *a;
       c.stop_angle = *b;
       SetScanConfigError e = validateScanConfig(c);
+      if (opts.recording && c != device.config) e = SetScanConfigError::kOther;  // a recording is fixed
       if (*sec != 1 && e == SetScanConfigError::kOk) e = SetScanConfigError::kInvalidScanArea;
       if (e == SetScanConfigError::kOk) {
         device.config = c;

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "common/result.h"
+#include "io/recording.h"
 #include "sensor/lms100_types.h"
 #include "sim/simulated_scanner.h"
 
@@ -34,6 +35,12 @@ struct EmulatorOptions {
   std::string device_name = "LMS10x_FieldEval";
   std::string firmware = "V1.36-21.10.2010";
   EmulatorFaults faults;
+  // When set, the emulator serves this recording instead of the simulator: raw telegrams byte for
+  // byte when the recording has them, else telegrams encoded from its scans, paced by the
+  // recording's stamps (scaled by speed). The scan configuration is the recording's and cannot be
+  // changed (mLMPsetscancfg answers error 5 for anything else).
+  std::shared_ptr<const io::Recording> recording;
+  bool loop = true;  // start the recording again at its end (a device never stops)
 };
 
 struct EmulatorStats {
@@ -56,7 +63,7 @@ struct EmulatorStats {
 // and streaming sSN LMDscandata at the configured frequency, with advancing counters and device
 // time. Configuration commands need a login (else sFA 1). One client at a time; a new connection
 // replaces the old one, as the device's single CoLa port does in practice. Scans come from a
-// simulated world (sim::SimulatedScanner).
+// simulated world (sim::SimulatedScanner) or a recording.
 class Lms100Emulator {
  public:
   explicit Lms100Emulator(EmulatorOptions options);

@@ -1,5 +1,6 @@
 #include "sensor/scan_data_telegram.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "geometry/pose2d.h"
@@ -359,6 +360,40 @@ LaserScan toLaserScan(const ScanDataTelegram& t) {
     }
   }
   return scan;
+}
+
+ScanDataTelegram telegramFromScan(const LaserScan& scan, uint32_t serial_number, uint32_t telegram_counter,
+                                  uint32_t scan_counter, uint32_t device_time_us) {
+  ScanDataTelegram t;
+  t.serial_number = serial_number;
+  t.telegram_counter = telegram_counter & 0xFFFF;
+  t.scan_counter = scan_counter & 0xFFFF;
+  t.time_since_startup_us = device_time_us;
+  const double period = scan.scan_time > 0 ? scan.scan_time : 0.02;
+  t.time_of_transmission_us = device_time_us + static_cast<uint32_t>(period * 0.8e6);
+  t.output_status[0] = 7;
+  t.scan_frequency = static_cast<uint32_t>(std::lround(100.0 / period));
+  Channel d;
+  d.content = "DIST1";
+  d.start_angle = static_cast<int32_t>(std::lround((radToDeg(scan.angle_min) + 90.0) * 10000.0));
+  d.angular_step = static_cast<uint32_t>(std::lround(radToDeg(scan.angle_increment) * 10000.0));
+  d.values.reserve(scan.size());
+  for (float v : scan.ranges) {
+    const bool ret = v > 0.0f && std::isfinite(v);
+    d.values.push_back(ret ? static_cast<uint32_t>(std::min(std::lround(v * 1000.0), 0xFFFFl)) : 0u);
+  }
+  t.channels16.push_back(std::move(d));
+  if (scan.intensities.size() == scan.size() && !scan.intensities.empty()) {
+    Channel r = t.channels16[0];
+    r.content = "RSSI1";
+    for (std::size_t i = 0; i < r.values.size(); ++i) {
+      const float v = scan.intensities[i];
+      r.values[i] = std::isfinite(v) ? static_cast<uint32_t>(std::clamp(std::lround(v), 0l, 0xFFFFl)) : 0u;
+    }
+    t.channels16.push_back(std::move(r));
+  }
+  t.device_name = std::string("not defined");
+  return t;
 }
 
 }  // namespace lidarmap::sensor::cola

@@ -95,4 +95,10 @@ std::string encodeScanData(const ScanDataTelegram& t);
 // no return). Intensities come from the RSSI channel when present.
 LaserScan toLaserScan(const ScanDataTelegram& t);
 
+// The telegram an LMS100 would send for a scan given in the robot frame: DIST1 in mm (rounded;
+// 0 = no return), RSSI1 when the scan has intensities, device angles = robot angles + 90 deg.
+// Counters and the device clock are the caller's.
+ScanDataTelegram telegramFromScan(const LaserScan& scan, uint32_t serial_number, uint32_t telegram_counter,
+                                  uint32_t scan_counter, uint32_t device_time_us);
+
 }  // namespace lidarmap::sensor::cola

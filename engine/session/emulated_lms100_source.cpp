@@ -1,7 +1,12 @@
 #include "session/emulated_lms100_source.h"
 
+#include <algorithm>
 #include <exception>
+#include <filesystem>
+#include <system_error>
 #include <utility>
+
+#include "sim/world.h"
 
 namespace lidarmap::session {
 
@@ -10,8 +15,29 @@ EmulatedLms100Source::EmulatedLms100Source(EmulatedSourceOptions options)
 
 EmulatedLms100Source::~EmulatedLms100Source() { stop(); }
 
+namespace {
+
+// "" when `world` names a built-in world or an existing file (a map yaml), else the reason.
+std::string checkWorld(const std::string& world) {
+  const std::vector<std::string> names = sim::World::builtinNames();
+  if (std::find(names.begin(), names.end(), world) != names.end()) return {};
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(world, ec)) return {};
+  std::string known;
+  for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+  return "unknown world \"" + world + "\": the built-in worlds are " + known +
+         "; anything else must be a map_server yaml file";
+}
+
+}  // namespace
+
 Status EmulatedLms100Source::start() {
   stop();
+  if (const std::string why = checkWorld(options_.world); !why.empty()) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    start_error_ = "The built-in emulator could not start: " + why;
+    return Status::failure(start_error_);
+  }
   sensor::EmulatorOptions eo;
   eo.host = "127.0.0.1";
   eo.port = 0;
@@ -36,8 +62,7 @@ Status EmulatedLms100Source::start() {
     return Status::failure(message);
   }
 
-  auto client =
-      std::make_unique<Lms100Source>("127.0.0.1", emulator->port(), options_.settings);
+  auto client = std::make_unique<Lms100Source>("127.0.0.1", emulator->port(), options_.settings);
   const Status s = client->start();
   std::lock_guard<std::mutex> lock(mutex_);
   emulator_ = std::move(emulator);

@@ -40,7 +40,8 @@ Lms100Source::~Lms100Source() { client_.stop(); }
 Status Lms100Source::start() {
   const sensor::ClientOptions& o = client_.options();
   if (o.host.empty()) return Status::failure("No LMS100 host given (expected HOST:PORT)");
-  if (o.port == 0) return Status::failure("Port 0 is not a valid LMS100 port (the device uses 2111)");
+  if (o.port == 0)
+    return Status::failure("Port 0 is not a valid LMS100 port (the device uses 2111)");
   if (!client_.running()) client_.start();
   return Status::success();
 }

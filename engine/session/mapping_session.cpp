@@ -71,8 +71,7 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
 
   const std::shared_ptr<const Snapshot> last = snapshot();
   const bool rate_changed = std::abs(rate - last->scans_per_second) >= 0.05;
-  if (!scan && !finished_ && !rate_changed && sameStatus(status, last->source_status))
-    return false;
+  if (!scan && !finished_ && !rate_changed && sameStatus(status, last->source_status)) return false;
 
   auto next = std::make_shared<Snapshot>(*last);
   if (scan) {
@@ -94,15 +93,26 @@ std::shared_ptr<const Snapshot> MappingSession::snapshot() const {
 }
 
 double MappingSession::currentRate(Clock::time_point now) {
+  const auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
   const Clock::time_point horizon = now - options_.rate_window;
-  while (!recent_.empty() && recent_.front() < horizon) recent_.pop_front();
-  // Until a full window has passed, divide by the time since start so the first second is not
-  // reported too low (but by at least a fifth of the window, so one early scan is no burst).
+  while (!recent_.empty() && recent_.front() <= horizon) recent_.pop_front();
+  const std::size_t n = recent_.size();
+  // While scans keep coming: the mean inter-arrival rate, which (unlike a count in a window)
+  // has no +-1 scan of phase error. When they stop for longer than two mean periods: the count
+  // in the window, which decays to 0 as the window empties.
+  if (n >= 2) {
+    const double span = seconds(recent_.back() - recent_.front());
+    const double period = span / static_cast<double>(n - 1);
+    if (span > 0.0 && seconds(now - recent_.back()) <= 2.0 * period)
+      return static_cast<double>(n - 1) / span;
+  }
+  // Until a full window has passed, divide by the time since start (but at least a fifth of the
+  // window, so one early scan is no burst).
   const Clock::duration window = options_.rate_window;
-  const Clock::duration elapsed = std::clamp<Clock::duration>(now - started_at_, window / 5, window);
-  const double window_s = std::chrono::duration<double>(elapsed).count();
-  if (window_s <= 0.0) return 0.0;
-  return static_cast<double>(recent_.size()) / window_s;
+  const Clock::duration elapsed =
+      std::clamp<Clock::duration>(now - started_at_, window / 5, window);
+  const double window_s = seconds(elapsed);
+  return window_s > 0.0 ? static_cast<double>(n) / window_s : 0.0;
 }
 
 void MappingSession::publish(std::shared_ptr<Snapshot> next) {

@@ -80,7 +80,8 @@ Result<SourceSpec> parseSourceSpec(const std::string& input) {
     }
   }
   if (host.empty())
-    return Result<SourceSpec>::failure("\"" + text + "\": the host is missing (expected HOST:PORT)");
+    return Result<SourceSpec>::failure("\"" + text +
+                                       "\": the host is missing (expected HOST:PORT)");
   if (std::any_of(host.begin(), host.end(), [](unsigned char c) { return std::isspace(c); }))
     return Result<SourceSpec>::failure("\"" + text + "\": a host name cannot contain spaces");
   spec.host = host;

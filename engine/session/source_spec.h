@@ -14,10 +14,10 @@ namespace lidarmap::session {
 struct SourceSpec {
   enum class Kind { kEmulator, kLms100 };
   Kind kind = Kind::kEmulator;
-  std::string host;               // kLms100 only
-  uint16_t port = 2111;           // kLms100 only
-  std::string world = "lab";      // kEmulator only: built-in world name or map yaml
-  double speed = 1.0;             // kEmulator only
+  std::string host;           // kLms100 only
+  uint16_t port = 2111;       // kLms100 only
+  std::string world = "lab";  // kEmulator only: built-in world name or map yaml
+  double speed = 1.0;         // kEmulator only
 
   // The text parseSourceSpec() reads back: "built-in emulator" or "host:port".
   std::string text() const;

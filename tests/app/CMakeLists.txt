@@ -21,7 +21,8 @@ function(lidarmap_add_gui_test name)
     add_test(NAME ${name} COMMAND $<TARGET_FILE:${name}>)
     set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
   endif()
-  set_tests_properties(${name} PROPERTIES TIMEOUT 120 LABELS gui)
+  # One Xvfb at a time: parallel xvfb-run -a can race for the same display number.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 120 LABELS gui RESOURCE_LOCK xvfb)
 endfunction()
 
 lidarmap_add_gui_test(gui_main_window_test gui_main_window_test.cpp)

@@ -57,11 +57,12 @@ class GuiMainWindowTest : public QObject {
     QVERIFY(QFileInfo(path).size() > 0);
     qInfo("screenshot: %s", qPrintable(path));
 
-    // Views are coalesced: the view saw far fewer scans than the session processed once
-    // streaming for a while (at most 30 per second against 50).
+    // The view is given at most the scans the session processed (the worker's rate limit itself
+    // is checked in mapping_worker_test).
     const uint64_t processed = w.lastSnapshot()->total_scans;
-    QVERIFY2(view->scansReceived() < processed,
-             qPrintable(QStringLiteral("%1 shown of %2").arg(view->scansReceived()).arg(processed)));
+    QVERIFY2(
+        view->scansReceived() <= processed,
+        qPrintable(QStringLiteral("%1 shown of %2").arg(view->scansReceived()).arg(processed)));
   }
 
   void disconnectKeepsLastScanDimmed() {
@@ -77,6 +78,9 @@ class GuiMainWindowTest : public QObject {
     const uint64_t total = w.lastSnapshot()->total_scans;
     QTest::qWait(300);
     QCOMPARE(w.lastSnapshot()->total_scans, total);  // nothing arrives after the disconnect
+    const QString path =
+        lidarmap::testing::screenshotPath(QStringLiteral("main_window_disconnected.png"));
+    QVERIFY2(w.grab().save(path, "PNG"), qPrintable(path));
   }
 
   void switchesWorld() {
@@ -87,10 +91,10 @@ class GuiMainWindowTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot() && w.lastSnapshot()->total_scans > 5, 15000);
     QVERIFY(QString::fromStdString(w.lastSnapshot()->source).contains("corridor"));
     QVERIFY(w.connectToSource(QStringLiteral("built-in emulator"), QStringLiteral("room")));
-    QTRY_VERIFY_WITH_TIMEOUT(
-        QString::fromStdString(w.lastSnapshot()->source).contains("room") &&
-            w.lastSnapshot()->total_scans > 5 && w.lastSnapshot()->source_status.connected,
-        15000);
+    QTRY_VERIFY_WITH_TIMEOUT(QString::fromStdString(w.lastSnapshot()->source).contains("room") &&
+                                 w.lastSnapshot()->total_scans > 5 &&
+                                 w.lastSnapshot()->source_status.connected,
+                             15000);
     auto* world_box = w.findChild<QComboBox*>(QStringLiteral("worldBox"));
     QVERIFY(world_box);
     QCOMPARE(world_box->currentText(), QStringLiteral("room"));
@@ -121,7 +125,8 @@ class GuiMainWindowTest : public QObject {
     QTRY_COMPARE_WITH_TIMEOUT(w.stateText(), QStringLiteral("error"), 10000);
     QVERIFY(!w.sourceOpen());
     auto* source_label = w.findChild<QLabel*>(QStringLiteral("sourceLabel"));
-    QVERIFY2(source_label->text().contains("no-such-world"), qPrintable(source_label->text()));
+    QVERIFY2(source_label->text().contains("unknown world \"no-such-world\""),
+             qPrintable(source_label->text()));
   }
 };
 

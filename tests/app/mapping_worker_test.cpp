@@ -1,6 +1,9 @@
 // MappingWorker and MappingSession with a fake scan source: the worker on its own thread, the
 // publish rate limit, ordered shutdown, failures; and the source spec parser the GUI uses.
 
+#include "mapping_worker.h"
+
+#include <QElapsedTimer>
 #include <QSignalSpy>
 #include <QThread>
 #include <QtTest>
@@ -9,7 +12,6 @@
 #include <memory>
 #include <thread>
 
-#include "mapping_worker.h"
 #include "session/mapping_session.h"
 #include "session/source_spec.h"
 #include "test_support.h"
@@ -29,6 +31,7 @@ namespace {
 struct FakeSourceOptions {
   std::chrono::microseconds period{0};  // between scans; 0 = as fast as asked
   int64_t finish_after = -1;            // scans, then finished
+  int64_t stall_after = -1;             // scans, then nothing more (but not finished)
   bool fail_start = false;
 };
 
@@ -50,7 +53,12 @@ class FakeSource : public ScanSource {
   void stop() override { started_ = false; }
   std::optional<LaserScan> next(std::chrono::milliseconds timeout) override {
     if (!started_ || finished()) {
-      std::this_thread::sleep_for(std::min<std::chrono::milliseconds>(timeout, std::chrono::milliseconds(2)));
+      std::this_thread::sleep_for(
+          std::min<std::chrono::milliseconds>(timeout, std::chrono::milliseconds(2)));
+      return std::nullopt;
+    }
+    if (o_.stall_after >= 0 && count_ >= o_.stall_after) {
+      std::this_thread::sleep_for(timeout);
       return std::nullopt;
     }
     if (o_.period.count() > 0) std::this_thread::sleep_for(o_.period);
@@ -78,7 +86,8 @@ class FakeSource : public ScanSource {
 
 // A worker on its own thread, shut down the way the main window does it.
 struct WorkerOnThread {
-  explicit WorkerOnThread(MappingWorker::SourceFactory f) : worker(new MappingWorker(std::move(f))) {
+  explicit WorkerOnThread(MappingWorker::SourceFactory f)
+      : worker(new MappingWorker(std::move(f))) {
     worker->moveToThread(&thread);
     QObject::connect(&thread, &QThread::finished, worker, &QObject::deleteLater);
     thread.start();
@@ -89,11 +98,13 @@ struct WorkerOnThread {
   }
   void connectTo(const SourceSpec& spec) {
     MappingWorker* w = worker;
-    QMetaObject::invokeMethod(worker, [w, spec] { w->connectToSource(spec); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        worker, [w, spec] { w->connectToSource(spec); }, Qt::QueuedConnection);
   }
   void disconnect() {
     MappingWorker* w = worker;
-    QMetaObject::invokeMethod(worker, [w] { w->disconnectSource(); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        worker, [w] { w->disconnectSource(); }, Qt::QueuedConnection);
   }
   QThread thread;
   MappingWorker* worker;
@@ -140,6 +151,22 @@ class MappingWorkerTest : public QObject {
     QCOMPARE(session.snapshot()->total_scans, uint64_t{3});
   }
 
+  void rateFollowsTheSourceAndDecaysWhenItStalls() {
+    FakeSourceOptions o;
+    o.period = std::chrono::milliseconds(10);  // at most 100 scans/s (sleep overshoots)
+    o.stall_after = 40;
+    MappingSession session(std::make_unique<FakeSource>(o));
+    QVERIFY(session.start().ok());
+    for (int i = 0; i < 40; ++i) QVERIFY(session.step(std::chrono::milliseconds(50)));
+    const double rate = session.snapshot()->scans_per_second;
+    QVERIFY2(rate > 50.0 && rate <= 101.0, qPrintable(QString::number(rate)));
+    QElapsedTimer t;
+    t.start();
+    while (t.elapsed() < 1300) session.step(std::chrono::milliseconds(20));
+    QCOMPARE(session.snapshot()->scans_per_second, 0.0);
+    QCOMPARE(session.snapshot()->total_scans, uint64_t{40});
+  }
+
   void publishesAtMostThirtyPerSecond() {
     FakeSourceOptions o;
     o.period = std::chrono::microseconds(500);  // 2000 scans/s
@@ -170,7 +197,8 @@ class MappingWorkerTest : public QObject {
     std::atomic<int> alive{0};
     FakeSourceOptions o;
     o.period = std::chrono::microseconds(2000);
-    WorkerOnThread w([o, &alive](const SourceSpec&) { return std::make_unique<FakeSource>(o, &alive); });
+    WorkerOnThread w(
+        [o, &alive](const SourceSpec&) { return std::make_unique<FakeSource>(o, &alive); });
     QSignalSpy snaps(w.worker, &MappingWorker::snapshotReady);
     QSignalSpy stopped(w.worker, &MappingWorker::sourceStopped);
     w.connectTo(SourceSpec{});

@@ -15,8 +15,8 @@ namespace lidarmap::testing {
 // Where screenshots go: $LIDARMAP_SCREENSHOT_DIR, else the build's tests/app/screenshots.
 inline QString screenshotPath(const QString& file_name) {
   const char* env = std::getenv("LIDARMAP_SCREENSHOT_DIR");
-  const QString dir = env && *env ? QString::fromLocal8Bit(env)
-                                  : QStringLiteral(LIDARMAP_SCREENSHOT_DIR);
+  const QString dir =
+      env && *env ? QString::fromLocal8Bit(env) : QStringLiteral(LIDARMAP_SCREENSHOT_DIR);
   QDir().mkpath(dir);
   return QDir(dir).filePath(file_name);
 }

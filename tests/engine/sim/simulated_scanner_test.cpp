@@ -84,7 +84,8 @@ TEST(SimScannerTest, SystematicErrorIsDrawnPerDeviceAndReported) {
     o.seed = seed;
     SimulatedScanner sim = wallScanner(o);
     EXPECT_LE(std::abs(sim.systematicError()), 0.030);
-    const Stats st = aheadStats(sim, 2000, false);
+    // The full 541-beam scan for the first device, one beam straight ahead for the others.
+    const Stats st = aheadStats(sim, 2000, seed == 1u);
     EXPECT_LE(std::abs(st.mean - 1.0), 0.030 + 0.001);
     EXPECT_NEAR(st.mean - 1.0, sim.systematicError(), 0.001) << "seed " << seed;
     differs = differs || (sim.systematicError() != previous);

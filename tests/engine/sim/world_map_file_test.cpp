@@ -279,7 +279,7 @@ TEST(WorldMapFileTest, BadFilesThrowReadableErrors) {
   expectThrowsWith(dir.write("p2short.yaml", mapYaml("p2short.pgm")), "truncated");
 }
 
-TEST(PgmImageTest, ParsesHeaderWithCommentsAndKeepsRowOrder) {
+TEST(WorldMapFileTest, PgmParserSkipsCommentsAndKeepsRowOrder) {
   const PgmImage img = parsePgm("P5 # c1\n# c2\n3 # c3\n2\n255\n\x01\x02\x03\x04\x05\x06", "t");
   ASSERT_EQ(img.width, 3);
   ASSERT_EQ(img.height, 2);

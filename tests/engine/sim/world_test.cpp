@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 namespace lidarmap::sim {
 namespace {
@@ -153,6 +154,23 @@ TEST(WorldTest, CopiesAndEditsKeepTheIndexConsistent) {
   c = a;
   EXPECT_DOUBLE_EQ(c.raycast(0.0, 0.0, 1.0, 0.0, 20.0), 2.0);
   EXPECT_EQ(c.segments().size(), 2u);
+}
+
+// The index is built by whichever raycast comes first; several threads may race to it.
+TEST(WorldTest, ConcurrentRaycastsOnAFreshWorldAgree) {
+  const World lab = World::builtin("lab");  // no raycast yet: no index
+  std::vector<double> results[4];
+  std::vector<std::thread> threads;
+  for (auto& out : results) {
+    threads.emplace_back([&lab, &out] {
+      for (int i = 0; i < 541; ++i) {
+        const double a = i * M_PI / 270.0;
+        out.push_back(lab.raycast(0.0, 0.0, std::cos(a), std::sin(a), 20.0));
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (const auto& out : results) EXPECT_EQ(out, results[0]);
 }
 
 TEST(WorldTest, PolylineAndRectangleAddSegments) {

@@ -1,0 +1,223 @@
+// lidarmap-cli record | simulate | info | convert: recordings from the command line.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "cli_args.h"
+#include "commands.h"
+#include "io/recording_io.h"
+#include "io/ros_bag_writer.h"
+#include "sensor/cola_framer.h"
+#include "sensor/lms100_client.h"
+#include "sensor/scan_data_telegram.h"
+#include "sim/simulated_scanner.h"
+
+namespace lidarmap::cli {
+
+int runRecord(const std::vector<std::string>& argv) {
+  Args a(argv, {"host", "port", "out", "duration", "count"}, {});
+  if (a.help() || !a.has("host") || !a.has("out")) {
+    std::printf(
+        "usage: lidarmap-cli record --host H [--port 2111] --out FILE.bag [--duration S] [--count N]\n"
+        "Records the scanner's stream as a ROS 1 bag: sensor_msgs/LaserScan on /scan, the raw CoLa-A\n"
+        "telegrams on /lms100/telegram (for a byte-exact replay), the device configuration on\n"
+        "/lms100/config. The bag is written as FILE.bag.active and renamed when recording ends, so a\n"
+        "crash leaves a readable FILE.bag.active. Stops after --duration seconds, --count scans, or\n"
+        "on Ctrl-C.\n");
+    if (!a.help()) throw UsageError(!a.has("host") ? "--host is required" : "--out is required");
+    return 0;
+  }
+  sensor::ClientOptions o;
+  o.host = a.get("host");
+  o.port = static_cast<uint16_t>(a.getInt("port", 2111, 1, 65535));
+  const double duration = a.getDouble("duration", 0, 0, 1e7);
+  const long count = a.getInt("count", 0, 0, 1L << 40);
+  {
+    sensor::TcpSocket probe;
+    if (auto s = probe.connect(o.host, o.port, o.connect_timeout); !s) {
+      std::fprintf(stderr, "lidarmap-cli record: %s\n", s.error().c_str());
+      return 1;
+    }
+  }
+  auto w = io::RosBagWriter::open(a.get("out"));
+  if (!w) {
+    std::fprintf(stderr, "lidarmap-cli record: %s\n", w.error().c_str());
+    return 1;
+  }
+  io::RosBagWriter& writer = *w.value();
+  sensor::Lms100Client client(o);
+  installSignalHandlers();
+  client.start();
+  const auto t0 = std::chrono::steady_clock::now();
+  long n = 0;
+  bool config_written = false;
+  double first = 0, last = 0;
+  while (!interrupted()) {
+    if (duration > 0 && std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(duration)) break;
+    if (count > 0 && n >= count) break;
+    if (client.status().state == sensor::ClientState::kError) {
+      std::fprintf(stderr, "lidarmap-cli record: %s\n", client.status().message.c_str());
+      break;
+    }
+    auto s = client.nextScan(std::chrono::milliseconds(200));
+    if (!s) continue;
+    if (!config_written) {
+      const auto st = client.status();
+      std::string cfg = st.config.describe() + ", mean filter " +
+                        (st.mean_filter.enabled ? std::to_string(st.mean_filter.scans) + " scans" : "off");
+      if (st.ident) cfg = st.ident->name + " " + st.ident->version + ": " + cfg;
+      writer.writeDeviceConfig(s->scan.stamp, cfg);
+      config_written = true;
+      first = s->scan.stamp;
+    }
+    io::RecordedScan r;
+    r.scan = std::move(s->scan);
+    r.raw_telegram = std::move(s->raw);
+    last = r.scan.stamp;
+    writer.write(r);
+    ++n;
+    if (n % 250 == 0) {
+      std::fprintf(stderr, "\rrecorded %ld scans (%.1f s)", n, last - first);
+    }
+  }
+  const auto st = client.status();
+  client.stop();
+  const Status closed = writer.close();
+  const auto ws = writer.stats();
+  std::fprintf(stderr, "\r");
+  std::printf("recorded %llu scans (%.2f s) to %s: sensor dropped %llu, rejected %llu, disk dropped %llu\n",
+              static_cast<unsigned long long>(ws.scans_written), last - first, a.get("out").c_str(),
+              static_cast<unsigned long long>(st.dropped), static_cast<unsigned long long>(st.rejected),
+              static_cast<unsigned long long>(ws.scans_dropped));
+  if (!closed) {
+    std::fprintf(stderr, "lidarmap-cli record: %s\n", closed.error().c_str());
+    return 1;
+  }
+  if (ws.scans_dropped > 0) std::fprintf(stderr, "warning: the disk was slower than the sensor\n");
+  return n > 0 ? 0 : 1;
+}
+
+int runSimulate(const std::vector<std::string>& argv) {
+  Args a(argv, {"world", "out", "duration", "freq", "res", "seed", "people", "systematic", "sigma"}, {"no-telegrams"});
+  if (a.help() || !a.has("out")) {
+    std::printf(
+        "usage: lidarmap-cli simulate --out FILE.bag [--world NAME|MAP.yaml] [--duration S]\n"
+        "                             [--freq 50|25] [--res 0.5|0.25] [--seed N] [--people N]\n"
+        "                             [--systematic MM] [--sigma MM] [--no-telegrams]\n"
+        "Writes a simulated LMS100 recording: scans along the world's robot path (stationary in\n"
+        "'wall') with the datasheet noise (sigma 12 mm, a systematic error within +-30 mm drawn from\n"
+        "the seed, or --systematic), ground truth on /ground_truth and wheel odometry with slip on\n"
+        "/odom. Scans are quantised to mm as the device sends them, with raw telegrams.\n");
+    if (!a.help()) throw UsageError("--out is required");
+    return 0;
+  }
+  const std::string world_spec = a.get("world", "lab");
+  sim::World world = sim::World::fromSpec(world_spec);
+  sim::RobotPath path = sim::RobotPath::builtinFor(world.name());
+  sim::SimOptions so;
+  so.seed = static_cast<uint64_t>(a.getInt("seed", 1, 0, 1L << 40));
+  so.people = static_cast<int>(a.getInt("people", 0, 0, 20));
+  if (a.has("systematic")) {
+    so.noise.fixed_systematic = true;
+    so.noise.systematic = a.getDouble("systematic", 0, -100, 100) / 1000.0;
+  }
+  so.noise.sigma = a.getDouble("sigma", 12, 0, 200) / 1000.0;
+  const double freq = a.getDouble("freq", 50, 25, 50);
+  const double res = a.getDouble("res", 0.5, 0.25, 0.5);
+  sensor::DeviceScanConfig cfg{static_cast<uint32_t>(std::lround(freq * 100)), static_cast<uint32_t>(std::lround(res * 10000)), -450000, 2250000};
+  if (auto e = sensor::validateScanConfig(cfg); e != sensor::SetScanConfigError::kOk) {
+    throw UsageError("the LMS100 does not run " + cfg.describe() + ": " + sensor::describe(e));
+  }
+  const double duration = a.getDouble("duration", path.duration() > 0 ? path.duration() : 20.0, 0.1, 1e6);
+  sim::SimulatedScanner scanner(std::move(world), std::move(path), so);
+  sim::BeamGeometry g;
+  g.angle_increment = res * M_PI / 180.0;
+  g.count = cfg.beamCount();
+  g.scan_period = 1.0 / freq;
+  const auto n = static_cast<uint64_t>(std::floor(duration * freq)) + 1;
+  io::BagWriterOptions wo;
+  wo.queue_capacity = 1u << 20;
+  auto w = io::RosBagWriter::open(a.get("out"), wo);
+  if (!w) {
+    std::fprintf(stderr, "lidarmap-cli simulate: %s\n", w.error().c_str());
+    return 1;
+  }
+  io::RosBagWriter& writer = *w.value();
+  const double t0 = 1.7e9;  // stamps as from a host clock (s since the epoch)
+  writer.writeDeviceConfig(t0, "simulated LMS100 (" + world_spec + ", seed " + std::to_string(so.seed) + "): " + cfg.describe() +
+                                   ", systematic error " + std::to_string(scanner.systematicError() * 1000.0) + " mm");
+  const bool telegrams = !a.has("no-telegrams");
+  for (uint64_t k = 0; k < n; ++k) {
+    sim::SimulatedScan s = scanner.scan(k, g);
+    io::RecordedScan r;
+    // What the device would send: mm ranges. The scan is the decoded telegram, so that a replay of
+    // the raw telegrams gives the same scans.
+    const auto t = sensor::cola::telegramFromScan(s.scan, 0xA037B9, static_cast<uint32_t>(k + 1),
+                                                  static_cast<uint32_t>(k + 1),
+                                                  static_cast<uint32_t>((12.5 + s.scan.stamp) * 1e6));
+    r.scan = sensor::cola::toLaserScan(t);
+    r.scan.stamp = t0 + s.scan.stamp;
+    r.scan.range_min = s.scan.range_min;
+    r.scan.range_max = s.scan.range_max;
+    if (telegrams) r.raw_telegram = sensor::cola::encodeScanData(t);
+    r.truth = s.truth;
+    r.odometry = s.odometry;
+    writer.write(r);
+  }
+  if (auto st = writer.close(); !st) {
+    std::fprintf(stderr, "lidarmap-cli simulate: %s\n", st.error().c_str());
+    return 1;
+  }
+  std::printf("wrote %llu scans (%.1f s, %s) to %s; systematic error %.1f mm\n", static_cast<unsigned long long>(n),
+              (n - 1) / freq, cfg.describe().c_str(), a.get("out").c_str(), scanner.systematicError() * 1000.0);
+  return 0;
+}
+
+int runInfo(const std::vector<std::string>& argv) {
+  Args a(argv, {"topic"}, {});
+  if (a.help() || a.positional().size() != 1) {
+    std::printf("usage: lidarmap-cli info FILE [--topic T]\n"
+                "Describes a recording (ROS 1 bag or CARMEN log): format, topics, scans, duration, beams,\n"
+                "field of view, angular step, range limits, odometry, and what was skipped and why.\n");
+    if (!a.help()) throw UsageError("expected one FILE");
+    return 0;
+  }
+  const std::string path = a.positional()[0];
+  io::OpenOptions oo;
+  oo.scan_topic = a.get("topic");
+  auto rec = io::openRecording(path, oo);
+  if (!rec) {
+    std::fprintf(stderr, "lidarmap-cli info: %s\n", rec.error().c_str());
+    return 1;
+  }
+  std::fputs(io::describeRecording(*rec).c_str(), stdout);
+  return 0;
+}
+
+int runConvert(const std::vector<std::string>& argv) {
+  Args a(argv, {"topic"}, {});
+  if (a.help() || a.positional().size() != 2) {
+    std::printf("usage: lidarmap-cli convert IN OUT.bag [--topic T]\n"
+                "Converts a recording (CARMEN log or any ROS 1 bag with laser scans) to a LidarMap ROS 1 bag\n"
+                "(scans on /scan, odometry on /odom, ground truth on /ground_truth).\n");
+    if (!a.help()) throw UsageError("expected IN and OUT");
+    return 0;
+  }
+  io::OpenOptions oo;
+  oo.scan_topic = a.get("topic");
+  auto rec = io::openRecording(a.positional()[0], oo);
+  if (!rec) {
+    std::fprintf(stderr, "lidarmap-cli convert: %s\n", rec.error().c_str());
+    return 1;
+  }
+  if (auto s = io::writeRosBag(*rec, a.positional()[1]); !s) {
+    std::fprintf(stderr, "lidarmap-cli convert: %s\n", s.error().c_str());
+    return 1;
+  }
+  std::printf("converted %zu scans (%s) to %s", rec->scans.size(), rec->format.c_str(), a.positional()[1].c_str());
+  if (rec->skipped) std::printf("; %llu lines/records skipped (see 'lidarmap-cli info')", static_cast<unsigned long long>(rec->skipped));
+  std::printf("\n");
+  return 0;
+}
+
+}  // namespace lidarmap::cli

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/result.h"
+#include "io/recording.h"
+
+namespace lidarmap::io {
+
+// Topic names LidarMap records (ros_bag_writer.h writes them; the reader recognises them).
+inline constexpr const char* kScanTopic = "/scan";
+inline constexpr const char* kTelegramTopic = "/lms100/telegram";   // std_msgs/String, raw CoLa-A
+inline constexpr const char* kDeviceConfigTopic = "/lms100/config"; // std_msgs/String
+inline constexpr const char* kOdometryTopic = "/odom";              // nav_msgs/Odometry
+inline constexpr const char* kGroundTruthTopic = "/ground_truth";   // nav_msgs/Odometry
+
+struct BagTopic {
+  std::string topic;
+  std::string type;  // "sensor_msgs/LaserScan"
+  uint64_t messages = 0;
+};
+
+struct BagReadOptions {
+  // The LaserScan topic to read; empty: the only LaserScan topic, "/scan" when there are several
+  // and it is one of them, else an error listing the choices.
+  std::string scan_topic;
+  // Called now and then with the fraction of the file read; return false to cancel.
+  std::function<bool(double)> progress;
+};
+
+// Reads a ROS 1 bag (format 2.0) by walking its records, so that an unindexed bag (a recorder
+// that was killed) or one cut short opens with everything before the damage. Chunks may be
+// uncompressed, bz2 or lz4. sensor_msgs/LaserScan, nav_msgs/Odometry and std_msgs/String are
+// decoded; other message types are counted per topic and skipped (reported as issues).
+// Fails only when the file is not a bag or holds no LaserScan at all.
+Result<Recording> readRosBag(const std::string& path, const BagReadOptions& options = {});
+
+// The topics of a bag with their types and message counts (walks the records as above).
+Result<std::vector<BagTopic>> listBagTopics(const std::string& path);
+
+// True when the file starts like a ROS 1 bag.
+bool looksLikeRosBag(const std::string& path);
+
+}  // namespace lidarmap::io
