@@ -5,6 +5,10 @@ add_library(lidarmap_engine STATIC ${ENGINE_SOURCES})
 target_include_directories(lidarmap_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lidarmap_engine PUBLIC Threads::Threads Eigen3::Eigen yaml-cpp)
 
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+target_link_libraries(lidarmap_engine PUBLIC opencv_core opencv_imgproc opencv_imgcodecs)
+target_include_directories(lidarmap_engine SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+
 # ROS 1 bags: written with Debian's librosbag-storage (io/ros_bag_writer.cpp is the only file
 # that includes its headers), read by our own record walker (bz2 and ROS lz4 chunks).
 find_package(rosbag_storage REQUIRED)

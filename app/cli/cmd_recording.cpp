@@ -72,6 +72,7 @@ int runRecord(const std::vector<std::string>& argv) {
     }
     io::RecordedScan r;
     r.scan = std::move(s->scan);
+    r.host_stamp = s->host_receive;
     r.raw_telegram = std::move(s->raw);
     last = r.scan.stamp;
     writer.write(r);

@@ -407,13 +407,13 @@ Result<Recording> parseCarmenLog(std::string_view text, const std::string& path)
   forEachLine(text, [&](const Line& line) {
     const std::string_view type = firstToken(line.text);
     if (type.empty() || type[0] == '#') return;
-    const std::string where = "line " + std::to_string(line.number) + ": ";
+    auto where = [&line] { return "line " + std::to_string(line.number) + ": "; };
     if (looksBinary(line.text)) {
-      addIssue(rec, line.number, where + "binary data, not a CARMEN message");
+      addIssue(rec, line.number, where() + "binary data, not a CARMEN message");
       return;
     }
     if (!isIdentifier(type)) {
-      addIssue(rec, line.number, where + "not a CARMEN message: '" + excerpt(line.text) + "'");
+      addIssue(rec, line.number, where() + "not a CARMEN message: '" + excerpt(line.text) + "'");
       return;
     }
     const std::optional<LaserType> lt = laserTypeOf(type);
@@ -441,7 +441,7 @@ Result<Recording> parseCarmenLog(std::string_view text, const std::string& path)
       if (ok) rec.odometry.push_back(odom);
     }
     if (ok) return;
-    std::string message = where + fields.error();
+    std::string message = where() + fields.error();
     if (line.unterminated) {
       rec.truncated = true;
       message += " (the file ends in the middle of this line)";

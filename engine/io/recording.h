@@ -18,7 +18,8 @@ struct PoseSample {
 
 // One scan of a recording with what was known at its time.
 struct RecordedScan {
-  LaserScan scan;
+  LaserScan scan;                   // scan.stamp: the device clock mapped to host time
+  double host_stamp = 0.0;          // host time the telegram arrived (bag record time); 0 = stamp
   std::string raw_telegram;         // the CoLa-A payload exactly as received, when recorded live
   std::optional<Pose2D> odometry;   // the robot's odometry pose at the scan (CARMEN logs give it)
   std::optional<Pose2D> truth;      // ground truth (simulator recordings)

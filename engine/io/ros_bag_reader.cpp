@@ -381,6 +381,7 @@ Result<Recording> readRosBag(const std::string& path, const BagReadOptions& opti
         addIssue(rec, k, "malformed LaserScan message on " + topic + " skipped");
         continue;
       }
+      s.host_stamp = m.time;
       rec.scans.push_back(std::move(s));
       scan_times.push_back(m.time);
     } else if (c.type == "nav_msgs/Odometry" && (c.topic == kOdometryTopic || c.topic == kGroundTruthTopic ||

@@ -95,9 +95,10 @@ bool RosBagWriter::write(const RecordedScan& rs) {
   std::optional<PoseSample> odom, truth;
   if (rs.odometry) odom = PoseSample{s.stamp, *rs.odometry};
   if (rs.truth) truth = PoseSample{s.stamp, *rs.truth};
+  const ros::Time record_time = rs.host_stamp > 0 ? toRos(rs.host_stamp) : msg->header.stamp;
   return enqueue(
-      [this, msg, telegram, odom, truth](Impl& im) {
-        const ros::Time t = msg->header.stamp;
+      [this, msg, telegram, odom, truth, record_time](Impl& im) {
+        const ros::Time t = record_time;
         im.bag.write(kScanTopic, t, *msg);
         if (telegram) {
           std_msgs::String str;

@@ -4,3 +4,7 @@ find_package(benchmark REQUIRED)
 add_executable(bench_cola_decode bench_cola_decode.cpp)
 target_link_libraries(bench_cola_decode PRIVATE lidarmap_engine benchmark::benchmark)
 target_compile_definitions(bench_cola_decode PRIVATE LIDARMAP_TEST_DATA_DIR="${LIDARMAP_TEST_DATA_DIR}")
+
+add_executable(bench_recording_read bench_recording_read.cpp)
+target_link_libraries(bench_recording_read PRIVATE lidarmap_engine benchmark::benchmark)
+target_compile_definitions(bench_recording_read PRIVATE LIDARMAP_SHARED_DIR="${LIDARMAP_SHARED_DIR}")

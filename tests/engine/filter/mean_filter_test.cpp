@@ -48,15 +48,15 @@ TEST(MeanFilterTest, DeviceModeEmitsOneScanPerBatch) {
   MeanFilter f(options(4, MeanFilterOptions::kDevice));
   std::vector<std::size_t> emitted_at;
   for (std::size_t k = 0; k < 13; ++k) {
-    const float v = 1.0f + static_cast<float>(k);
+    const float v = 1.0f + 0.5f * static_cast<float>(k);
     LaserScan s = makeScan({v, 2.0f * v}, static_cast<double>(k));
     s.intensities = {10.0f * v, 100.0f};
     const std::optional<LaserScan> m = f.add(s);
     EXPECT_EQ(f.windowSize(), static_cast<int>((k + 1) % 4));
     if (!m) continue;
     emitted_at.push_back(k);
-    // The mean of inputs k-3..k: values k-2..k+1, mean k - 0.5.
-    const float mean = static_cast<float>(k) - 0.5f;
+    // The mean of inputs k-3..k: 1 + 0.5 (k - 1.5).
+    const float mean = 1.0f + 0.5f * (static_cast<float>(k) - 1.5f);
     EXPECT_FLOAT_EQ(m->ranges[0], mean);
     EXPECT_FLOAT_EQ(m->ranges[1], 2.0f * mean);
     EXPECT_FLOAT_EQ(m->intensities[0], 10.0f * mean);
@@ -146,7 +146,7 @@ TEST(MeanFilterTest, IntensitiesNeedEveryScanOfTheWindow) {
   LaserScan b = makeScan({3.0f}, 2);  // no intensities
   EXPECT_EQ(f.add(a)->intensities, std::vector<float>{100.0f});
   EXPECT_TRUE(f.add(b)->intensities.empty());
-  EXPECT_TRUE(f.add(a)->intensities.empty());  // b is still in the window
+  EXPECT_TRUE(f.add(a)->intensities.empty());   // b is still in the window
   const std::optional<LaserScan> m = f.add(a);  // b has left
   EXPECT_EQ(m->intensities, std::vector<float>{100.0f});
   EXPECT_EQ(m->ranges, std::vector<float>{1.0f});

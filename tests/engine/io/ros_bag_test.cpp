@@ -56,6 +56,7 @@ TEST(RosBag, RecordFromEmulatorRoundTripsByteExact) {
     for (const auto& s : scans) {
       RecordedScan r;
       r.scan = s.scan;
+      r.host_stamp = s.host_receive;
       r.raw_telegram = s.raw;
       ASSERT_TRUE(w.value()->write(r));
     }
@@ -74,7 +75,8 @@ TEST(RosBag, RecordFromEmulatorRoundTripsByteExact) {
     ASSERT_EQ(rec->scans[i].raw_telegram, scans[i].raw) << i;  // byte for byte
     ASSERT_EQ(b.ranges, a.ranges);
     EXPECT_EQ(b.scan_counter, a.scan_counter);
-    EXPECT_NEAR(b.stamp, a.stamp, 1e-6);
+    EXPECT_NEAR(b.stamp, a.stamp, 1e-6);  // device clock in host time
+    EXPECT_NEAR(rec->scans[i].host_stamp, scans[i].host_receive, 1e-6);  // arrival
     EXPECT_FLOAT_EQ(b.angle_min, a.angle_min);
     EXPECT_FLOAT_EQ(b.angle_increment, a.angle_increment);
   }

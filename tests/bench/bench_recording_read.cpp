@@ -1,0 +1,76 @@
+// Reading recordings from disk: scans per second for a ten-minute 50 Hz LMS100 recording (ROS bag
+// with raw telegrams, 30,000 scans) and for the MIT CSAIL CARMEN log. The file is written once,
+// before timing; the page cache is warm (what a user re-opening a recording sees).
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "io/carmen_log_reader.h"
+#include "io/recording_io.h"
+#include "io/ros_bag_reader.h"
+#include "io/ros_bag_writer.h"
+#include "sensor/scan_data_telegram.h"
+#include "sim/simulated_scanner.h"
+
+using namespace lidarmap;
+
+namespace {
+
+const std::string& tenMinuteBag() {
+  static const std::string path = [] {
+    const std::string p = (std::filesystem::temp_directory_path() / "lidarmap-bench-10min.bag").string();
+    if (std::filesystem::exists(p)) return p;
+    sim::SimulatedScanner scanner(sim::World::builtin("lab"), sim::RobotPath::builtinFor("lab"));
+    io::BagWriterOptions o;
+    o.queue_capacity = 1 << 20;
+    auto w = io::RosBagWriter::open(p, o);
+    sim::BeamGeometry g;
+    for (uint64_t k = 0; k < 30000; ++k) {
+      auto s = scanner.scan(k, g);
+      auto t = sensor::cola::telegramFromScan(s.scan, 1, static_cast<uint32_t>(k), static_cast<uint32_t>(k),
+                                              static_cast<uint32_t>(k * 20000));
+      io::RecordedScan r;
+      r.scan = sensor::cola::toLaserScan(t);
+      r.scan.stamp = 1.7e9 + s.scan.stamp;
+      r.raw_telegram = sensor::cola::encodeScanData(t);
+      r.truth = s.truth;
+      r.odometry = s.odometry;
+      w.value()->write(r);
+    }
+    w.value()->close();
+    return p;
+  }();
+  return path;
+}
+
+void BM_ReadTenMinuteBag(benchmark::State& state) {
+  const std::string& path = tenMinuteBag();
+  std::size_t scans = 0;
+  for (auto _ : state) {
+    auto r = io::readRosBag(path);
+    if (!r) state.SkipWithError(r.error().c_str());
+    scans = r->scans.size();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(scans));
+  state.SetBytesProcessed(state.iterations() * static_cast<int64_t>(std::filesystem::file_size(path)));
+  state.counters["scans"] = static_cast<double>(scans);
+}
+
+void BM_ReadMitCarmenLog(benchmark::State& state) {
+  const std::string path = std::string(LIDARMAP_SHARED_DIR) + "/data/mit-csail/mit-csail.clf";
+  std::size_t scans = 0;
+  for (auto _ : state) {
+    auto r = io::readCarmenLog(path);
+    if (!r) state.SkipWithError(r.error().c_str());
+    scans = r->scans.size();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(scans));
+  state.counters["scans"] = static_cast<double>(scans);
+}
+
+}  // namespace
+
+BENCHMARK(BM_ReadTenMinuteBag)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_ReadMitCarmenLog)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
