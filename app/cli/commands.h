@@ -14,6 +14,8 @@ int runInfo(const std::vector<std::string>& args);
 int runConvert(const std::vector<std::string>& args);
 int runSimulate(const std::vector<std::string>& args);
 int runRmse(const std::vector<std::string>& args);
+int runMap(const std::vector<std::string>& args);
+int runTruth(const std::vector<std::string>& args);
 
 // Shared by the commands: Ctrl-C / SIGTERM set this flag.
 void installSignalHandlers();

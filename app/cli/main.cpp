@@ -21,6 +21,8 @@ const char* kUsage =
     "  info      describe a recording (ROS bag or CARMEN log)\n"
     "  convert   convert a recording (e.g. CARMEN log -> ROS bag)\n"
     "  rmse      the wall RMSE test of the scanner's statistical error, raw and mean-filtered\n"
+    "  map       map a recording (Hector-style scan matching) to a map_server map + trajectory\n"
+    "  truth     write a simulated recording's ground truth (trajectory, relations for slam_score)\n"
     "\n"
     "'lidarmap-cli <command> --help' describes each command.\n";
 
@@ -43,6 +45,8 @@ int main(int argc, char** argv) {
     if (cmd == "info") return lidarmap::cli::runInfo(args);
     if (cmd == "convert") return lidarmap::cli::runConvert(args);
     if (cmd == "rmse") return lidarmap::cli::runRmse(args);
+    if (cmd == "map") return lidarmap::cli::runMap(args);
+    if (cmd == "truth") return lidarmap::cli::runTruth(args);
     std::fprintf(stderr, "lidarmap-cli: unknown command '%s'\n\n%s", cmd.c_str(), kUsage);
     return 2;
   } catch (const lidarmap::cli::UsageError& e) {

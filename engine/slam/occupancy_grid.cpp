@@ -22,19 +22,16 @@ OccupancyGrid::OccupancyGrid(double resolution, double initial_size, GridUpdateO
   width_ = height_ = n;
   origin_x_ = origin_y_ = -0.5 * n * resolution;
   cells_.assign(static_cast<std::size_t>(n) * n, 0.0f);
+  prob_.assign(cells_.size(), 0.5f);
   stamp_.assign(cells_.size(), 0);
   marked_occupied_.assign(cells_.size(), 0);
 }
 
 std::size_t OccupancyGrid::memoryBytes() const {
-  return cells_.size() * (sizeof(float) + sizeof(uint32_t) + sizeof(uint8_t));
+  return cells_.size() * (2 * sizeof(float) + sizeof(uint32_t) + sizeof(uint8_t));
 }
 
-double OccupancyGrid::probability(int i, int j) const {
-  if (!inside(i, j)) return 0.5;
-  const double l = cells_[index(i, j)];
-  return 1.0 - 1.0 / (1.0 + std::exp(l));
-}
+double OccupancyGrid::probability(int i, int j) const { return inside(i, j) ? prob_[index(i, j)] : 0.5; }
 
 std::vector<int8_t> OccupancyGrid::toPercent() const {
   std::vector<int8_t> out(cells_.size());
@@ -50,8 +47,14 @@ std::vector<int8_t> OccupancyGrid::toPercent() const {
   return out;
 }
 
+namespace {
+float toProbability(float l) { return 1.0f - 1.0f / (1.0f + std::exp(l)); }
+}  // namespace
+
 void OccupancyGrid::setLogOdds(int i, int j, float v) {
-  if (inside(i, j)) cells_[index(i, j)] = v;
+  if (!inside(i, j)) return;
+  cells_[index(i, j)] = v;
+  prob_[index(i, j)] = toProbability(v);
 }
 
 void OccupancyGrid::ensureContains(double x0, double y0, double x1, double y1) {
@@ -69,10 +72,14 @@ void OccupancyGrid::ensureContains(double x0, double y0, double x1, double y1) {
   const int nw = width_ + grow_left + grow_right;
   const int nh = height_ + grow_down + grow_up;
   std::vector<float> cells(static_cast<std::size_t>(nw) * nh, 0.0f);
+  std::vector<float> prob(cells.size(), 0.5f);
   for (int j = 0; j < height_; ++j) {
-    std::copy_n(&cells_[index(0, j)], width_, &cells[static_cast<std::size_t>(j + grow_down) * nw + grow_left]);
+    const std::size_t dst = static_cast<std::size_t>(j + grow_down) * nw + grow_left;
+    std::copy_n(&cells_[index(0, j)], width_, &cells[dst]);
+    std::copy_n(&prob_[index(0, j)], width_, &prob[dst]);
   }
   cells_.swap(cells);
+  prob_.swap(prob);
   stamp_.assign(cells_.size(), 0);
   marked_occupied_.assign(cells_.size(), 0);
   pass_ = 0;
@@ -88,12 +95,13 @@ void OccupancyGrid::markCell(int i, int j, float delta, bool occupied) {
   if (stamp_[k] == pass_) {
     // Already updated in this pass: an occupied mark replaces an earlier free one, nothing else.
     if (!occupied || marked_occupied_[k]) return;
-    cells_[k] -= free_delta_;
+    cells_[k] -= free_delta_;  // undo the free update of this pass
   }
   stamp_[k] = pass_;
   marked_occupied_[k] = occupied ? 1 : 0;
   const float lim = static_cast<float>(options_.log_odds_limit);
   cells_[k] = std::clamp(cells_[k] + delta, -lim, lim);
+  prob_[k] = toProbability(cells_[k]);
 }
 
 void OccupancyGrid::update(const LaserScan& scan, const Pose2D& pose, double min_range, double max_range) {
@@ -155,12 +163,15 @@ double OccupancyGrid::interpolate(double mx, double my, double* dx, double* dy) 
   const double x = mx - 0.5, y = my - 0.5;
   const int i = static_cast<int>(std::floor(x)), j = static_cast<int>(std::floor(y));
   const double fx = x - i, fy = y - j;
-  auto p = [&](int a, int b) -> double {
-    if (!inside(a, b)) return 0.5;
-    const float l = cells_[index(a, b)];
-    return 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(l)));
-  };
-  const double p00 = p(i, j), p10 = p(i + 1, j), p01 = p(i, j + 1), p11 = p(i + 1, j + 1);
+  double p00, p10, p01, p11;
+  if (i >= 0 && j >= 0 && i + 1 < width_ && j + 1 < height_) {
+    const float* row0 = &prob_[index(i, j)];
+    const float* row1 = row0 + width_;
+    p00 = row0[0], p10 = row0[1], p01 = row1[0], p11 = row1[1];
+  } else {
+    auto p = [&](int a, int b) -> double { return inside(a, b) ? prob_[index(a, b)] : 0.5; };
+    p00 = p(i, j), p10 = p(i + 1, j), p01 = p(i, j + 1), p11 = p(i + 1, j + 1);
+  }
   if (dx) *dx = (1 - fy) * (p10 - p00) + fy * (p11 - p01);
   if (dy) *dy = (1 - fx) * (p01 - p00) + fx * (p11 - p10);
   return (1 - fy) * ((1 - fx) * p00 + fx * p10) + fy * ((1 - fx) * p01 + fx * p11);

@@ -70,6 +70,7 @@ class OccupancyGrid {
   int width_ = 0, height_ = 0;
   double origin_x_ = 0, origin_y_ = 0;
   std::vector<float> cells_;
+  std::vector<float> prob_;  // occupancy probability of each cell (kept with cells_, for matching)
   std::vector<uint32_t> stamp_;  // last update pass that touched the cell (once-per-scan rule)
   std::vector<uint8_t> marked_occupied_;  // the cell was marked occupied in the current pass
   uint32_t pass_ = 0;

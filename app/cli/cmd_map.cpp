@@ -1,0 +1,239 @@
+// lidarmap-cli map | truth: mapping recordings, and the ground truth to score them against.
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "cli_args.h"
+#include "commands.h"
+#include "io/map_file.h"
+#include "io/recording_io.h"
+#include "slam/hector_mapper.h"
+
+namespace lidarmap::cli {
+namespace {
+
+double peakRssMb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;  // Linux: kB
+}
+
+// Timestamps as in the input: CARMEN logs carry microseconds, bags nanoseconds.
+void writeStamp(std::FILE* f, const io::Recording& rec, double t) {
+  std::fprintf(f, rec.format == "carmen" ? "%.6f" : "%.9f", t);
+}
+
+void progress(std::size_t done, std::size_t total) {
+  if (!isatty(2) || total == 0) return;
+  const int width = 40;
+  const int fill = static_cast<int>(width * done / total);
+  std::fprintf(stderr, "\r[%.*s%*s] %3zu%% %zu/%zu scans", fill, "========================================",
+               width - fill, "", done * 100 / total, done, total);
+  if (done == total) std::fprintf(stderr, "\r%*s\r", width + 40, "");
+  std::fflush(stderr);
+}
+
+// The known part of a grid (plus a margin) as a map_server map.
+io::OccupancyMap toMap(const slam::OccupancyGrid& g) {
+  const auto pct = g.toPercent();
+  int i0 = g.width(), j0 = g.height(), i1 = -1, j1 = -1;
+  for (int j = 0; j < g.height(); ++j) {
+    for (int i = 0; i < g.width(); ++i) {
+      if (pct[static_cast<std::size_t>(j) * g.width() + i] >= 0) {
+        i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j), j1 = std::max(j1, j);
+      }
+    }
+  }
+  io::OccupancyMap m;
+  m.resolution = g.resolution();
+  if (i1 < 0) {
+    m.width = m.height = 1;
+    m.data = {-1};
+    m.origin_x = g.originX();
+    m.origin_y = g.originY();
+    return m;
+  }
+  const int margin = 5;
+  i0 = std::max(0, i0 - margin), j0 = std::max(0, j0 - margin);
+  i1 = std::min(g.width() - 1, i1 + margin), j1 = std::min(g.height() - 1, j1 + margin);
+  m.width = i1 - i0 + 1;
+  m.height = j1 - j0 + 1;
+  m.origin_x = g.originX() + i0 * g.resolution();
+  m.origin_y = g.originY() + j0 * g.resolution();
+  m.data.resize(static_cast<std::size_t>(m.width) * m.height);
+  for (int j = 0; j < m.height; ++j) {
+    for (int i = 0; i < m.width; ++i) {
+      m.data[static_cast<std::size_t>(j) * m.width + i] = pct[static_cast<std::size_t>(j + j0) * g.width() + (i + i0)];
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+int runMap(const std::vector<std::string>& argv) {
+  Args a(argv, {"input", "mapper", "options", "resolution", "map", "trajectory", "topic", "mode", "image-format"},
+         {"use-odometry"});
+  if (a.help() || !a.has("input")) {
+    std::printf(
+        "usage: lidarmap-cli map --input REC [--mapper hector] [--options FILE.yaml] [--resolution R]\n"
+        "                        [--map OUT.yaml] [--trajectory OUT.txt] [--use-odometry] [--topic T]\n"
+        "                        [--mode trinary|scale|raw] [--image-format pgm|png]\n"
+        "Maps a recording (ROS 1 bag or CARMEN log) and writes a map_server map (pgm + yaml) and the\n"
+        "trajectory, one line per scan: 'timestamp x y theta' (s, m, rad; timestamps as in the input).\n"
+        "Options files use hector_mapping's parameter names (map_resolution, map_multi_res_levels,\n"
+        "update_factor_free, update_factor_occupied, map_update_distance_thresh, ...).\n"
+        "Ends with a line 'RESULT scans=... seconds=... scans_per_s=... map_cells=WxH resolution=...\n"
+        "peak_rss_mb=... poor_matches=... recoveries=...' for scripts.\n");
+    if (!a.help()) throw UsageError("--input is required");
+    return 0;
+  }
+  const std::string mapper = a.get("mapper", "hector");
+  if (mapper != "hector") throw UsageError("--mapper must be hector (the particle filter comes with issue 5)");
+  slam::HectorOptions opts;
+  if (a.has("options")) {
+    auto o = slam::loadHectorOptions(a.get("options"));
+    if (!o) {
+      std::fprintf(stderr, "lidarmap-cli map: %s\n", o.error().c_str());
+      return 1;
+    }
+    opts = *o;
+  }
+  if (a.has("resolution")) opts.map_resolution = a.getDouble("resolution", 0.05, 0.02, 0.2);
+  if (a.has("use-odometry")) opts.use_odometry = true;
+  if (auto v = slam::validate(opts); !v) throw UsageError(v.error());
+  io::MapSaveOptions save;
+  if (a.has("mode")) {
+    const std::string m = a.get("mode");
+    if (m == "trinary") save.mode = io::MapMode::kTrinary;
+    else if (m == "scale") save.mode = io::MapMode::kScale;
+    else if (m == "raw") save.mode = io::MapMode::kRaw;
+    else throw UsageError("--mode must be trinary, scale or raw");
+  }
+  save.image_format = a.get("image-format", "pgm");
+  if (save.image_format != "pgm" && save.image_format != "png") throw UsageError("--image-format must be pgm or png");
+
+  io::OpenOptions oo;
+  oo.scan_topic = a.get("topic");
+  auto rec = io::openRecording(a.get("input"), oo);
+  if (!rec) {
+    std::fprintf(stderr, "lidarmap-cli map: %s\n", rec.error().c_str());
+    return 1;
+  }
+  if (opts.use_odometry && std::none_of(rec->scans.begin(), rec->scans.end(), [](auto& s) { return s.odometry.has_value(); })) {
+    std::fprintf(stderr, "lidarmap-cli map: warning: --use-odometry, but the recording has no odometry\n");
+  }
+  std::FILE* traj = nullptr;
+  if (a.has("trajectory")) {
+    traj = std::fopen(a.get("trajectory").c_str(), "w");
+    if (!traj) {
+      std::fprintf(stderr, "lidarmap-cli map: cannot write %s\n", a.get("trajectory").c_str());
+      return 1;
+    }
+  }
+  installSignalHandlers();
+  slam::HectorMapper m(opts);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t done = 0;
+  const std::size_t total = rec->scans.size();
+  for (const auto& s : rec->scans) {
+    if (interrupted()) break;
+    const Pose2D p = m.process(s.scan, s.odometry);
+    if (traj) {
+      writeStamp(traj, *rec, s.scan.stamp);
+      std::fprintf(traj, " %.6f %.6f %.6f\n", p.x, p.y, p.theta);
+    }
+    if (++done % 50 == 0 || done == total) progress(done, total);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (traj) std::fclose(traj);
+  const io::OccupancyMap map = toMap(m.map(0));
+  if (a.has("map")) {
+    if (auto st = io::saveMap(map, a.get("map"), save); !st) {
+      std::fprintf(stderr, "lidarmap-cli map: %s\n", st.error().c_str());
+      return 1;
+    }
+  }
+  const auto& st = m.stats();
+  std::printf("RESULT scans=%zu seconds=%.3f scans_per_s=%.0f map_cells=%dx%d resolution=%g peak_rss_mb=%.0f "
+              "map_updates=%llu poor_matches=%llu recoveries=%llu\n",
+              done, seconds, seconds > 0 ? done / seconds : 0.0, map.width, map.height, opts.map_resolution, peakRssMb(),
+              static_cast<unsigned long long>(st.map_updates), static_cast<unsigned long long>(st.poor_matches),
+              static_cast<unsigned long long>(st.recoveries));
+  return interrupted() ? 130 : 0;
+}
+
+int runTruth(const std::vector<std::string>& argv) {
+  Args a(argv, {"input", "trajectory", "relations", "step", "topic"}, {"odometry"});
+  if (a.help() || !a.has("input") || (!a.has("trajectory") && !a.has("relations"))) {
+    std::printf(
+        "usage: lidarmap-cli truth --input REC [--trajectory GT.txt] [--relations REL.txt] [--step S] [--odometry]\n"
+        "Writes a recording's ground truth (simulator recordings) as a trajectory 'timestamp x y theta'\n"
+        "and as Kuemmerle relations 't1 t2 x y z roll pitch yaw' between poses about S seconds apart\n"
+        "(default 1.0), for ../shared/tools/slam_score.py. --odometry writes the odometry instead of the\n"
+        "truth as the trajectory (to score raw odometry).\n");
+    if (!a.help()) throw UsageError("--input and --trajectory or --relations are required");
+    return 0;
+  }
+  const double step = a.getDouble("step", 1.0, 0.01, 1e6);
+  io::OpenOptions oo;
+  oo.scan_topic = a.get("topic");
+  auto rec = io::openRecording(a.get("input"), oo);
+  if (!rec) {
+    std::fprintf(stderr, "lidarmap-cli truth: %s\n", rec.error().c_str());
+    return 1;
+  }
+  const bool odom = a.has("odometry");
+  std::vector<std::pair<double, Pose2D>> poses;
+  for (const auto& s : rec->scans) {
+    const auto& p = odom ? s.odometry : s.truth;
+    if (p) poses.push_back({s.scan.stamp, *p});
+  }
+  if (poses.empty()) {
+    std::fprintf(stderr, "lidarmap-cli truth: the recording has no %s\n", odom ? "odometry" : "ground truth");
+    return 1;
+  }
+  if (a.has("trajectory")) {
+    std::FILE* f = std::fopen(a.get("trajectory").c_str(), "w");
+    if (!f) {
+      std::fprintf(stderr, "lidarmap-cli truth: cannot write %s\n", a.get("trajectory").c_str());
+      return 1;
+    }
+    for (const auto& [t, p] : poses) {
+      writeStamp(f, *rec, t);
+      std::fprintf(f, " %.6f %.6f %.6f\n", p.x, p.y, p.theta);
+    }
+    std::fclose(f);
+  }
+  if (a.has("relations")) {
+    std::FILE* f = std::fopen(a.get("relations").c_str(), "w");
+    if (!f) {
+      std::fprintf(stderr, "lidarmap-cli truth: cannot write %s\n", a.get("relations").c_str());
+      return 1;
+    }
+    std::size_t n = 0, j = 0;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      j = std::max(j, i + 1);
+      while (j < poses.size() && poses[j].first - poses[i].first < step - 1e-9) ++j;
+      if (j >= poses.size()) break;
+      const Pose2D d = poses[i].second.inverse().compose(poses[j].second);
+      writeStamp(f, *rec, poses[i].first);
+      std::fputc(' ', f);
+      writeStamp(f, *rec, poses[j].first);
+      std::fprintf(f, " %.6f %.6f 0 0 0 %.6f\n", d.x, d.y, d.theta);
+      ++n;
+      // Next relation starts where this one ended: non-overlapping, as in the Freiburg files.
+      i = j - 1;
+    }
+    std::fclose(f);
+    std::printf("wrote %zu relations %.2f s apart\n", n, step);
+  }
+  return 0;
+}
+
+}  // namespace lidarmap::cli

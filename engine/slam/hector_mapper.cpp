@@ -1,0 +1,183 @@
+#include "slam/hector_mapper.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace lidarmap::slam {
+
+HectorMapper::HectorMapper(HectorOptions options) : options_(std::move(options)) {
+  GridUpdateOptions g;
+  g.update_factor_free = options_.update_factor_free;
+  g.update_factor_occupied = options_.update_factor_occupied;
+  g.no_return_clear_distance = options_.no_return_clear_distance;
+  double res = options_.map_resolution;
+  for (int l = 0; l < options_.map_multi_res_levels; ++l) {
+    levels_.push_back(std::make_unique<OccupancyGrid>(res, 20.0, g));
+    res *= 2.0;
+  }
+}
+
+Pose2D HectorMapper::gaussNewton(const OccupancyGrid& g, const std::vector<double>& px,
+                                 const std::vector<double>& py, Pose2D pose, int iterations) const {
+  const double inv_res = 1.0 / g.resolution();
+  for (int it = 0; it < iterations; ++it) {
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    for (std::size_t k = 0; k < px.size(); ++k) {
+      const double wx = pose.x + c * px[k] - s * py[k];
+      const double wy = pose.y + s * px[k] + c * py[k];
+      double dx, dy;
+      const double m = g.interpolate(g.toMapX(wx), g.toMapY(wy), &dx, &dy);
+      dx *= inv_res;  // per metre
+      dy *= inv_res;
+      const double r = 1.0 - m;
+      const double dtheta = dx * (-s * px[k] - c * py[k]) + dy * (c * px[k] - s * py[k]);
+      const Eigen::Vector3d J(dx, dy, dtheta);
+      H.noalias() += J * J.transpose();
+      b.noalias() += J * r;
+    }
+    if (H.determinant() < 1e-12) break;  // no structure to match against
+    const Eigen::Vector3d d = H.ldlt().solve(b);
+    if (!d.allFinite()) break;
+    pose.x += d.x();
+    pose.y += d.y();
+    pose.theta = normalizeAngle(pose.theta + d.z());
+    if (std::abs(d.x()) < 1e-5 && std::abs(d.y()) < 1e-5 && std::abs(d.z()) < 1e-5) break;
+  }
+  return pose;
+}
+
+Pose2D HectorMapper::match(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& start) const {
+  Pose2D p = start;
+  for (int l = levels() - 1; l >= 0; --l) {
+    p = gaussNewton(*levels_[l], px, py, p, l == 0 ? options_.iterations_fine : options_.iterations_coarse);
+  }
+  return p;
+}
+
+double HectorMapper::score(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& pose,
+                           int level) const {
+  if (px.empty()) return 0.0;
+  const OccupancyGrid& g = *levels_[level];
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  double sum = 0;
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    sum += g.interpolate(g.toMapX(pose.x + c * px[k] - s * py[k]), g.toMapY(pose.y + s * px[k] + c * py[k]));
+  }
+  return sum / static_cast<double>(px.size());
+}
+
+Pose2D HectorMapper::correlativeSearch(const std::vector<double>& px, const std::vector<double>& py,
+                                       const Pose2D& prior) const {
+  // On the second-finest level (or the only one): fine enough to separate basins, coarse enough
+  // to be smooth. Points are thinned to at most ~180.
+  const int level = std::min(1, levels() - 1);
+  const OccupancyGrid& g = *levels_[level];
+  const std::size_t stride = std::max<std::size_t>(1, px.size() / 180);
+  std::vector<double> sx, sy;
+  double far = 1.0;
+  for (std::size_t k = 0; k < px.size(); k += stride) {
+    sx.push_back(px[k]);
+    sy.push_back(py[k]);
+    far = std::max(far, std::hypot(px[k], py[k]));
+  }
+  const double step_lin = g.resolution() * 0.5;
+  const double step_ang = std::clamp(g.resolution() / std::min(far, 15.0), 0.005, 0.03);
+  const int nl = static_cast<int>(std::ceil(options_.recovery_search_linear / step_lin));
+  const int na = static_cast<int>(std::ceil(options_.recovery_search_angular / step_ang));
+  double best = -1;
+  Pose2D best_pose = prior;
+  std::vector<double> rx(sx.size()), ry(sx.size());
+  for (int a = -na; a <= na; ++a) {
+    const double th = prior.theta + a * step_ang;
+    const double c = std::cos(th), s = std::sin(th);
+    for (std::size_t k = 0; k < sx.size(); ++k) {
+      rx[k] = g.toMapX(prior.x + c * sx[k] - s * sy[k]);
+      ry[k] = g.toMapY(prior.y + s * sx[k] + c * sy[k]);
+    }
+    for (int ix = -nl; ix <= nl; ++ix) {
+      for (int iy = -nl; iy <= nl; ++iy) {
+        const double ox = ix * step_lin / g.resolution(), oy = iy * step_lin / g.resolution();
+        double sum = 0;
+        for (std::size_t k = 0; k < rx.size(); ++k) sum += g.interpolate(rx[k] + ox, ry[k] + oy);
+        // Prefer the smaller correction among equals (deterministic tie-break by loop order).
+        if (sum > best + 1e-9) {
+          best = sum;
+          best_pose = Pose2D{prior.x + ix * step_lin, prior.y + iy * step_lin, normalizeAngle(th)};
+        }
+      }
+    }
+  }
+  return best_pose;
+}
+
+Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>& odometry) {
+  ++stats_.scans;
+  std::vector<double> px, py;
+  px.reserve(scan.size());
+  py.reserve(scan.size());
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (!scan.valid(i)) continue;
+    const double r = scan.ranges[i];
+    if (r < options_.laser_min_dist || r > options_.laser_max_dist) continue;
+    const double a = scan.angle(i);
+    px.push_back(r * std::cos(a));
+    py.push_back(r * std::sin(a));
+  }
+
+  // The prior.
+  Pose2D prior = pose_;
+  if (options_.use_odometry && odometry && last_odometry_) {
+    prior = pose_.compose(last_odometry_->inverse().compose(*odometry));
+  } else if (options_.constant_velocity_prior && stats_.scans > 2) {
+    prior = pose_.compose(previous_pose_.inverse().compose(pose_));
+  }
+  if (odometry) last_odometry_ = odometry;
+
+  Pose2D estimate = prior;
+  if (have_map_ && px.size() >= 10) {
+    estimate = match(px, py, prior);
+    double s = score(px, py, estimate);
+    if (options_.recovery_enabled) {
+      const double jump = std::hypot(estimate.x - prior.x, estimate.y - prior.y);
+      const double turn = std::abs(normalizeAngle(estimate.theta - prior.theta));
+      const bool implausible = jump > options_.max_jump_linear || turn > options_.max_jump_angular;
+      const bool low = typical_score_ > 0 && s < options_.recovery_score_ratio * typical_score_;
+      if (implausible || low) {
+        ++stats_.poor_matches;
+        const Pose2D coarse = correlativeSearch(px, py, prior);
+        const Pose2D refined = match(px, py, coarse);
+        const double rs = score(px, py, refined);
+        if (rs > s || implausible) {
+          if (rs > s) ++stats_.recoveries;
+          estimate = rs > s ? refined : prior;
+          s = std::max(rs, s);
+        }
+      }
+    }
+    stats_.last_score = s;
+    // Running typical score of good matches (slow, so that one bad scan does not lower it).
+    if (typical_score_ == 0) {
+      typical_score_ = s;
+    } else if (s >= options_.recovery_score_ratio * typical_score_) {
+      typical_score_ = 0.95 * typical_score_ + 0.05 * s;
+    }
+  }
+  previous_pose_ = pose_;
+  pose_ = estimate;
+
+  // Map update after enough motion (always for the first scan).
+  const double moved = std::hypot(pose_.x - last_update_pose_.x, pose_.y - last_update_pose_.y);
+  const double turned = std::abs(normalizeAngle(pose_.theta - last_update_pose_.theta));
+  if (!have_map_ || moved >= options_.map_update_distance_thresh || turned >= options_.map_update_angle_thresh) {
+    for (auto& g : levels_) g->update(scan, pose_, options_.laser_min_dist, options_.laser_max_dist);
+    last_update_pose_ = pose_;
+    have_map_ = true;
+    ++stats_.map_updates;
+  }
+  return pose_;
+}
+
+}  // namespace lidarmap::slam

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <string>
+
+#include "common/result.h"
+
+namespace lidarmap::slam {
+
+// Options of the Hector-style mapper, named like hector_mapping's parameters where they mean the
+// same (defaults as its mapping_default.launch for resolution, its code for the rest), plus the
+// recovery search that hector_mapping does not have. Defaults live here and only here.
+struct HectorOptions {
+  double map_resolution = 0.05;          // m/cell of the finest level (0.02..0.2)
+  int map_multi_res_levels = 3;          // each level half the resolution of the one before
+  double update_factor_free = 0.4;
+  double update_factor_occupied = 0.9;
+  double map_update_distance_thresh = 0.4;  // m moved before the map is updated again
+  double map_update_angle_thresh = 0.9;     // rad turned before the map is updated again
+  double laser_min_dist = 0.4;              // m
+  double laser_max_dist = 30.0;             // m
+  int iterations_fine = 5;    // Gauss-Newton iterations on the finest level
+  int iterations_coarse = 3;  // ... on the coarser levels
+  bool use_odometry = false;  // use the recording's odometry as the prior
+  // Motion prior without odometry: continue the last inter-scan motion (true) or stay (false).
+  bool constant_velocity_prior = true;
+  // Recovery: when a match is poor (score below recovery_score_ratio x the recent typical score)
+  // or jumps implausibly, a correlative search over +-recovery_search_linear m and
+  // +-recovery_search_angular rad on a coarse level finds the basin, then Gauss-Newton refines.
+  bool recovery_enabled = true;
+  double recovery_score_ratio = 0.75;
+  double recovery_search_linear = 0.6;   // m
+  double recovery_search_angular = 0.6;  // rad (34 deg)
+  double max_jump_linear = 0.5;          // m from the prior counts as implausible
+  double max_jump_angular = 0.5;         // rad
+  double no_return_clear_distance = 0.0;  // m; no-return beams clear this far (0: not at all)
+};
+
+// Checks ranges; the message names the option.
+Status validate(const HectorOptions& o);
+// Loads options from a YAML mapping; unknown keys and out-of-range values are rejected with the
+// key named. Keys not given keep their defaults.
+Result<HectorOptions> loadHectorOptions(const std::string& yaml_path);
+Result<HectorOptions> parseHectorOptions(const std::string& yaml_text);
+
+}  // namespace lidarmap::slam
