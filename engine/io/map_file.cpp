@@ -8,9 +8,6 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -18,6 +15,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -109,8 +108,7 @@ class TempFile {
   // Renames the temporary file onto the final path (atomic on POSIX file systems).
   Status commit() {
     if (::rename(temp_.c_str(), final_.c_str()) != 0) {
-      return Status::failure("cannot rename " + temp_ + " to " + final_ + ": " +
-                             errnoText(errno));
+      return Status::failure("cannot rename " + temp_ + " to " + final_ + ": " + errnoText(errno));
     }
     temp_.clear();
     return Status::success();
@@ -136,8 +134,8 @@ void syncDirectory(const fs::path& dir) {
 struct GreyImage {
   int width = 0;
   int height = 0;
-  std::vector<float> grey;        // mean of the colour channels, 0..255
-  std::vector<uint8_t> alpha;     // empty when the image has no alpha channel
+  std::vector<float> grey;     // mean of the colour channels, 0..255
+  std::vector<uint8_t> alpha;  // empty when the image has no alpha channel
   std::vector<std::string> warnings;
 };
 
@@ -246,9 +244,8 @@ ImageResult decodePgm(const std::string& bytes, const std::string& path) {
       long long v = 0;
       if (!tok.next(v)) {
         if (tok.atEnd()) {
-          return fail("PGM sizes that disagree: header says " + size + " = " +
-                      std::to_string(n) + " pixels, file holds " + std::to_string(k) +
-                      " values");
+          return fail("PGM sizes that disagree: header says " + size + " = " + std::to_string(n) +
+                      " pixels, file holds " + std::to_string(k) + " values");
         }
         return fail("malformed P2 pixel value at position " + std::to_string(k));
       }
@@ -268,8 +265,7 @@ ImageResult decodeWithOpenCv(const std::string& bytes, const std::string& path) 
   };
   cv::Mat mat;
   try {
-    const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8UC1,
-                      const_cast<char*>(bytes.data()));
+    const cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
     mat = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
     return fail(std::string("cannot decode image: ") + e.what());
@@ -330,8 +326,8 @@ ImageResult readGreyImage(const std::string& path) {
 // Binary P5 PGM, the format map_saver writes.
 std::string encodePgm(int width, int height, const std::vector<uint8_t>& grey,
                       const std::string& comment) {
-  std::string out = "P5\n# " + comment + "\n" + std::to_string(width) + " " +
-                    std::to_string(height) + "\n255\n";
+  std::string out =
+      "P5\n# " + comment + "\n" + std::to_string(width) + " " + std::to_string(height) + "\n255\n";
   out.append(grey.begin(), grey.end());
   return out;
 }
@@ -454,10 +450,13 @@ void rasterize(const OccupancyMap& map, const MapSaveOptions& o, bool with_alpha
 }
 
 std::string yamlScalar(const std::string& s) {
-  const bool plain =
-      !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
-        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-      }) && s[0] != '-' && s[0] != '.';
+  const bool plain = !s.empty() &&
+                     std::all_of(s.begin(), s.end(),
+                                 [](char c) {
+                                   return std::isalnum(static_cast<unsigned char>(c)) || c == '_' ||
+                                          c == '-' || c == '.';
+                                 }) &&
+                     s[0] != '-' && s[0] != '.';
   if (plain) return s;
   std::string q = "\"";
   for (char c : s) {
@@ -477,8 +476,8 @@ std::string yamlText(const OccupancyMap& map, const MapSaveOptions& o,
     << "origin: [" << formatNumber(map.origin_x) << ", " << formatNumber(map.origin_y) << ", "
     << formatNumber(map.origin_yaw) << "]\n"
     << "negate: 0\n"
-    << "occupied_thresh: "
-    << formatNumber(trinary ? kTrinaryYamlOccupied : o.occupied_thresh) << "\n"
+    << "occupied_thresh: " << formatNumber(trinary ? kTrinaryYamlOccupied : o.occupied_thresh)
+    << "\n"
     << "free_thresh: " << formatNumber(trinary ? kTrinaryYamlFree : o.free_thresh) << "\n";
   return y.str();
 }
@@ -527,9 +526,10 @@ MetaResult parseMetadata(const std::string& yaml_path) {
     return fail(std::string("malformed YAML: ") + e.what());
   }
   if (!root.IsMap()) {
-    return fail("malformed YAML: expected a mapping with keys image, resolution, origin, "
-                "occupied_thresh, free_thresh (and optionally negate, mode), got " +
-                describeNode(root));
+    return fail(
+        "malformed YAML: expected a mapping with keys image, resolution, origin, "
+        "occupied_thresh, free_thresh (and optionally negate, mode), got " +
+        describeNode(root));
   }
 
   std::set<std::string> seen;
@@ -652,8 +652,8 @@ void warnAboutUnknownGrey(const MapMetadata& m, MapLoadOptions::Rules rules, boo
       warnings.push_back(
           "free_thresh " + formatNumber(m.free_thresh) +
           " turns unknown (205) cells into free: map_saver's unknown grey 205 has occupancy "
-          "(255 - 205) / 255 = 0.196, and " + rulesName(rules) +
-          " rules call a cell free when occupancy " + (nav2 ? "<=" : "<") +
+          "(255 - 205) / 255 = 0.196, and " +
+          rulesName(rules) + " rules call a cell free when occupancy " + (nav2 ? "<=" : "<") +
           " free_thresh; use free_thresh 0.196 to keep them unknown");
     } else {
       warnings.push_back("occupied_thresh " + formatNumber(m.occupied_thresh) +
@@ -729,11 +729,11 @@ Status saveMap(const OccupancyMap& map, const std::string& yaml_path,
   rasterize(map, o, with_alpha, grey, alpha);
   Result<std::string> encoded =
       png ? encodePng(map.width, map.height, grey, alpha)
-          : Result<std::string>(encodePgm(map.width, map.height, grey,
-                                                  "CREATOR: lidarmap " +
-                                                      formatFixed3(map.resolution) + " m/pix"));
-  if (!encoded) return Status::failure("cannot save map image " + image.string() + ": " +
-                                       encoded.error());
+          : Result<std::string>(
+                encodePgm(map.width, map.height, grey,
+                          "CREATOR: lidarmap " + formatFixed3(map.resolution) + " m/pix"));
+  if (!encoded)
+    return Status::failure("cannot save map image " + image.string() + ": " + encoded.error());
 
   TempFile image_file, yaml_file;
   if (Status s = image_file.write(image.string(), *encoded); !s) return s;
@@ -757,8 +757,8 @@ Result<LoadedMap> loadMap(const std::string& yaml_path, const MapLoadOptions& op
 
   Result<GreyImage> decoded = readGreyImage(m.image_path);
   if (!decoded) {
-    return Result<LoadedMap>::failure("map " + yaml_path + ": " + decoded.error() +
-                                      " (image: '" + m.image + "')");
+    const std::string named = m.image == m.image_path ? "" : " (image: '" + m.image + "')";
+    return Result<LoadedMap>::failure("map " + yaml_path + ": " + decoded.error() + named);
   }
   const GreyImage& img = *decoded;
 

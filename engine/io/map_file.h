@@ -60,13 +60,13 @@ struct OccupancyMap {
   static constexpr int8_t kFree = 0;
   static constexpr int8_t kOccupied = 100;
 
-  int width = 0;              // cells
-  int height = 0;             // cells
-  double resolution = 0.05;   // metres per cell
-  double origin_x = 0.0;      // metres, world frame: the outer corner of cell (0, 0)
+  int width = 0;             // cells
+  int height = 0;            // cells
+  double resolution = 0.05;  // metres per cell
+  double origin_x = 0.0;     // metres, world frame: the outer corner of cell (0, 0)
   double origin_y = 0.0;
-  double origin_yaw = 0.0;    // radians; the grid is rotated by it about the origin
-  std::vector<int8_t> data;   // width * height
+  double origin_yaw = 0.0;   // radians; the grid is rotated by it about the origin
+  std::vector<int8_t> data;  // width * height
 
   bool contains(int x, int y) const { return x >= 0 && y >= 0 && x < width && y < height; }
   std::size_t index(int x, int y) const {

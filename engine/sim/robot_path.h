@@ -1,11 +1,14 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "geometry/pose2d.h"
 
 namespace lidarmap::sim {
+
+class World;
 
 // A robot path through waypoints driven at a constant linear speed, turning on the spot at each
 // waypoint at a constant angular speed (as a differential-drive robot would). A path with one
@@ -25,12 +28,33 @@ class RobotPath {
   // Total time to drive the path, s.
   double duration() const { return total_time_; }
   bool empty() const { return waypoints_.empty(); }
+  // The waypoints as given (without the closing one of a loop), world metres.
+  const std::vector<Waypoint>& waypoints() const { return waypoints_; }
+  // The pose at t = 0: the first waypoint with the initial heading.
+  Pose2D startPose() const { return poseAt(0.0); }
 
   // A standing robot at the given pose.
   static RobotPath stationary(const Pose2D& p);
   // The default path of a built-in world (a tour with revisits), or a stationary robot at the
   // origin for worlds without one.
   static RobotPath builtinFor(const std::string& world_name);
+  // The path to simulate in `world`: builtinFor(name) for the built-in worlds (the tours of
+  // "lab", "corridor" and "room"; "wall" stands at the origin), else a six-minute
+  // explore(world, 360 s, seed) with clearance 0.5 m, or the widest of 0.4, 0.3, 0.25 and 0.2 m
+  // that leaves half the area 0.2 m does (small arenas such as the TurtleBot3 world).
+  static RobotPath forWorld(const World& world, uint64_t seed = 1);
+  // A mapping run through any world: from a start in free space (the origin when it has the
+  // clearance, else the free cell nearest the middle of the largest free area) to goals drawn
+  // from `seed` that favour places not yet driven past, each reached by the cheapest grid path
+  // (which prefers keeping clear of obstacles) straightened where the clearance allows, until
+  // the run has lasted `duration_s` (s); then back to the start, closing the loop, so the path
+  // lasts at least duration_s and usually a little more. Every point of the path keeps
+  // `clearance` (m) from obstacles, unknown map space and the map's edge; the robot drives at
+  // `speed` (m/s) and turns in place at `turn_rate` (rad/s), facing its first leg at t = 0.
+  // Throws std::invalid_argument on a bad argument and std::runtime_error when the world has no
+  // free space with that clearance.
+  static RobotPath explore(const World& world, double duration_s, uint64_t seed,
+                           double clearance = 0.5, double speed = 0.4, double turn_rate = 0.8);
 
  private:
   struct Leg {

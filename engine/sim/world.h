@@ -62,6 +62,8 @@ class World {
   static World fromSpec(const std::string& spec);
 
  private:
+  // Reads the raster (occupied and unknown pixels) to build its distance transform.
+  friend class ClearanceGrid;
   struct Raster;
   // Uniform-grid index over segments_ and circles_, built on the first raycast after a change
   // and shared (immutable) between copies; raycast() may run on several threads at once.

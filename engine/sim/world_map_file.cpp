@@ -162,14 +162,22 @@ MapYaml parseMapYaml(const std::string& path) {
   return m;
 }
 
-// Whether a pixel is an obstacle, following map_server: occupancy p = 1 - v/maxval (v/maxval when
-// negated) in trinary and scale modes, occupied when p > occupied_thresh; in raw mode the pixel is
-// the occupancy in percent (0..100; other values are unknown).
-bool pixelOccupied(uint8_t v, int maxval, const MapYaml& m) {
-  if (m.mode == MapMode::kRaw) return v <= 100 && v > 100.0 * m.occupied_thresh;
+// What a pixel is, following map_server: occupancy p = 1 - v/maxval (v/maxval when negated) in
+// trinary and scale modes, occupied when p > occupied_thresh; in raw mode the pixel is the
+// occupancy in percent (0..100; other values are unknown). A pixel is free when p < free_thresh
+// (in raw mode: a value below 100 * free_thresh), unknown otherwise.
+enum class PixelState { kFree, kOccupied, kUnknown };
+
+PixelState pixelState(uint8_t v, int maxval, const MapYaml& m) {
+  if (m.mode == MapMode::kRaw) {
+    if (v > 100) return PixelState::kUnknown;
+    if (v > 100.0 * m.occupied_thresh) return PixelState::kOccupied;
+    return v < 100.0 * m.free_thresh ? PixelState::kFree : PixelState::kUnknown;
+  }
   const double shade = static_cast<double>(v) / static_cast<double>(maxval);
   const double p = m.negate ? shade : 1.0 - shade;
-  return p > m.occupied_thresh;
+  if (p > m.occupied_thresh) return PixelState::kOccupied;
+  return p < m.free_thresh ? PixelState::kFree : PixelState::kUnknown;
 }
 
 }  // namespace
@@ -225,12 +233,15 @@ World World::fromMapFile(const std::string& yaml_path) {
   raster->origin_y = m.origin_y;
   raster->origin_yaw = m.origin_yaw;
   raster->occupied.assign(img.pixels.size(), 0);
+  raster->unknown.assign(img.pixels.size(), 0);
   for (int row = 0; row < img.height; ++row) {
     const int j = img.height - 1 - row;  // image row 0 is the top of the map
     for (int col = 0; col < img.width; ++col) {
-      raster->occupied[static_cast<std::size_t>(j) * static_cast<std::size_t>(img.width) +
-                       static_cast<std::size_t>(col)] =
-          pixelOccupied(img.at(col, row), img.maxval, m) ? 1 : 0;
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(img.width) +
+                            static_cast<std::size_t>(col);
+      const PixelState state = pixelState(img.at(col, row), img.maxval, m);
+      raster->occupied[k] = state == PixelState::kOccupied ? 1 : 0;
+      raster->unknown[k] = state == PixelState::kUnknown ? 1 : 0;
     }
   }
 

@@ -17,6 +17,10 @@ struct World::Raster {
   GridFrame grid;  // in the raster frame: x0 = y0 = 0, cell = resolution
   double origin_x = 0.0, origin_y = 0.0, origin_yaw = 0.0;  // raster frame in the world, m/rad
   std::vector<uint8_t> occupied;  // grid.nx * grid.ny, row j = raster row (bottom first)
+  // Same layout: 1 where map_server would call the pixel neither free nor occupied (unknown, or
+  // a scaled occupancy between the thresholds). The simulator's beams pass through such pixels;
+  // the planner (ClearanceGrid) treats them as blocked.
+  std::vector<uint8_t> unknown;
 
   bool isOccupied(int i, int j) const {
     return occupied[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.nx) +

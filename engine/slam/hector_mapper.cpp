@@ -11,6 +11,8 @@ HectorMapper::HectorMapper(HectorOptions options) : options_(std::move(options))
   g.update_factor_free = options_.update_factor_free;
   g.update_factor_occupied = options_.update_factor_occupied;
   g.no_return_clear_distance = options_.no_return_clear_distance;
+  g.max_cells = options_.max_map_cells;
+  g.endpoint_connect_distance = options_.endpoint_connect_distance;
   double res = options_.map_resolution;
   for (int l = 0; l < options_.map_multi_res_levels; ++l) {
     levels_.push_back(std::make_unique<OccupancyGrid>(res, 20.0, g));
@@ -19,8 +21,10 @@ HectorMapper::HectorMapper(HectorOptions options) : options_(std::move(options))
 }
 
 Pose2D HectorMapper::gaussNewton(const OccupancyGrid& g, const std::vector<double>& px,
-                                 const std::vector<double>& py, Pose2D pose, int iterations) const {
+                                 const std::vector<double>& py, Pose2D pose, int iterations,
+                                 const Pose2D& prior) const {
   const double inv_res = 1.0 / g.resolution();
+  const bool project = project_ && nx_.size() == px.size();
   for (int it = 0; it < iterations; ++it) {
     Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
@@ -32,12 +36,26 @@ Pose2D HectorMapper::gaussNewton(const OccupancyGrid& g, const std::vector<doubl
       const double m = g.interpolate(g.toMapX(wx), g.toMapY(wy), &dx, &dy);
       dx *= inv_res;  // per metre
       dy *= inv_res;
+      if (project && (nx_[k] != 0.0 || ny_[k] != 0.0)) {
+        const double wnx = c * nx_[k] - s * ny_[k], wny = s * nx_[k] + c * ny_[k];
+        const double along = dx * wnx + dy * wny;
+        dx = along * wnx;
+        dy = along * wny;
+      }
       const double r = 1.0 - m;
       const double dtheta = dx * (-s * px[k] - c * py[k]) + dy * (c * px[k] - s * py[k]);
       const Eigen::Vector3d J(dx, dy, dtheta);
       H.noalias() += J * J.transpose();
       b.noalias() += J * r;
     }
+    // The motion prior: (xi - prior)^T W (xi - prior) added to the cost.
+    const double wl = options_.prior_weight_linear, wa = options_.prior_weight_angular;
+    H(0, 0) += wl;
+    H(1, 1) += wl;
+    H(2, 2) += wa;
+    b.x() += wl * (prior.x - pose.x);
+    b.y() += wl * (prior.y - pose.y);
+    b.z() += wa * normalizeAngle(prior.theta - pose.theta);
     if (H.determinant() < 1e-12) break;  // no structure to match against
     const Eigen::Vector3d d = H.ldlt().solve(b);
     if (!d.allFinite()) break;
@@ -49,10 +67,55 @@ Pose2D HectorMapper::gaussNewton(const OccupancyGrid& g, const std::vector<doubl
   return pose;
 }
 
-Pose2D HectorMapper::match(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& start) const {
+void HectorMapper::computeNormals(const std::vector<double>& px, const std::vector<double>& py) {
+  const std::size_t n = px.size();
+  nx_.assign(n, 0.0);
+  ny_.assign(n, 0.0);
+  // Neighbours on one surface may be far apart where a wall is seen at a grazing angle (0.9 m at
+  // 10 m range past a wall 1 m to the side): collinearity, not the gap, decides.
+  const double max_gap = 2.0;  // m
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    const double ax = px[k + 1] - px[k - 1], ay = py[k + 1] - py[k - 1];
+    const double d1 = std::hypot(px[k] - px[k - 1], py[k] - py[k - 1]);
+    const double d2 = std::hypot(px[k + 1] - px[k], py[k + 1] - py[k]);
+    const double len = std::hypot(ax, ay);
+    if (d1 > max_gap || d2 > max_gap || len < 1e-6) continue;
+    // The three points must be nearly collinear to define a surface.
+    const double cross = std::abs((px[k] - px[k - 1]) * ay - (py[k] - py[k - 1]) * ax) / len;
+    if (cross > 0.03) continue;
+    nx_[k] = -ay / len;
+    ny_[k] = ax / len;
+  }
+}
+
+double HectorMapper::translationalConditioning(const std::vector<double>& px, const std::vector<double>& py,
+                                               const Pose2D& pose) const {
+  const OccupancyGrid& g = *levels_[0];
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  double a = 0, b = 0, d = 0;  // [[a, b], [b, d]]
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    if (nx_[k] == 0.0 && ny_[k] == 0.0) continue;
+    double dx, dy;
+    g.interpolate(g.toMapX(pose.x + c * px[k] - s * py[k]), g.toMapY(pose.y + s * px[k] + c * py[k]), &dx, &dy);
+    const double wnx = c * nx_[k] - s * ny_[k], wny = s * nx_[k] + c * ny_[k];
+    const double along = dx * wnx + dy * wny;
+    const double gx = along * wnx, gy = along * wny;
+    a += gx * gx;
+    b += gx * gy;
+    d += gy * gy;
+  }
+  const double tr = a + d, det = a * d - b * b;
+  const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
+  const double lmax = tr / 2 + disc, lmin = tr / 2 - disc;
+  return lmax > 0 ? std::max(0.0, lmin) / lmax : 0.0;
+}
+
+Pose2D HectorMapper::match(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& start,
+                           const std::optional<Pose2D>& prior) const {
   Pose2D p = start;
+  const Pose2D anchor = prior.value_or(start);
   for (int l = levels() - 1; l >= 0; --l) {
-    p = gaussNewton(*levels_[l], px, py, p, l == 0 ? options_.iterations_fine : options_.iterations_coarse);
+    p = gaussNewton(*levels_[l], px, py, p, l == 0 ? options_.iterations_fine : options_.iterations_coarse, anchor);
   }
   return p;
 }
@@ -127,6 +190,8 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
     py.push_back(r * std::sin(a));
   }
 
+  computeNormals(px, py);
+
   // The prior.
   Pose2D prior = pose_;
   if (options_.use_odometry && odometry && last_odometry_) {
@@ -138,7 +203,15 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
 
   Pose2D estimate = prior;
   if (have_map_ && px.size() >= 10) {
+    project_ = false;
     estimate = match(px, py, prior);
+    if (options_.normal_projection && translationalConditioning(px, py, estimate) < options_.degeneracy_ratio) {
+      // Featureless along one direction: let the motion prior, not the map's texture, decide it.
+      project_ = true;
+      estimate = match(px, py, prior);
+      project_ = false;
+      ++stats_.degenerate;
+    }
     double s = score(px, py, estimate);
     if (options_.recovery_enabled) {
       const double jump = std::hypot(estimate.x - prior.x, estimate.y - prior.y);
@@ -148,12 +221,19 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
       if (implausible || low) {
         ++stats_.poor_matches;
         const Pose2D coarse = correlativeSearch(px, py, prior);
-        const Pose2D refined = match(px, py, coarse);
+        const Pose2D refined = match(px, py, coarse, coarse);
         const double rs = score(px, py, refined);
-        if (rs > s || implausible) {
-          if (rs > s) ++stats_.recoveries;
-          estimate = rs > s ? refined : prior;
-          s = std::max(rs, s);
+        // The recovered pose must lie within the searched window (plus a little refinement).
+        const bool refined_ok =
+            std::hypot(refined.x - prior.x, refined.y - prior.y) <= options_.recovery_search_linear + 0.2 &&
+            std::abs(normalizeAngle(refined.theta - prior.theta)) <= options_.recovery_search_angular + 0.1;
+        if (refined_ok && rs > s) {
+          ++stats_.recoveries;
+          estimate = refined;
+          s = rs;
+        } else if (implausible) {
+          estimate = prior;  // neither is credible: trust the motion model for this scan
+          s = score(px, py, prior);
         }
       }
     }

@@ -17,6 +17,7 @@ struct HectorStats {
   uint64_t map_updates = 0;
   uint64_t poor_matches = 0;  // matches judged poor (low score or implausible jump)
   uint64_t recoveries = 0;    // poor matches the correlative search improved
+  uint64_t degenerate = 0;    // scans matched with normal projection (featureless along a direction)
   double last_score = 0;      // mean occupancy at the scan endpoints after the match (0..1)
 };
 
@@ -41,13 +42,24 @@ class HectorMapper {
   const HectorOptions& options() const { return options_; }
 
   // Matches `points` (laser frame, m) to the map starting from `start`; exposed for tests.
-  Pose2D match(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& start) const;
+  // `prior` anchors the directions the scan leaves unconstrained (defaults to `start`).
+  Pose2D match(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& start,
+               const std::optional<Pose2D>& prior = std::nullopt) const;
   // Mean occupancy probability at the points' cells on level `level` (0..1).
   double score(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& pose, int level = 0) const;
 
  private:
   Pose2D gaussNewton(const OccupancyGrid& g, const std::vector<double>& px, const std::vector<double>& py,
-                     Pose2D pose, int iterations) const;
+                     Pose2D pose, int iterations, const Pose2D& prior) const;
+  // Unit surface normals of the scan points (laser frame) from their neighbours; (0, 0) where the
+  // neighbourhood gives no surface.
+  void computeNormals(const std::vector<double>& px, const std::vector<double>& py);
+  // lambda_min / lambda_max of the translational information the scan's surfaces give (map
+  // gradients projected on the scan normals, finest level): near 0 in a featureless corridor.
+  double translationalConditioning(const std::vector<double>& px, const std::vector<double>& py,
+                                   const Pose2D& pose) const;
+  bool project_ = false;  // match() projects gradients on the normals (degenerate scans only)
+  std::vector<double> nx_, ny_;  // normals of the scan being processed (match() uses them)
   Pose2D correlativeSearch(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& prior) const;
 
   const HectorOptions options_;

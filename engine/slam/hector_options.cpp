@@ -27,6 +27,11 @@ Status validate(const HectorOptions& o) {
   if (!(o.max_jump_linear > 0)) return bad("max_jump_linear", "must be > 0");
   if (!(o.max_jump_angular > 0)) return bad("max_jump_angular", "must be > 0");
   if (!(o.no_return_clear_distance >= 0)) return bad("no_return_clear_distance", "must be >= 0");
+  if (!(o.prior_weight_linear >= 0)) return bad("prior_weight_linear", "must be >= 0");
+  if (!(o.prior_weight_angular >= 0)) return bad("prior_weight_angular", "must be >= 0");
+  if (!(o.degeneracy_ratio >= 0 && o.degeneracy_ratio <= 1)) return bad("degeneracy_ratio", "must be 0..1");
+  if (!(o.max_map_cells >= 1e4)) return bad("max_map_cells", "must be >= 10000");
+  if (!(o.endpoint_connect_distance >= 0 && o.endpoint_connect_distance <= 2)) return bad("endpoint_connect_distance", "must be 0..2 m");
   return Status::success();
 }
 
@@ -60,6 +65,12 @@ Result<HectorOptions> parseHectorOptions(const std::string& text) {
       {"max_jump_linear", [&](const YAML::Node& n) { o.max_jump_linear = n.as<double>(); }},
       {"max_jump_angular", [&](const YAML::Node& n) { o.max_jump_angular = n.as<double>(); }},
       {"no_return_clear_distance", [&](const YAML::Node& n) { o.no_return_clear_distance = n.as<double>(); }},
+      {"prior_weight_linear", [&](const YAML::Node& n) { o.prior_weight_linear = n.as<double>(); }},
+      {"prior_weight_angular", [&](const YAML::Node& n) { o.prior_weight_angular = n.as<double>(); }},
+      {"max_map_cells", [&](const YAML::Node& n) { o.max_map_cells = n.as<double>(); }},
+      {"normal_projection", [&](const YAML::Node& n) { o.normal_projection = n.as<bool>(); }},
+      {"degeneracy_ratio", [&](const YAML::Node& n) { o.degeneracy_ratio = n.as<double>(); }},
+      {"endpoint_connect_distance", [&](const YAML::Node& n) { o.endpoint_connect_distance = n.as<double>(); }},
   };
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();

@@ -33,6 +33,24 @@ struct HectorOptions {
   double max_jump_linear = 0.5;          // m from the prior counts as implausible
   double max_jump_angular = 0.5;         // rad
   double no_return_clear_distance = 0.0;  // m; no-return beams clear this far (0: not at all)
+  // Weight of the motion prior in the Gauss-Newton normal equations (per m^2 and per rad^2).
+  // Small against what a scan with structure contributes (~1e4..1e6), it only decides the
+  // directions the scan does not constrain, such as along a featureless corridor, where plain
+  // Gauss-Newton takes steps from noise. 0 disables it (plain hector_mapping).
+  double prior_weight_linear = 50.0;
+  double prior_weight_angular = 100.0;
+  // The grid stops growing beyond this many cells per level (a runaway estimate must not eat the
+  // machine's memory); 64 M cells = 400 m x 400 m at 0.05 m.
+  double max_map_cells = 64e6;
+  // For scans that constrain one direction poorly (translational conditioning below
+  // degeneracy_ratio, as in a featureless corridor), project each point's map gradient onto the
+  // surface normal estimated from its neighbours in the scan (as point-to-line ICP does): the
+  // map's cell-level texture along the walls then exerts no pull along them (it pins plain
+  // Hector), and the motion prior decides that direction. Rich scenes keep the full gradients.
+  bool normal_projection = true;
+  double degeneracy_ratio = 0.05;
+  // Neighbouring endpoints closer than this are joined by an occupied line in the map (m; 0 off).
+  double endpoint_connect_distance = 0.3;
 };
 
 // Checks ranges; the message names the option.

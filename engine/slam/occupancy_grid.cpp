@@ -57,13 +57,13 @@ void OccupancyGrid::setLogOdds(int i, int j, float v) {
   prob_[index(i, j)] = toProbability(v);
 }
 
-void OccupancyGrid::ensureContains(double x0, double y0, double x1, double y1) {
+bool OccupancyGrid::ensureContains(double x0, double y0, double x1, double y1) {
   const double margin = 2.0;  // m
   const int i0 = static_cast<int>(std::floor(toMapX(x0 - margin)));
   const int j0 = static_cast<int>(std::floor(toMapY(y0 - margin)));
   const int i1 = static_cast<int>(std::ceil(toMapX(x1 + margin)));
   const int j1 = static_cast<int>(std::ceil(toMapY(y1 + margin)));
-  if (i0 >= 0 && j0 >= 0 && i1 < width_ && j1 < height_) return;
+  if (i0 >= 0 && j0 >= 0 && i1 < width_ && j1 < height_) return true;
   // Grow by at least half the current size in each direction that needs it (amortised O(1)).
   const int grow_left = i0 < 0 ? roundUpBlock(std::max(-i0, width_ / 2)) : 0;
   const int grow_down = j0 < 0 ? roundUpBlock(std::max(-j0, height_ / 2)) : 0;
@@ -71,6 +71,10 @@ void OccupancyGrid::ensureContains(double x0, double y0, double x1, double y1) {
   const int grow_up = j1 >= height_ ? roundUpBlock(std::max(j1 - height_ + 1, height_ / 2)) : 0;
   const int nw = width_ + grow_left + grow_right;
   const int nh = height_ + grow_down + grow_up;
+  if (static_cast<double>(nw) * nh > options_.max_cells) {
+    ++refused_growths_;
+    return false;
+  }
   std::vector<float> cells(static_cast<std::size_t>(nw) * nh, 0.0f);
   std::vector<float> prob(cells.size(), 0.5f);
   for (int j = 0; j < height_; ++j) {
@@ -87,6 +91,7 @@ void OccupancyGrid::ensureContains(double x0, double y0, double x1, double y1) {
   height_ = nh;
   origin_x_ -= grow_left * resolution_;
   origin_y_ -= grow_down * resolution_;
+  return true;
 }
 
 void OccupancyGrid::markCell(int i, int j, float delta, bool occupied) {
@@ -124,38 +129,56 @@ void OccupancyGrid::update(const LaserScan& scan, const Pose2D& pose, double min
   }
   const double sx = toMapX(pose.x), sy = toMapY(pose.y);
   const int si = static_cast<int>(std::floor(sx)), sj = static_cast<int>(std::floor(sy));
+  const double connect = options_.endpoint_connect_distance;
+  bool have_prev = false;
+  int pi = 0, pj = 0;
+  double pxw = 0, pyw = 0;
   for (std::size_t b = 0; b < scan.size(); ++b) {
     const double r = scan.ranges[b];
     const bool hit = scan.valid(b) && r >= min_range && r <= max_range;
     const double len = hit ? r : (clear > 0 && !(scan.valid(b) && r < min_range) ? clear : 0.0);
-    if (len <= 0) continue;
+    if (len <= 0) {
+      have_prev = false;
+      continue;
+    }
     const double a = pose.theta + scan.angle(b);
     const double ex = sx + len * std::cos(a) / resolution_;
     const double ey = sy + len * std::sin(a) / resolution_;
     const int ei = static_cast<int>(std::floor(ex)), ej = static_cast<int>(std::floor(ey));
-    // Bresenham from the sensor cell to the endpoint cell (exclusive): free.
-    int i = si, j = sj;
-    const int di = std::abs(ei - si), dj = std::abs(ej - sj);
-    const int step_i = ei > si ? 1 : -1, step_j = ej > sj ? 1 : -1;
-    int err = di - dj;
-    while (i != ei || j != ej) {
-      markCell(i, j, free_delta_, false);
-      const int e2 = 2 * err;
-      if (e2 > -dj) {
-        err -= dj;
-        i += step_i;
+    markLine(si, sj, ei, ej, free_delta_, false, false);  // free up to the endpoint (exclusive)
+    markCell(ei, ej, hit ? occ_delta_ : free_delta_, hit);
+    if (hit && connect > 0) {
+      const double wx = ex * resolution_, wy = ey * resolution_;
+      if (have_prev && std::hypot(wx - pxw, wy - pyw) < connect) {
+        markLine(pi, pj, ei, ej, occ_delta_, true, false);
       }
-      if (e2 < di) {
-        err += di;
-        j += step_j;
-      }
-    }
-    if (hit) {
-      markCell(ei, ej, occ_delta_, true);
+      have_prev = true;
+      pi = ei, pj = ej, pxw = wx, pyw = wy;
     } else {
-      markCell(ei, ej, free_delta_, false);
+      have_prev = false;
     }
   }
+}
+
+void OccupancyGrid::markLine(int i0, int j0, int i1, int j1, float delta, bool occupied, bool last) {
+  // Bresenham from (i0, j0) towards (i1, j1).
+  int i = i0, j = j0;
+  const int di = std::abs(i1 - i0), dj = std::abs(j1 - j0);
+  const int step_i = i1 > i0 ? 1 : -1, step_j = j1 > j0 ? 1 : -1;
+  int err = di - dj;
+  while (i != i1 || j != j1) {
+    markCell(i, j, delta, occupied);
+    const int e2 = 2 * err;
+    if (e2 > -dj) {
+      err -= dj;
+      i += step_i;
+    }
+    if (e2 < di) {
+      err += di;
+      j += step_j;
+    }
+  }
+  if (last) markCell(i1, j1, delta, occupied);
 }
 
 double OccupancyGrid::interpolate(double mx, double my, double* dx, double* dy) const {

@@ -15,6 +15,11 @@ struct GridUpdateOptions {
   // No-return beams clear up to this distance (m) along the beam; 0 = they do not clear.
   double no_return_clear_distance = 0.0;
   double log_odds_limit = 15.0;  // |log-odds| is clamped so that a cell can still change its mind
+  double max_cells = 64e6;       // the grid does not grow beyond this; cells outside are not updated
+  // Neighbouring beams' endpoints closer than this (m) are joined by an occupied line: a wall seen
+  // at a grazing angle is then a wall in the map, not a row of dots that the free rays between
+  // them erode. 0 = endpoints only (hector_mapping).
+  double endpoint_connect_distance = 0.3;
 };
 
 // A 2D occupancy grid in log-odds, in the map frame (metres). Cell (i, j) covers
@@ -54,8 +59,10 @@ class OccupancyGrid {
   // gradient (per cell). Hector's M(P) and dM/dP. Outside the grid: 0.5 ... treated as unknown.
   double interpolate(double mx, double my, double* dx = nullptr, double* dy = nullptr) const;
 
-  // Grows the grid so that the world box [x0, x1] x [y0, y1] plus a margin is inside.
-  void ensureContains(double x0, double y0, double x1, double y1);
+  // Grows the grid so that the world box [x0, x1] x [y0, y1] plus a margin is inside. Returns false
+  // (and does not grow) when that would exceed max_cells.
+  bool ensureContains(double x0, double y0, double x1, double y1);
+  uint64_t refusedGrowths() const { return refused_growths_; }
 
   // Direct cell access (tests, copying between grids).
   void setLogOdds(int i, int j, float v);
@@ -63,6 +70,8 @@ class OccupancyGrid {
  private:
   std::size_t index(int i, int j) const { return static_cast<std::size_t>(j) * width_ + i; }
   void markCell(int i, int j, float delta, bool occupied);
+  // Marks the cells of the line from (i0, j0) to (i1, j1); the end cell too when `last`.
+  void markLine(int i0, int j0, int i1, int j1, float delta, bool occupied, bool last);
 
   double resolution_;
   GridUpdateOptions options_;
@@ -74,6 +83,7 @@ class OccupancyGrid {
   std::vector<uint32_t> stamp_;  // last update pass that touched the cell (once-per-scan rule)
   std::vector<uint8_t> marked_occupied_;  // the cell was marked occupied in the current pass
   uint32_t pass_ = 0;
+  uint64_t refused_growths_ = 0;
 };
 
 }  // namespace lidarmap::slam
