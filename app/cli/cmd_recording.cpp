@@ -114,7 +114,7 @@ int runSimulate(const std::vector<std::string>& argv) {
   }
   const std::string world_spec = a.get("world", "lab");
   sim::World world = sim::World::fromSpec(world_spec);
-  sim::RobotPath path = sim::RobotPath::builtinFor(world.name());
+  sim::RobotPath path = sim::RobotPath::forWorld(world);
   sim::SimOptions so;
   so.seed = static_cast<uint64_t>(a.getInt("seed", 1, 0, 1L << 40));
   so.people = static_cast<int>(a.getInt("people", 0, 0, 20));

@@ -87,7 +87,7 @@ Lms100Emulator::Lms100Emulator(EmulatorOptions options) : options_(std::move(opt
     options_.config = configOf(options_.recording->scans.front().scan);
   }
   sim::World world = sim::World::fromSpec(options_.world);
-  sim::RobotPath path = sim::RobotPath::builtinFor(world.name());
+  sim::RobotPath path = sim::RobotPath::forWorld(world);
   scanner_ = std::make_unique<sim::SimulatedScanner>(std::move(world), std::move(path), options_.sim);
 }
 

@@ -45,14 +45,15 @@ class RobotPath {
   static RobotPath forWorld(const World& world, uint64_t seed = 1);
   // A mapping run through any world: from a start in free space (the origin when it has the
   // clearance, else the free cell nearest the middle of the largest free area) to goals drawn
-  // from `seed` that favour places not yet driven past, each reached by the cheapest grid path
-  // (which prefers keeping clear of obstacles) straightened where the clearance allows, until
-  // the run has lasted `duration_s` (s); then back to the start, closing the loop, so the path
-  // lasts at least duration_s and usually a little more. Every point of the path keeps
-  // `clearance` (m) from obstacles, unknown map space and the map's edge; the robot drives at
-  // `speed` (m/s) and turns in place at `turn_rate` (rad/s), facing its first leg at t = 0.
-  // Throws std::invalid_argument on a bad argument and std::runtime_error when the world has no
-  // free space with that clearance.
+  // from `seed` that favour ground not yet driven over, each reached by the cheapest grid path
+  // (which keeps clear of obstacles and prefers new ground) straightened where the clearance
+  // allows, for as long as the way home still fits in `duration_s` (s); then back to the start,
+  // closing the loop. The path lasts at least duration_s, and a few per cent more (up to 7% on
+  // the Nav2 maps); with duration_s <= 0 the robot stands at the start. Every point of the path
+  // keeps `clearance` (m) from obstacles, unknown map space and the map's edge; the robot drives
+  // at `speed` (m/s) and turns in place at `turn_rate` (rad/s), facing its first leg at t = 0.
+  // Deterministic for a given seed. Throws std::invalid_argument on a bad argument and
+  // std::runtime_error when the world has no free space with that clearance.
   static RobotPath explore(const World& world, double duration_s, uint64_t seed,
                            double clearance = 0.5, double speed = 0.4, double turn_rate = 0.8);
 
