@@ -1,14 +1,22 @@
 #include "mapping_worker.h"
 
+#include <QDir>
+#include <QFileInfo>
 #include <QTimer>
 #include <exception>
+#include <stdexcept>
 #include <utility>
+
+#include "io/map_file.h"
+#include "session/recording_player.h"
+#include "session/recording_source.h"
 
 namespace lidarmap::app {
 
 namespace {
 constexpr qint64 kPublishIntervalMs = (1000 + MappingWorker::kMaxPublishHz - 1) /
                                       MappingWorker::kMaxPublishHz;  // 34 ms: at most 30 Hz
+constexpr double kProgressStep = 0.02;  // report reading progress in steps of 2 %
 }  // namespace
 
 void MappingWorker::registerMetaTypes() {
@@ -20,7 +28,6 @@ void MappingWorker::registerMetaTypes() {
 MappingWorker::MappingWorker(SourceFactory factory, QObject* parent)
     : QObject(parent), factory_(std::move(factory)), timer_(new QTimer(this)) {
   registerMetaTypes();
-  if (!factory_) factory_ = [](const session::SourceSpec& s) { return session::makeSource(s); };
   timer_->setInterval(0);
   connect(timer_, &QTimer::timeout, this, &MappingWorker::pump);
 }
@@ -30,12 +37,36 @@ MappingWorker::~MappingWorker() {
   session_.reset();  // stops the source and joins its threads
 }
 
-void MappingWorker::connectToSource(const session::SourceSpec& spec) {
+std::unique_ptr<session::ScanSource> MappingWorker::makeDefaultSource(
+    const session::SourceSpec& spec, uint64_t request) {
+  if (spec.kind != session::SourceSpec::Kind::kRecording) return session::makeSource(spec);
+  const QString path = QString::fromStdString(spec.path);
+  session::RecordingSourceOptions o;
+  o.speed = spec.speed;
+  double reported = -1.0;
+  o.progress = [this, request, path, &reported](double fraction) {
+    if (stale(request)) return false;
+    if (fraction >= reported + kProgressStep || fraction >= 1.0) {
+      reported = fraction;
+      emit openProgress(path, fraction);
+    }
+    return true;
+  };
+  emit openProgress(path, 0.0);
+  auto player = session::openRecordingSource(spec.path, o);
+  if (!player) throw std::runtime_error(player.error());
+  return std::move(player).value();
+}
+
+void MappingWorker::connectToSource(const session::SourceSpec& spec, uint64_t request) {
+  if (stale(request)) return;  // a newer request is queued behind this one
   closeSession();
+  retained_map_.reset();  // the new source starts a new map
   std::unique_ptr<session::ScanSource> source;
   try {
-    source = factory_(spec);
+    source = factory_ ? factory_(spec) : makeDefaultSource(spec, request);
   } catch (const std::exception& e) {
+    if (stale(request)) return;  // cancelled for a newer request, which will answer
     emit sourceFailed(QString::fromStdString(e.what()));
     return;
   }
@@ -43,7 +74,7 @@ void MappingWorker::connectToSource(const session::SourceSpec& spec) {
     emit sourceFailed(tr("No scan source for \"%1\"").arg(QString::fromStdString(spec.text())));
     return;
   }
-  session_ = std::make_unique<session::MappingSession>(std::move(source));
+  session_ = std::make_unique<session::MappingSession>(std::move(source), session_options_);
   const Status s = session_->start();
   publish(true);
   if (!s) {
@@ -56,7 +87,8 @@ void MappingWorker::connectToSource(const session::SourceSpec& spec) {
 }
 
 void MappingWorker::disconnectSource() {
-  if (!session_) return;
+  // Also without a session (e.g. a recording whose reading this request cancelled): the caller
+  // learns that nothing is open.
   closeSession();
   emit sourceStopped();
 }
@@ -65,8 +97,68 @@ void MappingWorker::closeSession() {
   timer_->stop();
   if (!session_) return;
   session_->stop();
-  publish(true);  // the final counts, with the source's "disconnected" state
+  publish(true);  // the final counts and map, with the source's "disconnected" state
+  retained_map_ = session_->snapshot()->map;
   session_.reset();
+}
+
+void MappingWorker::setReplaySpeed(double speed) {
+  if (!session_) return;
+  if (session::RecordingPlayer* player = session_->recordingPlayer()) player->setSpeed(speed);
+}
+
+void MappingWorker::saveMap(const QString& yaml_path) {
+  const QString shown = QDir::toNativeSeparators(yaml_path);
+  Result<io::OccupancyMap> map = Result<io::OccupancyMap>::failure("");
+  if (session_) {
+    map = session_->currentMap();
+  } else if (retained_map_) {
+    map = session::cropToKnown(*retained_map_, session::kSavedMapMargin);
+  } else {
+    map = Result<io::OccupancyMap>::failure("nothing has been mapped yet");
+  }
+  if (!map) {
+    emit mapSaved(yaml_path, false,
+                  tr("There is no map to save: %1.").arg(QString::fromStdString(map.error())),
+                  QSize(), 0.0);
+    return;
+  }
+  const Status s = io::saveMap(*map, yaml_path.toStdString());
+  const QSize cells(map->width, map->height);
+  if (!s) {
+    emit mapSaved(yaml_path, false, QString::fromStdString(s.error()), cells, map->resolution);
+    return;
+  }
+  const QFileInfo info(yaml_path);
+  emit mapSaved(yaml_path, true,
+                tr("Saved the map (%1 \u00d7 %2 cells, %3 \u00d7 %4 m at %5 cm) to %6 and %7.pgm")
+                    .arg(map->width)
+                    .arg(map->height)
+                    .arg(map->width * map->resolution, 0, 'f', 1)
+                    .arg(map->height * map->resolution, 0, 'f', 1)
+                    .arg(map->resolution * 100.0, 0, 'g', 3)
+                    .arg(shown, info.completeBaseName()),
+                cells, map->resolution);
+}
+
+void MappingWorker::resetMap() {
+  retained_map_.reset();
+  if (session_) {
+    session_->resetMap();
+    publish(true);
+    return;
+  }
+  if (!last_published_ || (!last_published_->map && last_published_->trajectory->empty())) return;
+  // No session: tell the viewers that the last map is gone.
+  auto cleared = std::make_shared<session::Snapshot>(*last_published_);
+  cleared->version = last_published_->version + 1;
+  cleared->map = nullptr;
+  cleared->has_pose = false;
+  cleared->trajectory = session::emptyTrajectory();
+  cleared->mapper_stats = slam::HectorStats{};
+  last_published_ = cleared;
+  since_publish_.start();
+  emit snapshotReady(std::move(cleared));
 }
 
 void MappingWorker::pump() {
@@ -79,6 +171,7 @@ void MappingWorker::pump() {
     publish(true);
     timer_->stop();
     session_->stop();
+    retained_map_ = session_->snapshot()->map;
     session_.reset();
     emit sourceStopped();
     return;

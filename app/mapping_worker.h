@@ -3,11 +3,15 @@
 #include <QElapsedTimer>
 #include <QMetaType>
 #include <QObject>
+#include <QSize>
 #include <QString>
+#include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <memory>
 
+#include "session/map_image.h"
 #include "session/mapping_session.h"
 #include "session/scan_source.h"
 #include "session/snapshot.h"
@@ -20,10 +24,13 @@ Q_DECLARE_METATYPE(std::shared_ptr<const lidarmap::session::Snapshot>)
 namespace lidarmap::app {
 
 // The thin QObject over the engine's MappingSession. It lives on its own QThread and is driven
-// by queued calls (connectToSource, disconnectSource). While a source is open it steps the
-// session from a zero-interval timer, each step waiting at most kStepTimeout for a scan, so
-// queued commands are served within that time. It publishes the session's snapshots at most
-// kMaxPublishHz times a second and only when they changed.
+// by queued calls (connectToSource, disconnectSource, saveMap, ...). While a source is open it
+// steps the session from a zero-interval timer, each step waiting at most kStepTimeout for a
+// scan, so queued commands are served within that time. It publishes the session's snapshots at
+// most kMaxPublishHz times a second and only when they changed.
+//
+// After a source is closed (or a recording ends) the session goes, but its last map stays, so
+// that it can still be saved; opening the next source starts a new map.
 //
 // Ownership: create it without a parent, moveToThread(), connect QThread::finished to
 // deleteLater; stop with thread.quit(); thread.wait(). The destructor stops the source.
@@ -37,7 +44,8 @@ class MappingWorker : public QObject {
   static constexpr int kMaxPublishHz = 30;
   static constexpr std::chrono::milliseconds kStepTimeout{10};
 
-  // `factory` makes the source a spec names; the default is session::makeSource. Tests pass
+  // `factory` makes the source a spec names; the default is session::makeSource, except that it
+  // reads recordings with progress reports and can be cancelled (see newRequest). Tests pass
   // their own to drive the window without a device.
   explicit MappingWorker(SourceFactory factory = {}, QObject* parent = nullptr);
   ~MappingWorker() override;
@@ -45,30 +53,59 @@ class MappingWorker : public QObject {
   // Registers the types that cross threads in signals. Called by the constructor; idempotent.
   static void registerMetaTypes();
 
+  // Options of the sessions opened from now on. Call before the worker starts, or on its thread.
+  void setSessionOptions(const session::SessionOptions& options) { session_options_ = options; }
+  const session::SessionOptions& sessionOptions() const { return session_options_; }
+
+  // Any thread: announces a new connect/open/disconnect request and returns its number, to pass
+  // to connectToSource. A recording still being read for an older request stops reading, and an
+  // older request not yet served is skipped.
+  uint64_t newRequest() { return ++latest_request_; }
+
  public slots:
   // Closes the current source, if any, and opens the one `spec` names. The latest call wins.
-  void connectToSource(const lidarmap::session::SourceSpec& spec);
+  // `request` is the number newRequest() gave for it (0: not cancellable).
+  void connectToSource(const lidarmap::session::SourceSpec& spec, uint64_t request = 0);
   void disconnectSource();
+  // The speed of the recording being replayed (1 = real time, <= 0 = as fast as possible).
+  void setReplaySpeed(double speed);
+  // Saves the map so far (or that of the source closed last) as a map_server YAML + PGM at
+  // `yaml_path`; answers with mapSaved.
+  void saveMap(const QString& yaml_path);
+  // Forgets the map and the trajectory; the source goes on and mapping starts afresh.
+  void resetMap();
 
  signals:
   void snapshotReady(std::shared_ptr<const lidarmap::session::Snapshot> snapshot);
   void sourceStarted(QString description);
   void sourceFailed(QString message);  // start() failed; the source is closed again
   void sourceStopped();                // disconnected, or the source finished
+  // Reading a recording: `fraction` 0..1 of `path`.
+  void openProgress(QString path, double fraction);
+  // The answer to saveMap: `message` says what was written, or why nothing was. `cells` and
+  // `resolution` (m) describe the saved grid.
+  void mapSaved(QString yaml_path, bool ok, QString message, QSize cells, double resolution);
 
  private slots:
   void pump();
 
  private:
+  std::unique_ptr<session::ScanSource> makeDefaultSource(const session::SourceSpec& spec,
+                                                         uint64_t request);
+  bool stale(uint64_t request) const { return request != 0 && request != latest_request_; }
   void publish(bool force);
   void closeSession();
 
-  SourceFactory factory_;
+  SourceFactory factory_;  // empty: makeDefaultSource
+  session::SessionOptions session_options_;
   std::unique_ptr<session::MappingSession> session_;
+  // The map of the session closed last (saved on request until a new source opens).
+  std::shared_ptr<const session::MapImage> retained_map_;
   QTimer* timer_ = nullptr;  // child: moves to the worker's thread with it
   QElapsedTimer since_publish_;
   // Held so that its address cannot be reused by a newer snapshot: compared by identity.
   std::shared_ptr<const session::Snapshot> last_published_;
+  std::atomic<uint64_t> latest_request_{0};
 };
 
 }  // namespace lidarmap::app

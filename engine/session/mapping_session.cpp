@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "session/recording_player.h"
+
 namespace lidarmap::session {
 
 namespace {
@@ -17,10 +19,15 @@ bool sameStatus(const SourceStatus& a, const SourceStatus& b) {
 }  // namespace
 
 MappingSession::MappingSession(std::unique_ptr<ScanSource> source, SessionOptions options)
-    : options_(options), source_(std::move(source)) {
+    : options_(std::move(options)), source_(std::move(source)) {
+  player_ = dynamic_cast<RecordingPlayer*>(source_.get());
+  map_interval_ = options_.publish_interval;
+  if (options_.mapping) mapper_ = std::make_unique<slam::HectorMapper>(options_.hector);
   auto first = std::make_shared<Snapshot>();
   first->source = source_->describe();
   first->source_status = source_->status();
+  first->replay = replayStatus();
+  first->mapping = options_.mapping;
   snapshot_ = std::move(first);
 }
 
@@ -28,6 +35,15 @@ MappingSession::~MappingSession() { stop(); }
 
 Status MappingSession::start() {
   if (running_) return Status::success();
+  if (options_.mapping) {
+    if (const Status valid = slam::validate(options_.hector); !valid) {
+      auto next = std::make_shared<Snapshot>(*snapshot());
+      next->source_status.state = "error";
+      next->source_status.message = "mapper options: " + valid.error();
+      publish(std::move(next));
+      return Status::failure("mapper options: " + valid.error());
+    }
+  }
   const Status s = source_->start();
   running_ = s.ok();
   finished_ = false;
@@ -41,6 +57,7 @@ Status MappingSession::start() {
     next->source_status.state = "error";
   }
   next->running = running_;
+  next->replay = replayStatus();
   publish(std::move(next));
   return s;
 }
@@ -52,14 +69,29 @@ void MappingSession::stop() {
   recent_.clear();
   auto next = std::make_shared<Snapshot>(*snapshot());
   next->source_status = source_->status();
+  next->replay = replayStatus();
   next->scans_per_second = 0;
   next->running = false;
+  if (mapper_) refreshMapping(*next, Clock::now(), true);
   publish(std::move(next));
 }
 
 bool MappingSession::step(std::chrono::milliseconds timeout) {
   if (!running_ || finished_) return false;
-  std::optional<LaserScan> scan = source_->next(timeout);
+  std::optional<LaserScan> scan;
+  std::optional<Pose2D> odometry;
+  if (player_) {
+    if (std::optional<io::RecordedScan> r = player_->nextRecord(timeout)) {
+      scan = std::move(r->scan);
+      odometry = r->odometry;
+    }
+  } else {
+    scan = source_->next(timeout);
+  }
+  if (scan && mapper_) {
+    const Pose2D pose = mapper_->process(*scan, odometry);
+    trajectory_.push_back({scan->stamp, pose});
+  }
   const Clock::time_point now = Clock::now();
   if (scan) {
     ++total_scans_;
@@ -71,7 +103,9 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
 
   const std::shared_ptr<const Snapshot> last = snapshot();
   const bool rate_changed = std::abs(rate - last->scans_per_second) >= 0.05;
-  if (!scan && !finished_ && !rate_changed && sameStatus(status, last->source_status)) return false;
+  if (!scan && !finished_ && !rate_changed && !mappingDue(now) &&
+      sameStatus(status, last->source_status))
+    return false;
 
   auto next = std::make_shared<Snapshot>(*last);
   if (scan) {
@@ -83,8 +117,86 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
   next->scans_per_second = rate;
   next->total_scans = total_scans_;
   next->running = running_ && !finished_;
+  next->replay = replayStatus();
+  if (mapper_) {
+    next->mapper_stats = mapper_->stats();
+    next->has_pose = !trajectory_.empty();
+    if (next->has_pose) next->pose = trajectory_.back().pose;
+    refreshMapping(*next, now, finished_);
+  }
   publish(std::move(next));
   return scan.has_value();
+}
+
+bool MappingSession::mappingDue(Clock::time_point now) const {
+  if (!mapper_) return false;
+  const bool map_due = mapper_->stats().map_updates != imaged_map_updates_ &&
+                       now - last_map_image_ >= map_interval_;
+  const bool path_due = trajectory_.size() != published_poses_ &&
+                        now - last_trajectory_ >= options_.publish_interval;
+  return map_due || path_due;
+}
+
+void MappingSession::refreshMapping(Snapshot& next, Clock::time_point now, bool force) {
+  const uint64_t updates = mapper_->stats().map_updates;
+  bool map_rebuilt = false;
+  if (updates != imaged_map_updates_ &&
+      (force || map_revision_ == 0 || now - last_map_image_ >= map_interval_)) {
+    const Clock::time_point t0 = Clock::now();
+    next.map = std::make_shared<const MapImage>(MapImage::fromGrid(mapper_->map(0), ++map_revision_));
+    const Clock::duration took = Clock::now() - t0;
+    map_interval_ = std::max<Clock::duration>(options_.publish_interval, 5 * took);
+    imaged_map_updates_ = updates;
+    last_map_image_ = now;
+    map_rebuilt = true;
+  }
+  if (trajectory_.size() != published_poses_ &&
+      (force || map_rebuilt || published_poses_ == 0 ||
+       now - last_trajectory_ >= options_.publish_interval)) {
+    auto poses = std::make_shared<std::vector<Pose2D>>();
+    poses->reserve(trajectory_.size());
+    for (const StampedPose& p : trajectory_) poses->push_back(p.pose);
+    next.trajectory = std::move(poses);
+    published_poses_ = trajectory_.size();
+    last_trajectory_ = now;
+  }
+}
+
+void MappingSession::resetMap() {
+  if (!options_.mapping) return;
+  mapper_ = std::make_unique<slam::HectorMapper>(options_.hector);
+  trajectory_.clear();
+  trajectory_.shrink_to_fit();
+  imaged_map_updates_ = 0;
+  published_poses_ = 0;
+  map_interval_ = options_.publish_interval;
+  auto next = std::make_shared<Snapshot>(*snapshot());
+  next->map = nullptr;
+  next->has_pose = false;
+  next->pose = Pose2D{};
+  next->trajectory = emptyTrajectory();
+  next->mapper_stats = slam::HectorStats{};
+  publish(std::move(next));
+}
+
+Result<io::OccupancyMap> MappingSession::currentMap() const {
+  if (!mapper_) return Result<io::OccupancyMap>::failure("mapping is off in this session");
+  if (mapper_->stats().map_updates == 0)
+    return Result<io::OccupancyMap>::failure("nothing has been mapped yet");
+  return cropToKnown(MapImage::fromGrid(mapper_->map(0), 0), kSavedMapMargin);
+}
+
+ReplayStatus MappingSession::replayStatus() const {
+  ReplayStatus r;
+  if (!player_) return r;
+  r.active = true;
+  r.position = player_->position();
+  r.duration = player_->duration();
+  r.speed = player_->speed();
+  r.index = player_->index();
+  r.size = player_->size();
+  r.paused = player_->paused();
+  return r;
 }
 
 std::shared_ptr<const Snapshot> MappingSession::snapshot() const {

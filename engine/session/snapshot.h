@@ -3,17 +3,38 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "geometry/pose2d.h"
 #include "scan/laser_scan.h"
+#include "session/map_image.h"
 #include "session/scan_source.h"
+#include "slam/hector_mapper.h"
 
 namespace lidarmap::session {
+
+// The shared empty trajectory (so that default snapshots do not allocate one each).
+inline std::shared_ptr<const std::vector<Pose2D>> emptyTrajectory() {
+  static const auto empty = std::make_shared<const std::vector<Pose2D>>();
+  return empty;
+}
+
+// Where a recording being replayed is (seconds from its first scan).
+struct ReplayStatus {
+  bool active = false;  // the source is a recording player
+  double position = 0;  // s, stamp of the next scan to play
+  double duration = 0;  // s
+  double speed = 1.0;   // 1 = real time; 0 = as fast as possible
+  std::size_t index = 0;  // next scan
+  std::size_t size = 0;   // scans in the recording
+  bool paused = false;
+};
 
 // What the mapping session has produced so far, as one immutable value. Snapshots cross threads
 // as std::shared_ptr<const Snapshot>; a viewer compares `version` (and the identity of the shared
 // parts) to skip what has not changed. Heavy parts are shared pointers so that consecutive
-// snapshots share them without copying; later issues add the map image, the costmap layers, the
-// pose and trajectory, and the detected objects the same way.
+// snapshots share them without copying; later issues add the costmap layers and the detected
+// objects the same way.
 struct Snapshot {
   uint64_t version = 0;  // increases by one whenever anything below changes; 0 = nothing yet
 
@@ -24,12 +45,25 @@ struct Snapshot {
 
   SourceStatus source_status;  // as the source reported it at the last step
   std::string source;          // the source's description, e.g. "LMS100 at 192.168.0.1:2111"
+  ReplayStatus replay;         // when the source is a recording
 
   // Session statistics.
   double scans_per_second = 0;  // scans the session processed per second, over the last second
   uint64_t dropped = 0;         // scans lost before they reached the session (source's count)
   uint64_t total_scans = 0;     // scans the session processed
   bool running = false;         // the session has a started source that is not finished
+
+  // Mapping (when SessionOptions::mapping). The map and the trajectory are renewed at most every
+  // SessionOptions::publish_interval (the map only when the mapper changed it); the pointers
+  // change only when their contents do. Map frame: x right, y up, metres; the first scan's laser
+  // pose is the origin.
+  bool mapping = false;
+  std::shared_ptr<const MapImage> map;  // nullptr until the first map update
+  bool has_pose = false;                // a scan has been mapped
+  Pose2D pose;                          // the laser's pose at the latest scan
+  // The laser's pose at every scan mapped so far, oldest first (never null).
+  std::shared_ptr<const std::vector<Pose2D>> trajectory = emptyTrajectory();
+  slam::HectorStats mapper_stats;  // counters as of the latest scan
 };
 
 }  // namespace lidarmap::session

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <stdexcept>
 
 #include "session/emulated_lms100_source.h"
 #include "session/lms100_source.h"
+#include "session/recording_source.h"
 
 namespace lidarmap::session {
 
@@ -37,6 +39,7 @@ bool parsePort(const std::string& text, uint16_t& port) {
 
 std::string SourceSpec::text() const {
   if (kind == Kind::kEmulator) return kBuiltinEmulatorName;
+  if (kind == Kind::kRecording) return kRecordingPrefix + path;
   const bool v6 = host.find(':') != std::string::npos;
   return (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port);
 }
@@ -49,6 +52,17 @@ Result<SourceSpec> parseSourceSpec(const std::string& input) {
       l == "built-in") {
     spec.kind = SourceSpec::Kind::kEmulator;
     return spec;
+  }
+  const std::string prefix = kRecordingPrefix;
+  if (l.compare(0, prefix.size(), prefix) == 0) {
+    std::string path = text.substr(prefix.size());
+    if (path.compare(0, 2, "//") == 0) path.erase(0, 2);  // file:///data/run.bag
+    path = trimmed(path);
+    if (path.empty())
+      return Result<SourceSpec>::failure("\"" + text +
+                                         "\": name the recording after file:, e.g. "
+                                         "file:/data/run1.bag");
+    return recordingSpec(path);
   }
 
   spec.kind = SourceSpec::Kind::kLms100;
@@ -92,7 +106,22 @@ Result<SourceSpec> parseSourceSpec(const std::string& input) {
   return spec;
 }
 
+SourceSpec recordingSpec(const std::string& path, double speed) {
+  SourceSpec spec;
+  spec.kind = SourceSpec::Kind::kRecording;
+  spec.path = path;
+  spec.speed = speed;
+  return spec;
+}
+
 std::unique_ptr<ScanSource> makeSource(const SourceSpec& spec) {
+  if (spec.kind == SourceSpec::Kind::kRecording) {
+    RecordingSourceOptions o;
+    o.speed = spec.speed;
+    auto player = openRecordingSource(spec.path, o);
+    if (!player) throw std::runtime_error(player.error());
+    return std::move(player).value();
+  }
   if (spec.kind == SourceSpec::Kind::kEmulator) {
     EmulatedSourceOptions o;
     o.world = spec.world;

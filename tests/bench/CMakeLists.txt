@@ -8,3 +8,6 @@ target_compile_definitions(bench_cola_decode PRIVATE LIDARMAP_TEST_DATA_DIR="${L
 add_executable(bench_recording_read bench_recording_read.cpp)
 target_link_libraries(bench_recording_read PRIVATE lidarmap_engine benchmark::benchmark)
 target_compile_definitions(bench_recording_read PRIVATE LIDARMAP_SHARED_DIR="${LIDARMAP_SHARED_DIR}")
+
+add_executable(bench_hector bench_hector.cpp)
+target_link_libraries(bench_hector PRIVATE lidarmap_engine benchmark::benchmark)
