@@ -1,10 +1,10 @@
 // lidarmap: the LidarMap Workstation GUI.
 //
-//   lidarmap [--connect HOST:PORT | --emulator] [--world NAME] [--no-connect]
-//            [--screenshot FILE [--after SECONDS]]
+//   lidarmap [--connect HOST:PORT | --emulator | --open RECORDING] [--world NAME] [--speed X]
+//            [--no-connect] [--screenshot FILE [--after SECONDS]]
 //
 // By default the window opens connected to the built-in emulator (a simulated LMS100 on
-// 127.0.0.1) scanning the "lab" world.
+// 127.0.0.1) scanning the "lab" world, and maps what it sees.
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -70,6 +70,14 @@ int main(int argc, char* argv[]) {
       QStringLiteral(
           "The emulator's world: lab, corridor, room, wall, or a map yaml (default lab)."),
       QStringLiteral("NAME"), QStringLiteral("lab"));
+  const QCommandLineOption open_opt(
+      QStringLiteral("open"),
+      QStringLiteral("Replay a recording (ROS bag or CARMEN log) through the mapper at start-up."),
+      QStringLiteral("RECORDING"));
+  const QCommandLineOption speed_opt(
+      QStringLiteral("speed"),
+      QStringLiteral("Replay speed of recordings: 0.1 to 1000 (1 = real time) or max (default 1)."),
+      QStringLiteral("X"), QStringLiteral("1"));
   const QCommandLineOption no_connect_opt(QStringLiteral("no-connect"),
                                           QStringLiteral("Open the window without connecting."));
   const QCommandLineOption screenshot_opt(
@@ -79,8 +87,8 @@ int main(int argc, char* argv[]) {
   const QCommandLineOption after_opt(QStringLiteral("after"),
                                      QStringLiteral("Seconds before the screenshot (default 3)."),
                                      QStringLiteral("SECONDS"), QStringLiteral("3"));
-  parser.addOptions({help_opt, version_opt, connect_opt, emulator_opt, world_opt, no_connect_opt,
-                     screenshot_opt, after_opt});
+  parser.addOptions({help_opt, version_opt, connect_opt, emulator_opt, open_opt, world_opt,
+                     speed_opt, no_connect_opt, screenshot_opt, after_opt});
 
   if (!parser.parse(args)) {
     printError(parser.errorText() + QStringLiteral(" (see lidarmap --help)"));
@@ -108,8 +116,17 @@ int main(int argc, char* argv[]) {
     printError(QStringLiteral("--world applies to the built-in emulator, not to --connect"));
     return kUsageError;
   }
-  if (parser.isSet(no_connect_opt) && (parser.isSet(connect_opt) || parser.isSet(emulator_opt))) {
-    printError(QStringLiteral("--no-connect excludes --connect and --emulator"));
+  if (parser.isSet(open_opt) && (parser.isSet(connect_opt) || parser.isSet(emulator_opt))) {
+    printError(QStringLiteral("--open excludes --connect and --emulator"));
+    return kUsageError;
+  }
+  if (parser.isSet(open_opt) && parser.isSet(world_opt)) {
+    printError(QStringLiteral("--world applies to the built-in emulator, not to --open"));
+    return kUsageError;
+  }
+  if (parser.isSet(no_connect_opt) &&
+      (parser.isSet(connect_opt) || parser.isSet(emulator_opt) || parser.isSet(open_opt))) {
+    printError(QStringLiteral("--no-connect excludes --connect, --emulator and --open"));
     return kUsageError;
   }
 
@@ -137,6 +154,26 @@ int main(int argc, char* argv[]) {
     }
   }
   options.connect_at_start = !parser.isSet(no_connect_opt);
+  if (parser.isSet(open_opt)) {
+    const QString path = parser.value(open_opt);
+    const QFileInfo info(path);
+    if (!info.isFile() || !info.isReadable()) {
+      printError(QStringLiteral("--open: \"%1\" is not a readable file").arg(path));
+      return kUsageError;
+    }
+    options.open_recording = info.absoluteFilePath();
+  }
+  {
+    const QString text = parser.value(speed_opt).trimmed().toLower();
+    bool ok = false;
+    const double speed = text == QLatin1String("max") ? 0.0 : text.toDouble(&ok);
+    if (text != QLatin1String("max") && (!ok || speed < 0.1 || speed > 1000.0)) {
+      printError(QStringLiteral("--speed: \"%1\" is not a replay speed (0.1 to 1000, or max)")
+                     .arg(parser.value(speed_opt)));
+      return kUsageError;
+    }
+    options.replay_speed = speed;
+  }
 
   const QString screenshot = parser.value(screenshot_opt);
   bool after_ok = false;

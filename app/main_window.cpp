@@ -5,17 +5,23 @@
 #include <QComboBox>
 #include <QDateTime>
 #include <QDir>
+#include <QDockWidget>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QProgressBar>
 #include <QStatusBar>
 #include <QToolBar>
 #include <algorithm>
+#include <cmath>
 
 #include "app_info.h"
+#include "elided_label.h"
+#include "map_view.h"
 #include "scan_view.h"
 #include "sim/world.h"
 #include "theme.h"
@@ -44,6 +50,34 @@ void setStyleIfChanged(QLabel* label, const QString& css) {
   if (label->styleSheet() != css) label->setStyleSheet(css);
 }
 
+void setTextIfChanged(QLabel* label, const QString& text) {
+  if (label->text() != text) label->setText(text);
+}
+
+// The replay speeds the toolbar offers; 0 = as fast as possible.
+constexpr double kSpeeds[] = {0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 0.0};
+
+QString speedText(double speed) {
+  if (speed <= 0.0) return QObject::tr("max");
+  return QStringLiteral("%1\u00d7").arg(speed, 0, 'g', 4);
+}
+
+// A number with a real minus sign (U+2212).
+QString signedNumber(double v, int decimals) {
+  QString s = QString::number(v, 'f', decimals);
+  if (s.startsWith(QLatin1Char('-'))) {
+    s.remove(0, 1);
+    if (s != QString::number(0.0, 'f', decimals)) s.prepend(QChar(0x2212));
+  }
+  return s;
+}
+
+QString seconds(double s) {
+  if (s < 60.0) return QStringLiteral("%1 s").arg(s, 0, 'f', 1);
+  const int total = static_cast<int>(s);
+  return QStringLiteral("%1:%2").arg(total / 60).arg(total % 60, 2, 10, QLatin1Char('0'));
+}
+
 }  // namespace
 
 MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
@@ -52,28 +86,41 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   setWindowTitle(QString::fromLatin1(kAppName));
   setWindowIcon(appIcon());
 
+  map_view_ = new widgets::MapView(this);
+  map_view_->setObjectName(QStringLiteral("mapView"));
+  map_view_->setPlaceholderText(
+      tr("No map yet \u2014 connect a source or open a recording (Ctrl+O)"));
+  setCentralWidget(map_view_);
   scan_view_ = new widgets::ScanView(this);
   scan_view_->setObjectName(QStringLiteral("scanView"));
-  setCentralWidget(scan_view_);
 
   createActions();
   createMenus();
   createConnectionBar();
+  createScanDock();
   createStatusBar();
 
   worker_thread_.setObjectName(QStringLiteral("mapping worker"));
   worker_ = new MappingWorker(options_.source_factory);
+  worker_->setSessionOptions(options_.session);
   worker_->moveToThread(&worker_thread_);
   connect(&worker_thread_, &QThread::finished, worker_, &QObject::deleteLater);
   connect(worker_, &MappingWorker::snapshotReady, this, &MainWindow::onSnapshot);
   connect(worker_, &MappingWorker::sourceStarted, this, &MainWindow::onSourceStarted);
   connect(worker_, &MappingWorker::sourceFailed, this, &MainWindow::onSourceFailed);
   connect(worker_, &MappingWorker::sourceStopped, this, &MainWindow::onSourceStopped);
+  connect(worker_, &MappingWorker::openProgress, this, &MainWindow::onOpenProgress);
+  connect(worker_, &MappingWorker::mapSaved, this, &MainWindow::onMapSaved);
   worker_thread_.start();
 
-  resize(1280, 860);
+  resize(1360, 860);
+  resizeDocks({scan_dock_}, {400}, Qt::Horizontal);
   updateConnectionUi();
-  if (options_.connect_at_start) connectToSource(options_.source, options_.world);
+  if (!options_.open_recording.isEmpty()) {
+    openRecording(options_.open_recording);
+  } else if (options_.connect_at_start) {
+    connectToSource(options_.source, options_.world);
+  }
 }
 
 MainWindow::~MainWindow() {
@@ -93,7 +140,24 @@ void MainWindow::createActions() {
   disconnect_action_->setToolTip(tr("Close the scan source"));
   connect(disconnect_action_, &QAction::triggered, this, &MainWindow::disconnectSource);
 
-  screenshot_action_ = new QAction(tr("Save &Screenshot\u2026"), this);
+  open_action_ = new QAction(openIcon(), tr("&Open Recording\u2026"), this);
+  open_action_->setIconText(tr("Open"));
+  open_action_->setShortcut(QKeySequence::Open);
+  open_action_->setToolTip(tr("Replay a recording (ROS bag or CARMEN log) through the mapper"));
+  connect(open_action_, &QAction::triggered, this, &MainWindow::openRecordingDialog);
+
+  save_map_action_ = new QAction(saveIcon(), tr("&Save Map\u2026"), this);
+  save_map_action_->setIconText(tr("Save Map"));
+  save_map_action_->setShortcut(QKeySequence::Save);
+  save_map_action_->setToolTip(tr("Save the map as a map_server map (YAML + PGM)"));
+  connect(save_map_action_, &QAction::triggered, this, &MainWindow::saveMapDialog);
+
+  reset_map_action_ = new QAction(resetIcon(), tr("&Reset Map"), this);
+  reset_map_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+  reset_map_action_->setToolTip(tr("Forget the map and the path and start mapping afresh"));
+  connect(reset_map_action_, &QAction::triggered, this, &MainWindow::confirmResetMap);
+
+  screenshot_action_ = new QAction(tr("Save Scree&nshot\u2026"), this);
   screenshot_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
   connect(screenshot_action_, &QAction::triggered, this, &MainWindow::saveScreenshot);
 
@@ -102,18 +166,36 @@ void MainWindow::createActions() {
   quit_action_->setMenuRole(QAction::QuitRole);
   connect(quit_action_, &QAction::triggered, this, &QWidget::close);
 
-  fit_action_ = new QAction(fitIcon(), tr("&Fit"), this);
+  fit_action_ = new QAction(fitIcon(), tr("&Fit Map"), this);
+  fit_action_->setIconText(tr("Fit"));
   fit_action_->setShortcuts({QKeySequence(Qt::CTRL | Qt::Key_0), QKeySequence(Qt::Key_F)});
-  fit_action_->setToolTip(tr("Fit the scan into the view and follow it (also: double click)"));
-  connect(fit_action_, &QAction::triggered, scan_view_, &widgets::ScanView::fit);
+  fit_action_->setToolTip(tr("Fit the map into the view and follow it as it grows (also: double "
+                             "click)"));
+  connect(fit_action_, &QAction::triggered, map_view_, &widgets::MapView::fit);
 
   zoom_in_action_ = new QAction(tr("Zoom &In"), this);
   zoom_in_action_->setShortcuts({QKeySequence::ZoomIn, QKeySequence(Qt::CTRL | Qt::Key_Equal)});
-  connect(zoom_in_action_, &QAction::triggered, scan_view_, &widgets::ScanView::zoomIn);
+  connect(zoom_in_action_, &QAction::triggered, map_view_, &widgets::MapView::zoomIn);
 
   zoom_out_action_ = new QAction(tr("Zoom &Out"), this);
   zoom_out_action_->setShortcut(QKeySequence::ZoomOut);
-  connect(zoom_out_action_, &QAction::triggered, scan_view_, &widgets::ScanView::zoomOut);
+  connect(zoom_out_action_, &QAction::triggered, map_view_, &widgets::MapView::zoomOut);
+
+  grid_action_ = new QAction(tr("Metric &Grid"), this);
+  grid_action_->setCheckable(true);
+  grid_action_->setChecked(map_view_->showGrid());
+  grid_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_G));
+  connect(grid_action_, &QAction::toggled, map_view_, &widgets::MapView::setShowGrid);
+
+  path_action_ = new QAction(tr("Robot &Path"), this);
+  path_action_->setCheckable(true);
+  path_action_->setChecked(map_view_->showPath());
+  path_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_T));
+  connect(path_action_, &QAction::toggled, map_view_, &widgets::MapView::setShowPath);
+
+  scan_fit_action_ = new QAction(tr("Fit &Scan"), this);
+  scan_fit_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_0));
+  connect(scan_fit_action_, &QAction::triggered, scan_view_, &widgets::ScanView::fit);
 
   const auto toggle = [this](const QString& text, const QKeySequence& key, bool on,
                              void (widgets::ScanView::*set)(bool)) {
@@ -148,6 +230,10 @@ void MainWindow::createMenus() {
   file->addAction(connect_action_);
   file->addAction(disconnect_action_);
   file->addSeparator();
+  file->addAction(open_action_);
+  file->addAction(save_map_action_);
+  file->addAction(reset_map_action_);
+  file->addSeparator();
   file->addAction(screenshot_action_);
   file->addSeparator();
   file->addAction(quit_action_);
@@ -158,11 +244,17 @@ void MainWindow::createMenus() {
   view->addAction(zoom_in_action_);
   view->addAction(zoom_out_action_);
   view->addSeparator();
-  view->addAction(rings_action_);
-  view->addAction(band_action_);
-  view->addAction(fov_action_);
-  view->addAction(contour_action_);
-  view->addSeparator();  // the toolbar's toggle is added by createConnectionBar()
+  view->addAction(grid_action_);
+  view->addAction(path_action_);
+  view->addSeparator();
+  QMenu* scan = view->addMenu(tr("Live &Scan"));
+  scan->addAction(scan_fit_action_);
+  scan->addSeparator();
+  scan->addAction(rings_action_);
+  scan->addAction(band_action_);
+  scan->addAction(fov_action_);
+  scan->addAction(contour_action_);
+  view->addSeparator();  // the dock's and the toolbar's toggles are added when they exist
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(about_action_);
@@ -209,10 +301,40 @@ void MainWindow::createConnectionBar() {
   bar->addAction(connect_action_);
   bar->addAction(disconnect_action_);
   bar->addSeparator();
+  bar->addAction(open_action_);
+  auto* speed_label = new QLabel(tr("Speed"), bar);
+  bar->addWidget(speed_label);
+  speed_box_ = new QComboBox(bar);
+  speed_box_->setObjectName(QStringLiteral("speedBox"));
+  for (double v : kSpeeds) speed_box_->addItem(speedText(v), v);
+  speed_box_->setToolTip(tr("Replay speed of recordings (max: as fast as the mapper goes)"));
+  bar->addWidget(speed_box_);
+  setReplaySpeed(options_.replay_speed);
+  connect(speed_box_, QOverload<int>::of(&QComboBox::activated), this,
+          &MainWindow::onSpeedChosen);
+  bar->addSeparator();
+  bar->addAction(save_map_action_);
   bar->addAction(fit_action_);
 
   if (QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"))) {
     view->addAction(bar->toggleViewAction());
+  }
+}
+
+void MainWindow::createScanDock() {
+  scan_dock_ = new QDockWidget(tr("Live scan"), this);
+  scan_dock_->setObjectName(QStringLiteral("liveScanDock"));
+  scan_dock_->setAllowedAreas(Qt::AllDockWidgetAreas);
+  scan_dock_->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
+                          QDockWidget::DockWidgetClosable);
+  scan_view_->setMinimumSize(260, 240);
+  scan_dock_->setWidget(scan_view_);
+  addDockWidget(Qt::RightDockWidgetArea, scan_dock_);
+  QAction* show = scan_dock_->toggleViewAction();
+  show->setText(tr("&Live Scan Panel"));
+  show->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_L));
+  if (QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"))) {
+    view->addAction(show);
   }
 }
 
@@ -225,13 +347,30 @@ void MainWindow::createStatusBar() {
     l->setMinimumWidth(min_width);
     return l;
   };
-  state_label_ = label("stateLabel", 150);
-  source_label_ = label("sourceLabel", 0);
-  rate_label_ = label("rateLabel", 110);
-  dropped_label_ = label("droppedLabel", 100);
-  total_label_ = label("totalLabel", 110);
+  state_label_ = label("stateLabel", 130);
+  source_label_ = new ElidedLabel(bar);
+  source_label_->setObjectName(QStringLiteral("sourceLabel"));
+  pose_label_ = label("poseLabel", 200);
+  pose_label_->setToolTip(tr("The laser's pose in the map frame (the first scan's pose is the "
+                             "origin)"));
+  map_label_ = label("mapLabel", 190);
+  mapper_label_ = label("mapperLabel", 190);
+  rate_label_ = label("rateLabel", 100);
+  dropped_label_ = label("droppedLabel", 84);
+  total_label_ = label("totalLabel", 96);
+  progress_bar_ = new QProgressBar(bar);
+  progress_bar_->setObjectName(QStringLiteral("replayProgress"));
+  progress_bar_->setRange(0, 1000);
+  progress_bar_->setTextVisible(true);
+  progress_bar_->setFixedWidth(150);
+  progress_bar_->setMaximumHeight(16);
+  progress_bar_->setVisible(false);
   bar->addWidget(state_label_);
   bar->addWidget(source_label_, 1);
+  bar->addPermanentWidget(progress_bar_);
+  bar->addPermanentWidget(pose_label_);
+  bar->addPermanentWidget(map_label_);
+  bar->addPermanentWidget(mapper_label_);
   bar->addPermanentWidget(rate_label_);
   bar->addPermanentWidget(dropped_label_);
   bar->addPermanentWidget(total_label_);
@@ -242,40 +381,107 @@ void MainWindow::createStatusBar() {
 
 QString MainWindow::stateText() const { return state_text_; }
 
+QString MainWindow::sourceText() const { return source_label_->fullText(); }
+
 QString MainWindow::statisticsText() const {
   return rate_label_->text() + QStringLiteral(" \u00b7 ") + dropped_label_->text() +
          QStringLiteral(" \u00b7 ") + total_label_->text();
+}
+
+QString MainWindow::mappingText() const {
+  return pose_label_->text() + QStringLiteral(" \u00b7 ") + map_label_->text() +
+         QStringLiteral(" \u00b7 ") + mapper_label_->text();
+}
+
+double MainWindow::replaySpeed() const {
+  return speed_box_->currentData().toDouble();
+}
+
+void MainWindow::setReplaySpeed(double speed) {
+  speed = speed <= 0.0 ? 0.0 : std::clamp(speed, 0.1, 1000.0);
+  int index = -1;
+  for (int i = 0; i < speed_box_->count(); ++i) {
+    if (std::abs(speed_box_->itemData(i).toDouble() - speed) < 1e-9) index = i;
+  }
+  if (index < 0) {  // a speed from the command line that the list does not have
+    int at = 0;
+    while (at < speed_box_->count() && speed_box_->itemData(at).toDouble() > 0.0 &&
+           speed_box_->itemData(at).toDouble() < speed)
+      ++at;
+    speed_box_->insertItem(at, speedText(speed), speed);
+    index = at;
+  }
+  speed_box_->setCurrentIndex(index);
+  MappingWorker* worker = worker_;
+  if (worker) {
+    QMetaObject::invokeMethod(
+        worker, [worker, speed] { worker->setReplaySpeed(speed); }, Qt::QueuedConnection);
+  }
+}
+
+void MainWindow::onSpeedChosen(int index) {
+  setReplaySpeed(speed_box_->itemData(index).toDouble());
 }
 
 bool MainWindow::connectToSource(const QString& source, const QString& world) {
   const Result<session::SourceSpec> parsed = session::parseSourceSpec(source.toStdString());
   if (!parsed) {
     const QString message = QString::fromStdString(parsed.error());
-    source_label_->setText(tr("Cannot connect: %1").arg(message));
+    source_label_->setFullText(tr("Cannot connect: %1").arg(message));
     setStyleIfChanged(source_label_, QStringLiteral("color: #e05d5d;"));
     return false;
   }
   session::SourceSpec spec = parsed.value();
   if (spec.kind == session::SourceSpec::Kind::kEmulator) spec.world = world.toStdString();
+  if (spec.kind == session::SourceSpec::Kind::kRecording) spec.speed = replaySpeed();
   if (source_box_->currentText() != source) source_box_->setEditText(source);
   if (!world.isEmpty() && world_box_->currentText() != world) {
     if (world_box_->findText(world) < 0) world_box_->addItem(world);
     world_box_->setCurrentText(world);
   }
+  requestConnect(spec);
+  return true;
+}
+
+void MainWindow::requestConnect(const session::SourceSpec& spec) {
   connecting_ = true;
-  state_text_ = tr("connecting");
-  state_label_->setText(QStringLiteral("<span style=\"color:%1\">\u25cf</span> %2")
-                            .arg(stateColour("connecting", false), state_text_));
-  scan_view_->setPlaceholderText(
-      tr("Connecting to %1\u2026")
-          .arg(QString::fromStdString(spec.kind == session::SourceSpec::Kind::kEmulator
-                                          ? "the built-in emulator"
-                                          : spec.text())));
+  replay_finished_ = false;
+  const bool recording = spec.kind == session::SourceSpec::Kind::kRecording;
+  setStateLabel(recording ? "opening" : "connecting", false,
+                recording ? tr("opening") : tr("connecting"));
+  QString what;
+  switch (spec.kind) {
+    case session::SourceSpec::Kind::kEmulator:
+      what = tr("Connecting to the built-in emulator\u2026");
+      break;
+    case session::SourceSpec::Kind::kLms100:
+      what = tr("Connecting to %1\u2026").arg(QString::fromStdString(spec.text()));
+      break;
+    case session::SourceSpec::Kind::kRecording:
+      what = tr("Reading %1\u2026").arg(QFileInfo(QString::fromStdString(spec.path)).fileName());
+      break;
+  }
+  scan_view_->setPlaceholderText(what);
+  map_view_->setBanner(QString());
+  if (!map_view_->map()) map_view_->setPlaceholderText(what);
   updateConnectionUi();
   MappingWorker* worker = worker_;
+  const uint64_t request = worker_->newRequest();
   QMetaObject::invokeMethod(
-      worker_, [worker, spec] { worker->connectToSource(spec); }, Qt::QueuedConnection);
-  return true;
+      worker_, [worker, spec, request] { worker->connectToSource(spec, request); },
+      Qt::QueuedConnection);
+}
+
+bool MainWindow::openRecording(const QString& path) {
+  if (path.isEmpty()) return false;
+  const QString text = QString::fromLatin1(session::kRecordingPrefix) + path;
+  return connectToSource(text, world_box_->currentText());
+}
+
+void MainWindow::setStateLabel(const std::string& state, bool connected, const QString& text) {
+  state_text_ = text;
+  setTextIfChanged(state_label_, QStringLiteral("<span style=\"color:%1\">\u25cf</span> %2")
+                                     .arg(stateColour(state, connected), state_text_));
 }
 
 void MainWindow::connectFromBar() {
@@ -283,9 +489,92 @@ void MainWindow::connectFromBar() {
 }
 
 void MainWindow::disconnectSource() {
+  connecting_ = false;
   MappingWorker* worker = worker_;
+  worker_->newRequest();  // a recording still being read stops reading
   QMetaObject::invokeMethod(
       worker_, [worker] { worker->disconnectSource(); }, Qt::QueuedConnection);
+}
+
+void MainWindow::openRecordingDialog() {
+  const QString start = options_.open_recording.isEmpty()
+                            ? QDir::homePath()
+                            : QFileInfo(options_.open_recording).absolutePath();
+  const QString path = QFileDialog::getOpenFileName(
+      this, tr("Open Recording"), start,
+      tr("Recordings (*.bag *.bag.active *.log *.clf *.txt *.gfs);;ROS bags (*.bag *.bag.active);;"
+         "CARMEN logs (*.log *.clf *.txt *.gfs);;All files (*)"));
+  if (path.isEmpty()) return;
+  options_.open_recording = path;
+  openRecording(path);
+}
+
+void MainWindow::saveMapTo(const QString& yaml_path) {
+  statusBar()->showMessage(tr("Saving the map to %1\u2026").arg(QDir::toNativeSeparators(yaml_path)));
+  MappingWorker* worker = worker_;
+  QMetaObject::invokeMethod(
+      worker_, [worker, yaml_path] { worker->saveMap(yaml_path); }, Qt::QueuedConnection);
+}
+
+void MainWindow::saveMapDialog() {
+  const QString dir = last_map_dir_.isEmpty() ? QDir::homePath() : last_map_dir_;
+  const QString suggested = QDir(dir).filePath(
+      QStringLiteral("map-%1.yaml")
+          .arg(QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"))));
+  QString path = QFileDialog::getSaveFileName(this, tr("Save Map"), suggested,
+                                              tr("map_server maps (*.yaml *.yml)"));
+  if (path.isEmpty()) return;
+  const QString suffix = QFileInfo(path).suffix().toLower();
+  if (suffix != QLatin1String("yaml") && suffix != QLatin1String("yml"))
+    path += QStringLiteral(".yaml");
+  last_map_dir_ = QFileInfo(path).absolutePath();
+  saveMapTo(path);
+}
+
+void MainWindow::onMapSaved(const QString& yaml_path, bool ok, const QString& message, QSize,
+                            double) {
+  last_save_message_ = message;
+  if (ok) {
+    statusBar()->showMessage(message, 10000);
+  } else {
+    statusBar()->showMessage(tr("The map was not saved: %1").arg(message), 10000);
+    // Not modal for the application and not waited for: the GUI goes on painting.
+    auto* box = new QMessageBox(QMessageBox::Warning, tr("Save Map"),
+                                tr("The map could not be saved as %1.")
+                                    .arg(QDir::toNativeSeparators(yaml_path)),
+                                QMessageBox::Ok, this);
+    box->setObjectName(QStringLiteral("saveMapError"));
+    box->setInformativeText(message);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    box->open();
+  }
+  emit mapSaved(yaml_path, ok, message);
+}
+
+void MainWindow::resetMap() {
+  MappingWorker* worker = worker_;
+  QMetaObject::invokeMethod(
+      worker_, [worker] { worker->resetMap(); }, Qt::QueuedConnection);
+  map_view_->fit();
+  statusBar()->showMessage(tr("Map reset: mapping starts afresh from the next scan"), 5000);
+}
+
+void MainWindow::confirmResetMap() {
+  const auto answer = QMessageBox::question(
+      this, tr("Reset Map"),
+      tr("Forget the map and the path and start mapping afresh? A map that was not saved is "
+         "lost."),
+      QMessageBox::Reset | QMessageBox::Cancel, QMessageBox::Cancel);
+  if (answer == QMessageBox::Reset) resetMap();
+}
+
+void MainWindow::onOpenProgress(const QString& path, double fraction) {
+  if (!connecting_) return;
+  const QString name = QFileInfo(path).fileName();
+  progress_bar_->setVisible(true);
+  progress_bar_->setValue(static_cast<int>(std::lround(fraction * 1000.0)));
+  progress_bar_->setFormat(tr("reading %1 %").arg(std::lround(fraction * 100.0)));
+  source_label_->setFullText(tr("Reading %1\u2026").arg(name));
 }
 
 void MainWindow::onSnapshot(std::shared_ptr<const session::Snapshot> snapshot) {
@@ -311,38 +600,137 @@ void MainWindow::onSnapshot(std::shared_ptr<const session::Snapshot> snapshot) {
   }
   if (!s.scan && source_open_ && !s.source_status.message.empty()) {
     // Nothing to show yet: say why (e.g. "reconnecting — connection refused").
-    scan_view_->setPlaceholderText(QStringLiteral("%1 \u2014 %2")
-                                       .arg(QString::fromStdString(s.source_status.state),
-                                            QString::fromStdString(s.source_status.message)));
+    const QString why = QStringLiteral("%1 \u2014 %2")
+                            .arg(QString::fromStdString(s.source_status.state),
+                                 QString::fromStdString(s.source_status.message));
+    scan_view_->setPlaceholderText(why);
+    map_view_->setPlaceholderText(why);
+  }
+  // The map view: the image only for a new map, the path only for a new trajectory.
+  if (s.map != shown_map_) {
+    shown_map_ = s.map;
+    map_view_->setMap(s.map);
+  }
+  if (s.trajectory != shown_trajectory_) {
+    shown_trajectory_ = s.trajectory;
+    map_view_->setTrajectory(s.trajectory);
+  }
+  if (s.has_pose) {
+    const Pose2D& shown = map_view_->pose();
+    if (!map_view_->hasPose() || shown.x != s.pose.x || shown.y != s.pose.y ||
+        shown.theta != s.pose.theta)
+      map_view_->setPose(s.pose);
+  } else {
+    map_view_->clearPose();
   }
   updateStatus(s);
+  updateMapping(s);
+  updateMapBanner();
+}
+
+void MainWindow::updateMapping(const session::Snapshot& s) {
+  if (s.has_pose) {
+    setTextIfChanged(pose_label_, tr("x %1  y %2 m  \u03b8 %3\u00b0")
+                                      .arg(signedNumber(s.pose.x, 2), signedNumber(s.pose.y, 2),
+                                           signedNumber(radToDeg(s.pose.theta), 1)));
+  } else {
+    setTextIfChanged(pose_label_, s.mapping ? tr("no pose yet") : tr("mapping off"));
+  }
+  if (s.map) {
+    setTextIfChanged(map_label_, tr("map %1\u00d7%2 \u00b7 %3\u00d7%4 m")
+                                     .arg(s.map->width)
+                                     .arg(s.map->height)
+                                     .arg(s.map->widthMetres(), 0, 'f', 1)
+                                     .arg(s.map->heightMetres(), 0, 'f', 1));
+    map_label_->setToolTip(tr("Map grid: %1 \u00d7 %2 cells of %3 cm, %4 known (%5 m\u00b2)")
+                               .arg(s.map->width)
+                               .arg(s.map->height)
+                               .arg(s.map->resolution * 100.0, 0, 'g', 3)
+                               .arg(s.map->known_cells)
+                               .arg(s.map->known_cells * s.map->resolution * s.map->resolution,
+                                    0, 'f', 1));
+  } else {
+    setTextIfChanged(map_label_, tr("no map"));
+  }
+  const slam::HectorStats& m = s.mapper_stats;
+  QString mapper = tr("%1 updates").arg(m.map_updates);
+  if (m.poor_matches > 0) {
+    mapper += tr(" \u00b7 %1 poor (%2 recovered)").arg(m.poor_matches).arg(m.recoveries);
+  } else {
+    mapper += tr(" \u00b7 no poor matches");
+  }
+  setTextIfChanged(mapper_label_, mapper);
+  mapper_label_->setToolTip(
+      tr("Map updates: %1 (the map is updated after the robot moved or turned enough)\n"
+         "Poor matches: %2, of which %3 recovered by the correlative search\n"
+         "Degenerate scans (featureless along one direction): %4\n"
+         "Last match score: %5")
+          .arg(m.map_updates)
+          .arg(m.poor_matches)
+          .arg(m.recoveries)
+          .arg(m.degenerate)
+          .arg(m.last_score, 0, 'f', 2));
+  setStyleIfChanged(mapper_label_,
+                    m.poor_matches > m.recoveries ? QStringLiteral("color: #e0a83c;") : QString());
+
+  // The replay's progress.
+  const session::ReplayStatus& r = s.replay;
+  if (r.active && !connecting_) {
+    progress_bar_->setVisible(true);
+    const double f = r.size > 0 ? static_cast<double>(r.index) / static_cast<double>(r.size) : 0.0;
+    progress_bar_->setValue(static_cast<int>(std::lround(f * 1000.0)));
+    progress_bar_->setFormat(
+        QStringLiteral("%1 / %2 \u00b7 %3").arg(seconds(r.position), seconds(r.duration), speedText(r.speed)));
+  } else if (!connecting_) {
+    progress_bar_->setVisible(false);
+  }
+}
+
+void MainWindow::updateMapBanner() {
+  if (!map_view_->map() || source_open_ || connecting_) {
+    map_view_->setBanner(QString());
+  } else if (replay_finished_) {
+    map_view_->setBanner(tr("Replay finished \u2014 File \u25b8 Save Map\u2026 (Ctrl+S) keeps it"));
+  } else {
+    map_view_->setBanner(tr("Disconnected \u2014 showing the last map"));
+  }
 }
 
 void MainWindow::updateStatus(const session::Snapshot& s) {
   const session::SourceStatus& st = s.source_status;
-  state_text_ = QString::fromStdString(st.state.empty() ? std::string("disconnected") : st.state);
-  state_label_->setText(QStringLiteral("<span style=\"color:%1\">\u25cf</span> %2")
-                            .arg(stateColour(st.state, st.connected), state_text_));
+  setStateLabel(st.state, st.connected,
+                QString::fromStdString(st.state.empty() ? std::string("disconnected") : st.state));
   state_label_->setToolTip(QString::fromStdString(st.message));
   setStyleIfChanged(source_label_, QStringLiteral("color: #9aa5b4;"));
-  source_label_->setText(
-      QString::fromStdString(st.message.empty() ? s.source : s.source + " \u2014 " + st.message));
-  rate_label_->setText(tr("%1 scans/s").arg(s.scans_per_second, 0, 'f', 1));
-  dropped_label_->setText(tr("dropped %1").arg(s.dropped));
+  if (!connecting_) {
+    source_label_->setFullText(QString::fromStdString(st.message.empty()
+                                                                ? s.source
+                                                                : s.source + " \u2014 " + st.message));
+  }
+  setTextIfChanged(rate_label_, tr("%1 scans/s").arg(s.scans_per_second, 0, 'f', 1));
+  setTextIfChanged(dropped_label_, tr("dropped %1").arg(s.dropped));
   setStyleIfChanged(dropped_label_, s.dropped > 0 ? QStringLiteral("color: #e0a83c;") : QString());
   dropped_label_->setToolTip(
       tr("Scans lost before they reached LidarMap (telegram counter gaps, full queue); "
          "%1 telegrams could not be decoded")
           .arg(st.rejected));
-  total_label_->setText(tr("total %1").arg(s.total_scans));
+  setTextIfChanged(total_label_, tr("total %1").arg(s.total_scans));
 }
 
 void MainWindow::onSourceStarted(const QString& description) {
   connecting_ = false;
   source_open_ = true;
+  replay_finished_ = false;
   setWindowTitle(QStringLiteral("%1 \u2014 %2").arg(QString::fromLatin1(kAppName), description));
   scan_view_->setPlaceholderText(tr("Waiting for the first scan from %1\u2026").arg(description));
+  // A new source makes a new map.
+  map_view_->clear();
+  shown_map_.reset();
+  shown_trajectory_.reset();
+  map_view_->setPlaceholderText(tr("Mapping \u2014 waiting for the first scan\u2026"));
+  source_label_->setFullText(description);
   updateConnectionUi();
+  updateMapBanner();
 }
 
 void MainWindow::onSourceFailed(const QString& message) {
@@ -352,19 +740,35 @@ void MainWindow::onSourceFailed(const QString& message) {
   state_label_->setText(QStringLiteral("<span style=\"color:%1\">\u25cf</span> %2")
                             .arg(stateColour("error", false), state_text_));
   state_label_->setToolTip(message);
-  source_label_->setText(message);
+  source_label_->setFullText(message);
   setStyleIfChanged(source_label_, QStringLiteral("color: #e05d5d;"));
   scan_view_->setPlaceholderText(tr("Could not connect: %1").arg(message));
+  if (!map_view_->map()) map_view_->setPlaceholderText(tr("Could not open the source: %1").arg(message));
+  progress_bar_->setVisible(false);
   updateConnectionUi();
+  updateMapBanner();
 }
 
 void MainWindow::onSourceStopped() {
+  if (connecting_) return;  // a newer request is under way; its answer decides
+  replay_finished_ = source_open_ && snapshot_ && snapshot_->replay.active &&
+                     snapshot_->source_status.finished;
   source_open_ = false;
   setWindowTitle(QString::fromLatin1(kAppName));
   scan_view_->setPlaceholderText(tr("Disconnected \u2014 connect a source"));
-  if (scan_view_->hasScan())
-    scan_view_->setStale(true, tr("Disconnected \u2014 showing the last scan"));
+  map_view_->setPlaceholderText(
+      tr("No map yet \u2014 connect a source or open a recording (Ctrl+O)"));
+  if (scan_view_->hasScan()) {
+    scan_view_->setStale(true, replay_finished_ ? tr("Replay finished \u2014 showing the last scan")
+                                                : tr("Disconnected \u2014 showing the last scan"));
+  }
+  if (replay_finished_) {
+    statusBar()->showMessage(tr("Replay finished: %1 scans mapped")
+                                 .arg(snapshot_ ? snapshot_->total_scans : 0),
+                             10000);
+  }
   updateConnectionUi();
+  updateMapBanner();
 }
 
 void MainWindow::onSourceTextChanged(const QString& text) {
@@ -399,7 +803,11 @@ void MainWindow::showAbout() {
       tr("<h3>%1 %2</h3>"
          "<p>Maps indoor spaces with a SICK LMS100 laser scanner.</p>"
          "<p>Connect to a device by its address (HOST:PORT, CoLa-A on port 2111), or use the "
-         "built-in emulator, which serves a simulated LMS100 on this computer.</p>"
+         "built-in emulator, which serves a simulated LMS100 on this computer. Recordings "
+         "(ROS bags, CARMEN logs) replay through the same mapper (File \u25b8 Open "
+         "Recording).</p>"
+         "<p>The map is built with a Hector-style scan matcher and saved as a map_server map "
+         "(File \u25b8 Save Map).</p>"
          "<p>For headless use (record, replay, map, export) see <code>lidarmap-cli</code>.</p>")
           .arg(QString::fromLatin1(kAppName), QString::fromLatin1(kAppVersion)));
 }

@@ -4,32 +4,47 @@
 #include <QString>
 #include <QThread>
 #include <memory>
+#include <vector>
 
 #include "mapping_worker.h"
+#include "session/mapping_session.h"
 #include "session/snapshot.h"
 #include "session/source_spec.h"
 
 class QAction;
 class QComboBox;
+class QDockWidget;
 class QLabel;
+class QProgressBar;
 
 namespace lidarmap::widgets {
+class MapView;
 class ScanView;
-}
+}  // namespace lidarmap::widgets
 
 namespace lidarmap::app {
 
+class ElidedLabel;
+
 struct MainWindowOptions {
-  // What the connection bar starts with: "built-in emulator" or "HOST:PORT" of an LMS100.
+  // What the connection bar starts with: "built-in emulator", "HOST:PORT" of an LMS100 or
+  // "file:PATH" of a recording.
   QString source = QString::fromLatin1(session::kBuiltinEmulatorName);
   QString world = QStringLiteral("lab");  // the emulator's world
   bool connect_at_start = true;
+  // A recording to replay at start-up (instead of connecting to `source`); empty: none.
+  QString open_recording;
+  // Replay speed of recordings: 1 = real time, 0 = as fast as possible.
+  double replay_speed = 1.0;
+  // Options of the mapping sessions (mapper options and all).
+  session::SessionOptions session;
   // Makes the scan sources; empty = session::makeSource. Tests inject fakes here.
   MappingWorker::SourceFactory source_factory;
 };
 
-// The main window: a connection bar (source, emulator world, Connect/Disconnect), the scan view
-// in the centre and the session statistics in the status bar. It owns the mapping worker's
+// The main window: the map being built in the centre (MapView), the live scan in a dock, a
+// connection bar (source, emulator world, Connect/Disconnect, Open Recording, replay speed,
+// Save Map) and the session's statistics in the status bar. It owns the mapping worker's
 // thread; it only paints and forwards commands, and learns everything from snapshots, so it
 // never waits for the engine.
 class MainWindow : public QMainWindow {
@@ -42,18 +57,41 @@ class MainWindow : public QMainWindow {
   // The newest snapshot received from the worker (null before the first).
   std::shared_ptr<const session::Snapshot> lastSnapshot() const { return snapshot_; }
   widgets::ScanView* scanView() const { return scan_view_; }
+  widgets::MapView* mapView() const { return map_view_; }
+  QDockWidget* scanDock() const { return scan_dock_; }
   // The status bar's texts, as the user sees them.
   QString stateText() const;
+  QString sourceText() const;  // the whole text, also where the status bar shows it shortened
   QString statisticsText() const;
+  QString mappingText() const;  // pose, map size, map updates, poor matches
   bool sourceOpen() const { return source_open_; }
+  // The replay speed the toolbar shows (1 = real time, 0 = as fast as possible).
+  double replaySpeed() const;
+  // The answer to the last Save Map (empty before one).
+  QString lastSaveMessage() const { return last_save_message_; }
 
  public slots:
-  // Parses `source` ("built-in emulator" or "HOST:PORT") and asks the worker to open it; the
-  // world applies to the emulator. Returns false (and tells the user) when the text is invalid.
+  // Parses `source` ("built-in emulator", "HOST:PORT" or "file:PATH") and asks the worker to
+  // open it; the world applies to the emulator, the toolbar's speed to a recording. Returns false
+  // (and tells the user) when the text is invalid.
   bool connectToSource(const QString& source, const QString& world);
   // Connect with what the connection bar says (the Connect button).
   void connectFromBar();
   void disconnectSource();
+  // Replays the recording (ROS 1 bag or CARMEN log) at `path` through the mapper, at the
+  // toolbar's speed. What File > Open Recording does after its dialog.
+  bool openRecording(const QString& path);
+  // Sets the toolbar's replay speed and applies it to the recording being replayed.
+  void setReplaySpeed(double speed);
+  // Asks the worker to save the map as `yaml_path` (+ .pgm next to it); the answer comes as
+  // mapSaved and in the status bar. What File > Save Map does after its dialog.
+  void saveMapTo(const QString& yaml_path);
+  // Forgets the map and the trajectory; mapping starts afresh from the next scan.
+  void resetMap();
+
+ signals:
+  // The worker's answer to saveMapTo.
+  void mapSaved(const QString& yaml_path, bool ok, const QString& message);
 
  private slots:
   void onSnapshot(std::shared_ptr<const lidarmap::session::Snapshot> snapshot);
@@ -61,6 +99,13 @@ class MainWindow : public QMainWindow {
   void onSourceFailed(const QString& message);
   void onSourceStopped();
   void onSourceTextChanged(const QString& text);
+  void onOpenProgress(const QString& path, double fraction);
+  void onMapSaved(const QString& yaml_path, bool ok, const QString& message, QSize cells,
+                  double resolution);
+  void onSpeedChosen(int index);
+  void openRecordingDialog();
+  void saveMapDialog();
+  void confirmResetMap();
   void saveScreenshot();
   void showAbout();
 
@@ -68,30 +113,48 @@ class MainWindow : public QMainWindow {
   void createActions();
   void createMenus();
   void createConnectionBar();
+  void createScanDock();
   void createStatusBar();
   void updateStatus(const session::Snapshot& s);
+  void updateMapping(const session::Snapshot& s);
   void updateConnectionUi();
+  void updateMapBanner();
+  void requestConnect(const session::SourceSpec& spec);
+  void setStateLabel(const std::string& state, bool connected, const QString& text);
 
   MainWindowOptions options_;
   QThread worker_thread_;
   MappingWorker* worker_ = nullptr;  // lives on worker_thread_, deleted when it finishes
 
+  widgets::MapView* map_view_ = nullptr;
   widgets::ScanView* scan_view_ = nullptr;
+  QDockWidget* scan_dock_ = nullptr;
   QComboBox* source_box_ = nullptr;
   QComboBox* world_box_ = nullptr;
+  QComboBox* speed_box_ = nullptr;
   QLabel* state_label_ = nullptr;
-  QLabel* source_label_ = nullptr;
+  ElidedLabel* source_label_ = nullptr;
+  QProgressBar* progress_bar_ = nullptr;  // reading or replaying a recording
+  QLabel* pose_label_ = nullptr;
+  QLabel* map_label_ = nullptr;
+  QLabel* mapper_label_ = nullptr;
   QLabel* rate_label_ = nullptr;
   QLabel* dropped_label_ = nullptr;
   QLabel* total_label_ = nullptr;
 
   QAction* connect_action_ = nullptr;
   QAction* disconnect_action_ = nullptr;
+  QAction* open_action_ = nullptr;
+  QAction* save_map_action_ = nullptr;
+  QAction* reset_map_action_ = nullptr;
   QAction* screenshot_action_ = nullptr;
   QAction* quit_action_ = nullptr;
   QAction* fit_action_ = nullptr;
   QAction* zoom_in_action_ = nullptr;
   QAction* zoom_out_action_ = nullptr;
+  QAction* grid_action_ = nullptr;
+  QAction* path_action_ = nullptr;
+  QAction* scan_fit_action_ = nullptr;
   QAction* rings_action_ = nullptr;
   QAction* fov_action_ = nullptr;
   QAction* band_action_ = nullptr;
@@ -101,9 +164,14 @@ class MainWindow : public QMainWindow {
 
   std::shared_ptr<const session::Snapshot> snapshot_;
   std::shared_ptr<const LaserScan> shown_scan_;  // the scan the view shows (compared by identity)
+  std::shared_ptr<const session::MapImage> shown_map_;
+  std::shared_ptr<const std::vector<Pose2D>> shown_trajectory_;
   bool source_open_ = false;  // between sourceStarted and sourceStopped/sourceFailed
   bool connecting_ = false;   // a connect was requested and not yet answered
+  bool replay_finished_ = false;  // the last source was a recording that played to its end
   QString state_text_;        // plain text of the state label
+  QString last_save_message_;
+  QString last_map_dir_;      // where the last map was saved (the dialog starts there)
 };
 
 }  // namespace lidarmap::app

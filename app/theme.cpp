@@ -142,4 +142,82 @@ QIcon fitIcon() {
   });
 }
 
+QIcon openIcon() {
+  return drawnIcon([](QPainter& p, double s) {
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(0xc9, 0x9a, 0x3e));
+    QPainterPath back;
+    back.moveTo(s * 0.12, s * 0.26);
+    back.lineTo(s * 0.40, s * 0.26);
+    back.lineTo(s * 0.48, s * 0.34);
+    back.lineTo(s * 0.86, s * 0.34);
+    back.lineTo(s * 0.86, s * 0.80);
+    back.lineTo(s * 0.12, s * 0.80);
+    back.closeSubpath();
+    p.drawPath(back);
+    p.setBrush(QColor(0xf0, 0xc2, 0x5c));
+    QPainterPath front;
+    front.moveTo(s * 0.20, s * 0.44);
+    front.lineTo(s * 0.94, s * 0.44);
+    front.lineTo(s * 0.84, s * 0.80);
+    front.lineTo(s * 0.10, s * 0.80);
+    front.closeSubpath();
+    p.drawPath(front);
+  });
+}
+
+QIcon saveIcon() {
+  return drawnIcon([](QPainter& p, double s) {
+    // A map sheet: light, with a dark wall outline.
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(0xe8, 0xea, 0xe6));
+    p.drawRoundedRect(QRectF(s * 0.14, s * 0.12, s * 0.72, s * 0.60), s * 0.06, s * 0.06);
+    QPen wall(QColor(0x2a, 0x2f, 0x36), std::max(1.2, s * 0.07), Qt::SolidLine, Qt::SquareCap,
+              Qt::MiterJoin);
+    p.setPen(wall);
+    p.setBrush(Qt::NoBrush);
+    QPainterPath walls;
+    walls.moveTo(s * 0.26, s * 0.56);
+    walls.lineTo(s * 0.26, s * 0.24);
+    walls.lineTo(s * 0.74, s * 0.24);
+    walls.lineTo(s * 0.74, s * 0.40);
+    p.drawPath(walls);
+    // The arrow down into a tray.
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(0x3c, 0xa0, 0xf0));
+    QPainterPath arrow;
+    arrow.moveTo(s * 0.44, s * 0.40);
+    arrow.lineTo(s * 0.56, s * 0.40);
+    arrow.lineTo(s * 0.56, s * 0.62);
+    arrow.lineTo(s * 0.68, s * 0.62);
+    arrow.lineTo(s * 0.50, s * 0.84);
+    arrow.lineTo(s * 0.32, s * 0.62);
+    arrow.lineTo(s * 0.44, s * 0.62);
+    arrow.closeSubpath();
+    p.drawPath(arrow);
+  });
+}
+
+QIcon resetIcon() {
+  return drawnIcon([](QPainter& p, double s) {
+    const QRectF r(s * 0.2, s * 0.2, s * 0.6, s * 0.6);
+    QPen pen(QColor(0xd8, 0xdd, 0xe5), std::max(1.5, s * 0.09), Qt::SolidLine, Qt::RoundCap);
+    p.setPen(pen);
+    p.setBrush(Qt::NoBrush);
+    p.drawArc(r, 60 * 16, 280 * 16);
+    // The arrow head at the arc's start (60 degrees, counter-clockwise travel).
+    const double a = 60.0 * M_PI / 180.0;
+    const QPointF tip(r.center().x() + r.width() / 2 * std::cos(a),
+                      r.center().y() - r.height() / 2 * std::sin(a));
+    QPainterPath head;
+    head.moveTo(tip + QPointF(s * 0.16, -s * 0.02));
+    head.lineTo(tip + QPointF(-s * 0.04, -s * 0.12));
+    head.lineTo(tip + QPointF(-s * 0.02, s * 0.10));
+    head.closeSubpath();
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(0xd8, 0xdd, 0xe5));
+    p.drawPath(head);
+  });
+}
+
 }  // namespace lidarmap::app

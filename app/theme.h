@@ -15,5 +15,8 @@ QIcon appIcon();
 QIcon connectIcon();
 QIcon disconnectIcon();
 QIcon fitIcon();
+QIcon openIcon();   // a folder
+QIcon saveIcon();   // a map sheet with a downward arrow
+QIcon resetIcon();  // a circular arrow
 
 }  // namespace lidarmap::app

@@ -561,9 +561,11 @@ void ScanView::paintOverlay(QPainter& p) const {
     big.setPixelSize(15);
     const QFontMetricsF bm(big);
     const double tw = bm.horizontalAdvance(banner);
-    // Over a stale scan the banner sits at the bottom, in the blind sector behind the robot.
+    // Over a stale scan the banner sits at the bottom, in the blind sector behind the robot, and
+    // above the scale bar, which a narrow view puts under it.
     const double bh = bm.height() + 14;
-    const QRectF box(width() / 2.0 - tw / 2 - 14, has_scan_ ? height() - pad - bh : height() * 0.28,
+    const double bottom = height() - pad - (line + 14) - pad;
+    const QRectF box(width() / 2.0 - tw / 2 - 14, has_scan_ ? bottom - bh : height() * 0.28,
                      tw + 28, bh);
     drawPanel(p, box);
     p.setFont(big);

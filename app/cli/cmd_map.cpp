@@ -161,10 +161,10 @@ int runMap(const std::vector<std::string>& argv) {
   }
   const auto& st = m.stats();
   std::printf("RESULT scans=%zu seconds=%.3f scans_per_s=%.0f map_cells=%dx%d resolution=%g peak_rss_mb=%.0f "
-              "map_updates=%llu poor_matches=%llu recoveries=%llu degenerate=%llu\n",
+              "map_updates=%llu poor_matches=%llu recoveries=%llu degenerate=%llu unobservable=%llu\n",
               done, seconds, seconds > 0 ? done / seconds : 0.0, map.width, map.height, opts.map_resolution, peakRssMb(),
               static_cast<unsigned long long>(st.map_updates), static_cast<unsigned long long>(st.poor_matches),
-              static_cast<unsigned long long>(st.recoveries), static_cast<unsigned long long>(st.degenerate));
+              static_cast<unsigned long long>(st.recoveries), static_cast<unsigned long long>(st.degenerate), static_cast<unsigned long long>(st.unobservable));
   return interrupted() ? 130 : 0;
 }
 

@@ -141,7 +141,7 @@ void MappingSession::refreshMapping(Snapshot& next, Clock::time_point now, bool 
   const uint64_t updates = mapper_->stats().map_updates;
   bool map_rebuilt = false;
   if (updates != imaged_map_updates_ &&
-      (force || map_revision_ == 0 || now - last_map_image_ >= map_interval_)) {
+      (force || imaged_map_updates_ == 0 || now - last_map_image_ >= map_interval_)) {
     const Clock::time_point t0 = Clock::now();
     next.map = std::make_shared<const MapImage>(MapImage::fromGrid(mapper_->map(0), ++map_revision_));
     const Clock::duration took = Clock::now() - t0;

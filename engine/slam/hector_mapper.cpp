@@ -68,19 +68,70 @@ Pose2D HectorMapper::gaussNewton(const OccupancyGrid& g, const std::vector<doubl
 }
 
 void HectorMapper::computeNormals(const std::vector<double>& px, const std::vector<double>& py) {
+  // A line fit (principal axis) over the neighbours within kRadius along the scan: the LMS100's
+  // 12 mm noise makes the direction between adjacent points (1 cm apart near the robot) random,
+  // so the neighbourhood must span at least kMinSpan. Where a wall is seen at a grazing angle the
+  // points are far apart; then the two neighbours, if collinear, define it.
+  constexpr double kRadius = 0.3, kMinSpan = 0.15, kMaxFlatness = 0.05, kFarGap = 2.0;
   const std::size_t n = px.size();
   nx_.assign(n, 0.0);
   ny_.assign(n, 0.0);
-  // Neighbours on one surface may be far apart where a wall is seen at a grazing angle (0.9 m at
-  // 10 m range past a wall 1 m to the side): collinearity, not the gap, decides.
-  const double max_gap = 2.0;  // m
-  for (std::size_t k = 1; k + 1 < n; ++k) {
+  // Prefix sums of the moments make each window's line fit O(1).
+  std::vector<double> sx(n + 1, 0), sy(n + 1, 0), sxx(n + 1, 0), sxy(n + 1, 0), syy(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    sx[i + 1] = sx[i] + px[i];
+    sy[i + 1] = sy[i] + py[i];
+    sxx[i + 1] = sxx[i] + px[i] * px[i];
+    sxy[i + 1] = sxy[i] + px[i] * py[i];
+    syy[i + 1] = syy[i] + py[i] * py[i];
+  }
+  const double r2 = kRadius * kRadius;
+  auto d2 = [&](std::size_t a, std::size_t b) {
+    const double dx = px[a] - px[b], dy = py[a] - py[b];
+    return dx * dx + dy * dy;
+  };
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    // The window [lo, hi] of consecutive points within kRadius of point k (two pointers: it
+    // moves forward with k; a jump in range shrinks it to k itself).
+    if (lo > k) lo = k;
+    while (lo < k && d2(lo, k) >= r2) ++lo;
+    if (hi < k) hi = k;
+    while (hi + 1 < n && d2(hi + 1, k) < r2) ++hi;
+    while (hi > k && d2(hi, k) >= r2) --hi;
+    // Extend backwards over points the forward scan skipped (the window must be contiguous).
+    std::size_t l = k;
+    while (l > lo && d2(l - 1, k) < r2) --l;
+    lo = l;
+    const double span2 = d2(lo, hi);
+    if (hi - lo + 1 >= 5 && span2 >= kMinSpan * kMinSpan) {
+      const double cnt = static_cast<double>(hi - lo + 1);
+      const double mx = (sx[hi + 1] - sx[lo]) / cnt, my = (sy[hi + 1] - sy[lo]) / cnt;
+      const double cxx = (sxx[hi + 1] - sxx[lo]) - cnt * mx * mx;
+      const double cxy = (sxy[hi + 1] - sxy[lo]) - cnt * mx * my;
+      const double cyy = (syy[hi + 1] - syy[lo]) - cnt * my * my;
+      const double tr = cxx + cyy, det = cxx * cyy - cxy * cxy;
+      const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
+      const double lmax = tr / 2 + disc, lmin = std::max(0.0, tr / 2 - disc);
+      if (lmax <= 0 || lmin / lmax > kMaxFlatness) continue;  // not a line: a corner or clutter
+      // The normal is the eigenvector of lmin.
+      double vx = cxy, vy = lmin - cxx;
+      if (std::hypot(vx, vy) < 1e-15) vx = lmin - cyy, vy = cxy;
+      const double len = std::hypot(vx, vy);
+      if (len < 1e-15) continue;
+      nx_[k] = vx / len;
+      ny_[k] = vy / len;
+      continue;
+    }
+    if (k == 0 || k + 1 >= n || hi - lo + 1 >= 3) continue;
+    // Sparse points: the two neighbours, when collinear with this one.
     const double ax = px[k + 1] - px[k - 1], ay = py[k + 1] - py[k - 1];
-    const double d1 = std::hypot(px[k] - px[k - 1], py[k] - py[k - 1]);
-    const double d2 = std::hypot(px[k + 1] - px[k], py[k + 1] - py[k]);
     const double len = std::hypot(ax, ay);
-    if (d1 > max_gap || d2 > max_gap || len < 1e-6) continue;
-    // The three points must be nearly collinear to define a surface.
+    if (len < 1e-6 || len > 2 * kFarGap) continue;
+    if (std::hypot(px[k] - px[k - 1], py[k] - py[k - 1]) > kFarGap ||
+        std::hypot(px[k + 1] - px[k], py[k + 1] - py[k]) > kFarGap) {
+      continue;
+    }
     const double cross = std::abs((px[k] - px[k - 1]) * ay - (py[k] - py[k - 1]) * ax) / len;
     if (cross > 0.03) continue;
     nx_[k] = -ay / len;
@@ -89,17 +140,20 @@ void HectorMapper::computeNormals(const std::vector<double>& px, const std::vect
 }
 
 double HectorMapper::translationalConditioning(const std::vector<double>& px, const std::vector<double>& py,
-                                               const Pose2D& pose) const {
+                                               const Pose2D& pose, double* weak_x, double* weak_y) const {
   const OccupancyGrid& g = *levels_[0];
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   double a = 0, b = 0, d = 0;  // [[a, b], [b, d]]
   for (std::size_t k = 0; k < px.size(); ++k) {
-    if (nx_[k] == 0.0 && ny_[k] == 0.0) continue;
     double dx, dy;
     g.interpolate(g.toMapX(pose.x + c * px[k] - s * py[k]), g.toMapY(pose.y + s * px[k] + c * py[k]), &dx, &dy);
-    const double wnx = c * nx_[k] - s * ny_[k], wny = s * nx_[k] + c * ny_[k];
-    const double along = dx * wnx + dy * wny;
-    const double gx = along * wnx, gy = along * wny;
+    double gx = dx, gy = dy;  // points off any surface (legs, corners) constrain every direction
+    if (nx_[k] != 0.0 || ny_[k] != 0.0) {
+      const double wnx = c * nx_[k] - s * ny_[k], wny = s * nx_[k] + c * ny_[k];
+      const double along = dx * wnx + dy * wny;
+      gx = along * wnx;
+      gy = along * wny;
+    }
     a += gx * gx;
     b += gx * gy;
     d += gy * gy;
@@ -107,6 +161,15 @@ double HectorMapper::translationalConditioning(const std::vector<double>& px, co
   const double tr = a + d, det = a * d - b * b;
   const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
   const double lmax = tr / 2 + disc, lmin = tr / 2 - disc;
+  if (weak_x && weak_y) {
+    // Eigenvector of lmin: (b, lmin - a) or (lmin - d, b).
+    double vx = b, vy = lmin - a;
+    if (std::hypot(vx, vy) < 1e-12) vx = lmin - d, vy = b;
+    if (std::hypot(vx, vy) < 1e-12) vx = a <= d ? 1.0 : 0.0, vy = a <= d ? 0.0 : 1.0;
+    const double n = std::hypot(vx, vy);
+    *weak_x = vx / n;
+    *weak_y = vy / n;
+  }
   return lmax > 0 ? std::max(0.0, lmin) / lmax : 0.0;
 }
 
@@ -197,7 +260,20 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
   if (options_.use_odometry && odometry && last_odometry_) {
     prior = pose_.compose(last_odometry_->inverse().compose(*odometry));
   } else if (options_.constant_velocity_prior && stats_.scans > 2) {
-    prior = pose_.compose(previous_pose_.inverse().compose(pose_));
+    Pose2D delta = previous_pose_.inverse().compose(pose_);
+    // Scale the last motion to this scan's interval and clamp it to a plausible speed.
+    const double dt_prev = stamp_ - previous_stamp_, dt = scan.stamp - stamp_;
+    const double period = scan.scan_time > 0 ? scan.scan_time : 0.02;
+    const double k = dt_prev > 1e-6 && dt > 1e-6 ? std::clamp(dt / dt_prev, 0.0, 4.0) : 1.0;
+    delta.x *= k, delta.y *= k, delta.theta *= k;
+    const double interval = dt > 1e-6 ? dt : period;
+    const double lin = std::hypot(delta.x, delta.y) / interval, ang = std::abs(delta.theta) / interval;
+    if (lin > options_.max_velocity_linear) {
+      const double f = options_.max_velocity_linear / lin;
+      delta.x *= f, delta.y *= f;
+    }
+    if (ang > options_.max_velocity_angular) delta.theta *= options_.max_velocity_angular / ang;
+    prior = pose_.compose(delta);
   }
   if (odometry) last_odometry_ = odometry;
 
@@ -205,12 +281,22 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
   if (have_map_ && px.size() >= 10) {
     project_ = false;
     estimate = match(px, py, prior);
-    if (options_.normal_projection && translationalConditioning(px, py, estimate) < options_.degeneracy_ratio) {
+    double wx = 0, wy = 0;
+    // Judged at the prior: a plain match may already have slid along the weak direction to where
+    // some structure is (the corner the robot just left), where it would look well conditioned.
+    const double cond = options_.normal_projection ? translationalConditioning(px, py, prior, &wx, &wy) : 1.0;
+    if (cond < options_.degeneracy_ratio) {
       // Featureless along one direction: let the motion prior, not the map's texture, decide it.
       project_ = true;
       estimate = match(px, py, prior);
       project_ = false;
       ++stats_.degenerate;
+      if (cond < options_.unobservable_ratio) {
+        const double along = (estimate.x - prior.x) * wx + (estimate.y - prior.y) * wy;
+        estimate.x -= along * wx;
+        estimate.y -= along * wy;
+        ++stats_.unobservable;
+      }
     }
     double s = score(px, py, estimate);
     if (options_.recovery_enabled) {
@@ -247,6 +333,8 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
   }
   previous_pose_ = pose_;
   pose_ = estimate;
+  previous_stamp_ = stamp_;
+  stamp_ = scan.stamp;
 
   // Map update after enough motion (always for the first scan).
   const double moved = std::hypot(pose_.x - last_update_pose_.x, pose_.y - last_update_pose_.y);

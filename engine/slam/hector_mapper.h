@@ -18,6 +18,7 @@ struct HectorStats {
   uint64_t poor_matches = 0;  // matches judged poor (low score or implausible jump)
   uint64_t recoveries = 0;    // poor matches the correlative search improved
   uint64_t degenerate = 0;    // scans matched with normal projection (featureless along a direction)
+  uint64_t unobservable = 0;  // ... of them with a direction the scan says nothing about
   double last_score = 0;      // mean occupancy at the scan endpoints after the match (0..1)
 };
 
@@ -45,6 +46,12 @@ class HectorMapper {
   // `prior` anchors the directions the scan leaves unconstrained (defaults to `start`).
   Pose2D match(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& start,
                const std::optional<Pose2D>& prior = std::nullopt) const;
+  // lambda_min / lambda_max of the translational information the scan's surfaces give (map
+  // gradients projected on the scan normals, finest level): near 0 in a featureless corridor.
+  // `weak` receives the unit direction of lambda_min. Uses the normals of the last processed scan.
+  double translationalConditioning(const std::vector<double>& px, const std::vector<double>& py,
+                                   const Pose2D& pose, double* weak_x = nullptr, double* weak_y = nullptr) const;
+  void setNormalsFor(const std::vector<double>& px, const std::vector<double>& py) { computeNormals(px, py); }
   // Mean occupancy probability at the points' cells on level `level` (0..1).
   double score(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& pose, int level = 0) const;
 
@@ -54,10 +61,6 @@ class HectorMapper {
   // Unit surface normals of the scan points (laser frame) from their neighbours; (0, 0) where the
   // neighbourhood gives no surface.
   void computeNormals(const std::vector<double>& px, const std::vector<double>& py);
-  // lambda_min / lambda_max of the translational information the scan's surfaces give (map
-  // gradients projected on the scan normals, finest level): near 0 in a featureless corridor.
-  double translationalConditioning(const std::vector<double>& px, const std::vector<double>& py,
-                                   const Pose2D& pose) const;
   bool project_ = false;  // match() projects gradients on the normals (degenerate scans only)
   std::vector<double> nx_, ny_;  // normals of the scan being processed (match() uses them)
   Pose2D correlativeSearch(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& prior) const;
@@ -66,6 +69,7 @@ class HectorMapper {
   std::vector<std::unique_ptr<OccupancyGrid>> levels_;
   Pose2D pose_;
   Pose2D previous_pose_;
+  double previous_stamp_ = 0, stamp_ = 0;
   Pose2D last_update_pose_;
   std::optional<Pose2D> last_odometry_;
   bool have_map_ = false;

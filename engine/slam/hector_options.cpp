@@ -21,6 +21,8 @@ Status validate(const HectorOptions& o) {
   if (!(o.laser_max_dist > o.laser_min_dist)) return bad("laser_max_dist", "must be > laser_min_dist");
   if (o.iterations_fine < 1 || o.iterations_fine > 50) return bad("iterations_fine", "must be 1..50");
   if (o.iterations_coarse < 1 || o.iterations_coarse > 50) return bad("iterations_coarse", "must be 1..50");
+  if (!(o.max_velocity_linear > 0)) return bad("max_velocity_linear", "must be > 0");
+  if (!(o.max_velocity_angular > 0)) return bad("max_velocity_angular", "must be > 0");
   if (!(o.recovery_score_ratio > 0 && o.recovery_score_ratio <= 1)) return bad("recovery_score_ratio", "must be in (0, 1]");
   if (!(o.recovery_search_linear >= 0 && o.recovery_search_linear <= 5)) return bad("recovery_search_linear", "must be 0..5 m");
   if (!(o.recovery_search_angular >= 0 && o.recovery_search_angular <= 3.2)) return bad("recovery_search_angular", "must be 0..pi rad");
@@ -30,6 +32,7 @@ Status validate(const HectorOptions& o) {
   if (!(o.prior_weight_linear >= 0)) return bad("prior_weight_linear", "must be >= 0");
   if (!(o.prior_weight_angular >= 0)) return bad("prior_weight_angular", "must be >= 0");
   if (!(o.degeneracy_ratio >= 0 && o.degeneracy_ratio <= 1)) return bad("degeneracy_ratio", "must be 0..1");
+  if (!(o.unobservable_ratio >= 0 && o.unobservable_ratio <= 1)) return bad("unobservable_ratio", "must be 0..1");
   if (!(o.max_map_cells >= 1e4)) return bad("max_map_cells", "must be >= 10000");
   if (!(o.endpoint_connect_distance >= 0 && o.endpoint_connect_distance <= 2)) return bad("endpoint_connect_distance", "must be 0..2 m");
   return Status::success();
@@ -58,6 +61,8 @@ Result<HectorOptions> parseHectorOptions(const std::string& text) {
       {"iterations_coarse", [&](const YAML::Node& n) { o.iterations_coarse = n.as<int>(); }},
       {"use_odometry", [&](const YAML::Node& n) { o.use_odometry = n.as<bool>(); }},
       {"constant_velocity_prior", [&](const YAML::Node& n) { o.constant_velocity_prior = n.as<bool>(); }},
+      {"max_velocity_linear", [&](const YAML::Node& n) { o.max_velocity_linear = n.as<double>(); }},
+      {"max_velocity_angular", [&](const YAML::Node& n) { o.max_velocity_angular = n.as<double>(); }},
       {"recovery_enabled", [&](const YAML::Node& n) { o.recovery_enabled = n.as<bool>(); }},
       {"recovery_score_ratio", [&](const YAML::Node& n) { o.recovery_score_ratio = n.as<double>(); }},
       {"recovery_search_linear", [&](const YAML::Node& n) { o.recovery_search_linear = n.as<double>(); }},
@@ -70,6 +75,7 @@ Result<HectorOptions> parseHectorOptions(const std::string& text) {
       {"max_map_cells", [&](const YAML::Node& n) { o.max_map_cells = n.as<double>(); }},
       {"normal_projection", [&](const YAML::Node& n) { o.normal_projection = n.as<bool>(); }},
       {"degeneracy_ratio", [&](const YAML::Node& n) { o.degeneracy_ratio = n.as<double>(); }},
+      {"unobservable_ratio", [&](const YAML::Node& n) { o.unobservable_ratio = n.as<double>(); }},
       {"endpoint_connect_distance", [&](const YAML::Node& n) { o.endpoint_connect_distance = n.as<double>(); }},
   };
   for (const auto& kv : root) {

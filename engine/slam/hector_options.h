@@ -23,6 +23,10 @@ struct HectorOptions {
   bool use_odometry = false;  // use the recording's odometry as the prior
   // Motion prior without odometry: continue the last inter-scan motion (true) or stay (false).
   bool constant_velocity_prior = true;
+  // The motion the prior continues is clamped to these (m/s, rad/s): one bad match must not become
+  // a velocity that carries the estimate away where the scans cannot correct it.
+  double max_velocity_linear = 2.0;
+  double max_velocity_angular = 3.0;
   // Recovery: when a match is poor (score below recovery_score_ratio x the recent typical score)
   // or jumps implausibly, a correlative search over +-recovery_search_linear m and
   // +-recovery_search_angular rad on a coarse level finds the basin, then Gauss-Newton refines.
@@ -44,11 +48,17 @@ struct HectorOptions {
   double max_map_cells = 64e6;
   // For scans that constrain one direction poorly (translational conditioning below
   // degeneracy_ratio, as in a featureless corridor), project each point's map gradient onto the
-  // surface normal estimated from its neighbours in the scan (as point-to-line ICP does): the
-  // map's cell-level texture along the walls then exerts no pull along them (it pins plain
-  // Hector), and the motion prior decides that direction. Rich scenes keep the full gradients.
-  bool normal_projection = true;
-  double degeneracy_ratio = 0.05;
+  // surface normal fitted to its scan neighbours (as point-to-line ICP does), so that the map's
+  // cell-level texture along the walls exerts no pull along them, and below unobservable_ratio
+  // keep the motion prior's pose along the weak direction. Off by default: on the simulated
+  // corridor ring it fixed the legs whose end walls are in range but made the unobservable legs
+  // jumpier (see README, "Mapping accuracy"), and it costs ~20% speed.
+  bool normal_projection = false;
+  double degeneracy_ratio = 0.01;
+  // Below this conditioning the weak direction carries no information at all (a corridor with no
+  // end in range): the pose along it is the motion prior's, so that no noise feeds back into the
+  // constant-velocity prior ("solution remapping", Zhang et al., ICRA 2016).
+  double unobservable_ratio = 0.003;
   // Neighbouring endpoints closer than this are joined by an occupied line in the map (m; 0 off).
   double endpoint_connect_distance = 0.3;
 };

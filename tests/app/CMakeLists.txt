@@ -1,6 +1,6 @@
 # GUI tests: QtTest programs that drive the real main window, run under Xvfb (or Qt's offscreen
 # platform where xvfb-run is missing). They need the sensor emulator, so they run in-process
-# against 127.0.0.1.
+# against 127.0.0.1; the mapping tests write their simulated recordings to a temporary directory.
 set(CMAKE_AUTOMOC ON)
 
 find_program(XVFB_RUN xvfb-run)
@@ -28,3 +28,5 @@ endfunction()
 lidarmap_add_gui_test(gui_main_window_test gui_main_window_test.cpp)
 lidarmap_add_gui_test(gui_scan_view_test gui_scan_view_test.cpp)
 lidarmap_add_gui_test(mapping_worker_test mapping_worker_test.cpp)
+lidarmap_add_gui_test(gui_map_view_test gui_map_view_test.cpp)
+lidarmap_add_gui_test(gui_mapping_test gui_mapping_test.cpp)

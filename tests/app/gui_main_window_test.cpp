@@ -6,9 +6,12 @@
 #include <QFileInfo>
 #include <QImage>
 #include <QLabel>
+#include <QDockWidget>
 #include <QtTest>
+#include <cmath>
 
 #include "main_window.h"
+#include "map_view.h"
 #include "scan_view.h"
 #include "test_support.h"
 #include "theme.h"
@@ -65,6 +68,37 @@ class GuiMainWindowTest : public QObject {
         qPrintable(QStringLiteral("%1 shown of %2").arg(view->scansReceived()).arg(processed)));
   }
 
+  // The live stream is mapped as it comes: the map grows and the pose follows the emulator's
+  // robot, which drives the lab tour at 0.4 m/s (after a quarter turn on the spot).
+  void mapsTheLiveEmulatorStream() {
+    MainWindow w;
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.scanDock() && w.scanDock()->isVisible());
+    const auto moved = [&w] {
+      const auto s = w.lastSnapshot();
+      return s && s->has_pose && std::hypot(s->pose.x, s->pose.y) > 0.5;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(moved(), 15000);
+    const auto s = w.lastSnapshot();
+    QVERIFY(s->mapping);
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot()->map && w.lastSnapshot()->map->revision >= 2, 3000);
+    QVERIFY2(w.lastSnapshot()->map->known_cells > 5000,
+             qPrintable(QString::number(w.lastSnapshot()->map->known_cells)));
+    QVERIFY(w.lastSnapshot()->trajectory->size() > 10);
+    QVERIFY(w.lastSnapshot()->mapper_stats.map_updates >= 2);
+    // The window shows what the snapshot has.
+    QTRY_VERIFY_WITH_TIMEOUT(w.mapView()->map() == w.lastSnapshot()->map, 2000);
+    QVERIFY(w.mapView()->hasPose());
+    QVERIFY(w.mapView()->trajectory() && !w.mapView()->trajectory()->empty());
+    const QString mapping = w.mappingText();
+    QVERIFY2(mapping.contains("map ") && mapping.contains("updates") && mapping.contains("\u03b8"),
+             qPrintable(mapping));
+    const QString path = lidarmap::testing::screenshotPath(QStringLiteral("main_window_map.png"));
+    QVERIFY2(w.grab().save(path, "PNG"), qPrintable(path));
+    qInfo("screenshot: %s", qPrintable(path));
+  }
+
   void disconnectKeepsLastScanDimmed() {
     MainWindow w;
     w.show();
@@ -75,6 +109,9 @@ class GuiMainWindowTest : public QObject {
     QTRY_COMPARE_WITH_TIMEOUT(w.stateText(), QStringLiteral("disconnected"), 5000);
     QVERIFY(w.scanView()->hasScan());
     QVERIFY(w.scanView()->isStale());
+    // The map stays too, marked as the last one.
+    QVERIFY(w.mapView()->map());
+    QVERIFY2(w.mapView()->banner().contains("last map"), qPrintable(w.mapView()->banner()));
     const uint64_t total = w.lastSnapshot()->total_scans;
     QTest::qWait(300);
     QCOMPARE(w.lastSnapshot()->total_scans, total);  // nothing arrives after the disconnect
@@ -109,9 +146,9 @@ class GuiMainWindowTest : public QObject {
     w.show();
     QVERIFY(!w.connectToSource(QStringLiteral("10.0.0.1:99999"), QString()));
     QVERIFY(!w.connectToSource(QStringLiteral(":2111"), QString()));
-    auto* source_label = w.findChild<QLabel*>(QStringLiteral("sourceLabel"));
-    QVERIFY(source_label);
-    QVERIFY2(source_label->text().contains("host is missing"), qPrintable(source_label->text()));
+    // The status bar may show it shortened; the whole text is the label's.
+    QVERIFY(w.findChild<QLabel*>(QStringLiteral("sourceLabel")));
+    QVERIFY2(w.sourceText().contains("host is missing"), qPrintable(w.sourceText()));
     QTest::qWait(100);
     QVERIFY(!w.sourceOpen());
     QVERIFY(!w.lastSnapshot());
@@ -124,9 +161,8 @@ class GuiMainWindowTest : public QObject {
     w.show();
     QTRY_COMPARE_WITH_TIMEOUT(w.stateText(), QStringLiteral("error"), 10000);
     QVERIFY(!w.sourceOpen());
-    auto* source_label = w.findChild<QLabel*>(QStringLiteral("sourceLabel"));
-    QVERIFY2(source_label->text().contains("unknown world \"no-such-world\""),
-             qPrintable(source_label->text()));
+    QVERIFY2(w.sourceText().contains("unknown world \"no-such-world\""),
+             qPrintable(w.sourceText()));
   }
 };
 

@@ -1,0 +1,359 @@
+#include "session/mapping_session.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "io/recording_io.h"
+#include "session/map_image.h"
+#include "session/recording_player.h"
+#include "session/recording_source.h"
+#include "session/source_spec.h"
+#include "sim/simulated_scanner.h"
+#include "testing/temp_dir.h"
+
+namespace lidarmap::session {
+namespace {
+
+using std::chrono::milliseconds;
+
+// `seconds` of the simulated lab tour at 50 Hz, with ground truth and odometry, in memory.
+std::shared_ptr<io::Recording> labRecording(double seconds) {
+  sim::SimulatedScanner scanner(sim::World::builtin("lab"), sim::RobotPath::builtinFor("lab"));
+  const sim::BeamGeometry g;
+  auto rec = std::make_shared<io::Recording>();
+  rec->format = "memory";
+  rec->path = "simulated lab";
+  const auto n = static_cast<uint64_t>(seconds / g.scan_period) + 1;
+  for (uint64_t k = 0; k < n; ++k) {
+    sim::SimulatedScan s = scanner.scan(k, g);
+    io::RecordedScan r;
+    r.scan = std::move(s.scan);
+    r.truth = s.truth;
+    r.odometry = s.odometry;
+    rec->scans.push_back(std::move(r));
+  }
+  return rec;
+}
+
+// Steps `session` until its source is finished (at most `limit` steps).
+void runToEnd(MappingSession& session, int limit = 100000) {
+  for (int i = 0; i < limit && !session.finished(); ++i) session.step(milliseconds(50));
+  ASSERT_TRUE(session.finished());
+}
+
+std::size_t knownCells(const io::OccupancyMap& m) {
+  return static_cast<std::size_t>(
+      std::count_if(m.data.begin(), m.data.end(), [](int8_t v) { return v >= 0; }));
+}
+
+TEST(MappingSession, MapsAReplayedLabRecordingOntoTheGroundTruth) {
+  const auto rec = labRecording(20.0);
+  MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0));
+  ASSERT_TRUE(session.start());
+  runToEnd(session);
+
+  const auto& trajectory = session.trajectory();
+  ASSERT_EQ(trajectory.size(), rec->scans.size());
+  EXPECT_DOUBLE_EQ(trajectory.back().stamp, rec->scans.back().scan.stamp);
+  // The map frame is the first scan's pose: compare with the truth relative to the first one.
+  const Pose2D truth = rec->scans.front().truth->inverse().compose(*rec->scans.back().truth);
+  const Pose2D& est = trajectory.back().pose;
+  EXPECT_LT(std::hypot(est.x - truth.x, est.y - truth.y), 0.1)
+      << "estimate " << est.x << ", " << est.y << " truth " << truth.x << ", " << truth.y;
+  EXPECT_LT(std::abs(normalizeAngle(est.theta - truth.theta)), degToRad(2.0));
+  EXPECT_GT(std::hypot(truth.x, truth.y), 2.0);  // the robot did go somewhere
+
+  // The final snapshot has everything: the last map image, the whole path, the pose.
+  const auto snap = session.snapshot();
+  EXPECT_TRUE(snap->mapping);
+  ASSERT_TRUE(snap->map);
+  EXPECT_GE(snap->map->revision, 1u);
+  EXPECT_GT(snap->map->known_cells, 20000u);  // > 50 m^2 at 5 cm
+  EXPECT_GT(snap->map->occupied_cells, 500u);
+  EXPECT_LT(snap->map->occupied_cells, snap->map->known_cells);
+  EXPECT_EQ(snap->map->cells.size(),
+            static_cast<std::size_t>(snap->map->width) * snap->map->height);
+  ASSERT_EQ(snap->trajectory->size(), trajectory.size());
+  EXPECT_EQ(snap->trajectory->back().x, est.x);
+  EXPECT_TRUE(snap->has_pose);
+  EXPECT_EQ(snap->pose.x, est.x);
+  EXPECT_EQ(snap->mapper_stats.scans, rec->scans.size());
+  EXPECT_EQ(snap->mapper_stats.map_updates, session.mapper()->stats().map_updates);
+  EXPECT_TRUE(snap->replay.active);
+  EXPECT_EQ(snap->replay.index, rec->scans.size());
+
+  // The map to save: the known cells and a margin, nothing lost.
+  const Result<io::OccupancyMap> saved = session.currentMap();
+  ASSERT_TRUE(saved.ok()) << saved.error();
+  EXPECT_EQ(knownCells(*saved), snap->map->known_cells);
+  EXPECT_LE(saved->width, snap->map->width);
+  EXPECT_LE(saved->height, snap->map->height);
+  EXPECT_EQ(saved->width, std::min(snap->map->width, snap->map->known.width() + 2 * kSavedMapMargin));
+  EXPECT_DOUBLE_EQ(saved->resolution, 0.05);
+}
+
+TEST(MappingSession, SameRecordingGivesTheSameMapBitForBit) {
+  const auto rec = labRecording(6.0);
+  std::vector<io::OccupancyMap> maps;
+  for (int run = 0; run < 2; ++run) {
+    // Different publication timing must not change the result.
+    SessionOptions o;
+    o.publish_interval = milliseconds(run == 0 ? 0 : 100000);
+    MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0), o);
+    ASSERT_TRUE(session.start());
+    runToEnd(session);
+    auto m = session.currentMap();
+    ASSERT_TRUE(m.ok());
+    maps.push_back(std::move(m).value());
+  }
+  EXPECT_EQ(maps[0].width, maps[1].width);
+  EXPECT_EQ(maps[0].origin_x, maps[1].origin_x);
+  EXPECT_TRUE(maps[0].data == maps[1].data);
+}
+
+TEST(MappingSession, MapImageIsRenewedOnlyWhenTheMapperUpdatedTheMap) {
+  const auto rec = labRecording(8.0);
+  SessionOptions o;
+  o.publish_interval = milliseconds(0);  // no time limit: every change is published at once
+  MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0), o);
+  ASSERT_TRUE(session.start());
+  std::shared_ptr<const MapImage> last_map;
+  uint64_t last_updates = 0, last_revision = 0;
+  int images = 0;
+  while (!session.finished()) {
+    session.step(milliseconds(50));
+    const auto snap = session.snapshot();
+    const bool changed = snap->mapper_stats.map_updates != last_updates;
+    EXPECT_EQ(snap->map != last_map, changed) << "at scan " << snap->total_scans;
+    if (snap->map != last_map) {
+      ++images;
+      EXPECT_GT(snap->map->revision, last_revision);
+      last_revision = snap->map->revision;
+    }
+    last_map = snap->map;
+    last_updates = snap->mapper_stats.map_updates;
+  }
+  EXPECT_EQ(static_cast<uint64_t>(images), session.mapper()->stats().map_updates);
+  EXPECT_LT(images, static_cast<int>(rec->scans.size()) / 4);  // not one per scan
+}
+
+TEST(MappingSession, MapImageAndTrajectoryAreRateLimited) {
+  const auto rec = labRecording(8.0);
+  SessionOptions o;
+  o.publish_interval = std::chrono::hours(1);
+  MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0), o);
+  ASSERT_TRUE(session.start());
+  std::shared_ptr<const MapImage> first;
+  std::shared_ptr<const std::vector<Pose2D>> first_path;
+  while (!session.finished()) {
+    session.step(milliseconds(50));
+    const auto snap = session.snapshot();
+    if (!first && snap->map) {
+      first = snap->map;
+      first_path = snap->trajectory;
+    }
+    if (!session.finished() && first) {
+      // Within the hour only the first image and path were built; the pose moves on.
+      EXPECT_EQ(snap->map, first);
+      EXPECT_EQ(snap->trajectory, first_path);
+      EXPECT_EQ(snap->pose.x, session.trajectory().back().pose.x);
+    }
+  }
+  // The end of the source forces the final ones out.
+  const auto last = session.snapshot();
+  EXPECT_NE(last->map, first);
+  EXPECT_EQ(last->trajectory->size(), rec->scans.size());
+}
+
+TEST(MappingSession, RecordedOdometryReachesTheMapper) {
+  // Scans without returns cannot be matched: the pose is the motion prior, which with
+  // use_odometry is the recorded odometry (0.5 m per scan along x).
+  auto rec = std::make_shared<io::Recording>();
+  for (int i = 0; i < 5; ++i) {
+    io::RecordedScan r;
+    r.scan.stamp = 10.0 + 0.1 * i;
+    r.scan.angle_min = -2.0f;
+    r.scan.angle_increment = 0.01f;
+    r.scan.ranges.assign(400, 0.0f);
+    r.odometry = Pose2D{0.5 * i, 0.0, 0.0};
+    rec->scans.push_back(r);
+  }
+  for (const bool use : {true, false}) {
+    SessionOptions o;
+    o.hector.use_odometry = use;
+    o.hector.constant_velocity_prior = false;
+    MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0), o);
+    ASSERT_TRUE(session.start());
+    runToEnd(session);
+    ASSERT_EQ(session.trajectory().size(), 5u);
+    EXPECT_NEAR(session.trajectory().back().pose.x, use ? 2.0 : 0.0, 1e-9) << use;
+  }
+}
+
+TEST(MappingSession, ResetMapStartsAfresh) {
+  const auto rec = labRecording(6.0);
+  auto player = std::make_unique<RecordingPlayer>(rec, 0.0);
+  MappingSession session(std::move(player));
+  ASSERT_TRUE(session.start());
+  for (int i = 0; i < 150; ++i) session.step(milliseconds(50));
+  ASSERT_TRUE(session.snapshot()->map);
+  const uint64_t revision = session.snapshot()->map->revision;
+  session.resetMap();
+  const auto cleared = session.snapshot();
+  EXPECT_FALSE(cleared->map);
+  EXPECT_FALSE(cleared->has_pose);
+  EXPECT_TRUE(cleared->trajectory->empty());
+  EXPECT_EQ(cleared->mapper_stats.scans, 0u);
+  EXPECT_TRUE(session.trajectory().empty());
+  EXPECT_FALSE(session.currentMap().ok());
+  session.step(milliseconds(50));
+  const auto again = session.snapshot();
+  ASSERT_TRUE(again->map);
+  EXPECT_GT(again->map->revision, revision);  // revisions only grow within a session
+  EXPECT_EQ(session.trajectory().size(), 1u);
+  EXPECT_EQ(again->pose.x, 0.0);  // the first scan after the reset is the new origin
+}
+
+TEST(MappingSession, MappingOffLeavesTheMapOut) {
+  SessionOptions o;
+  o.mapping = false;
+  MappingSession session(std::make_unique<RecordingPlayer>(labRecording(1.0), 0.0), o);
+  ASSERT_TRUE(session.start());
+  runToEnd(session);
+  const auto snap = session.snapshot();
+  EXPECT_FALSE(snap->mapping);
+  EXPECT_FALSE(snap->map);
+  EXPECT_FALSE(snap->has_pose);
+  EXPECT_TRUE(snap->trajectory->empty());
+  EXPECT_EQ(snap->total_scans, 51u);
+  const auto map = session.currentMap();
+  ASSERT_FALSE(map.ok());
+  EXPECT_NE(map.error().find("mapping is off"), std::string::npos);
+}
+
+TEST(MappingSession, InvalidMapperOptionsFailTheStart) {
+  SessionOptions o;
+  o.hector.map_resolution = 5.0;
+  MappingSession session(std::make_unique<RecordingPlayer>(labRecording(0.1), 0.0), o);
+  const Status s = session.start();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().find("map_resolution"), std::string::npos) << s.error();
+  EXPECT_EQ(session.snapshot()->source_status.state, "error");
+  EXPECT_FALSE(session.running());
+}
+
+TEST(MapImage, CropsToTheKnownCellsWithAMargin) {
+  slam::OccupancyGrid grid(0.1, 4.0);  // 40 x 40 cells around (0, 0)
+  grid.setLogOdds(20, 21, 3.0f);       // occupied
+  grid.setLogOdds(24, 18, -2.0f);      // free
+  const MapImage image = MapImage::fromGrid(grid, 7);
+  EXPECT_EQ(image.revision, 7u);
+  EXPECT_EQ(image.known_cells, 2u);
+  EXPECT_EQ(image.occupied_cells, 1u);
+  EXPECT_EQ(image.known.min_x, 20);
+  EXPECT_EQ(image.known.max_x, 24);
+  EXPECT_EQ(image.known.min_y, 18);
+  EXPECT_EQ(image.known.max_y, 21);
+  EXPECT_EQ(image.at(20, 21), 95);
+  EXPECT_EQ(image.at(0, 0), -1);
+
+  const io::OccupancyMap m = cropToKnown(image, 2);
+  EXPECT_EQ(m.width, 5 + 4);
+  EXPECT_EQ(m.height, 4 + 4);
+  EXPECT_NEAR(m.origin_x, image.origin_x + 18 * 0.1, 1e-12);
+  EXPECT_NEAR(m.origin_y, image.origin_y + 16 * 0.1, 1e-12);
+  EXPECT_EQ(m.at(2, 5), 95);
+  EXPECT_EQ(m.at(6, 2), 12);
+  EXPECT_EQ(knownCells(m), 2u);
+  // The world position of a cell is kept.
+  double wx = 0, wy = 0, ox = 0, oy = 0;
+  m.cellToWorld(2, 5, wx, wy);
+  ox = image.origin_x + 20.5 * 0.1;
+  oy = image.origin_y + 21.5 * 0.1;
+  EXPECT_NEAR(wx, ox, 1e-9);
+  EXPECT_NEAR(wy, oy, 1e-9);
+
+  // A margin beyond the grid is clipped; an empty image gives one unknown cell.
+  EXPECT_EQ(cropToKnown(image, 1000).width, image.width);
+  const MapImage empty = MapImage::fromGrid(slam::OccupancyGrid(0.1, 2.0), 1);
+  EXPECT_TRUE(empty.known.empty());
+  const io::OccupancyMap none = cropToKnown(empty);
+  EXPECT_EQ(none.width, 1);
+  EXPECT_EQ(none.data, std::vector<int8_t>{-1});
+}
+
+TEST(SourceSpec, RecordingsAreNamedWithFile) {
+  auto a = parseSourceSpec("file:/data/run 1.bag");
+  ASSERT_TRUE(a.ok()) << a.error();
+  EXPECT_EQ(a->kind, SourceSpec::Kind::kRecording);
+  EXPECT_EQ(a->path, "/data/run 1.bag");
+  EXPECT_EQ(a->text(), "file:/data/run 1.bag");
+  EXPECT_EQ(parseSourceSpec(a->text())->path, a->path);
+  auto b = parseSourceSpec("  FILE:///tmp/x.log ");
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(b->path, "/tmp/x.log");
+  auto c = parseSourceSpec("file:relative/run.bag");
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(c->path, "relative/run.bag");
+  auto d = parseSourceSpec("file:");
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.error().find("file:/data/run1.bag"), std::string::npos);
+  // Other sources are as before.
+  EXPECT_EQ(parseSourceSpec("10.0.0.2:2111")->kind, SourceSpec::Kind::kLms100);
+  EXPECT_EQ(recordingSpec("/a.bag", 4.0).speed, 4.0);
+}
+
+TEST(SourceSpec, OpensARecordingAsAPlayer) {
+  testing::TempDir dir;
+  const std::string path = dir.file("lab.bag");
+  ASSERT_TRUE(io::writeRosBag(*labRecording(1.0), path));
+
+  std::unique_ptr<ScanSource> source = makeSource(recordingSpec(path, 0.0));
+  auto* player = dynamic_cast<RecordingPlayer*>(source.get());
+  ASSERT_NE(player, nullptr);
+  EXPECT_EQ(player->size(), 51u);
+  EXPECT_EQ(player->speed(), 0.0);
+  EXPECT_NE(source->describe().find("lab.bag"), std::string::npos);
+
+  // Progress is reported and can cancel.
+  std::vector<double> fractions;
+  RecordingSourceOptions o;
+  o.speed = 2.0;
+  o.progress = [&](double f) {
+    fractions.push_back(f);
+    return true;
+  };
+  auto opened = openRecordingSource(path, o);
+  ASSERT_TRUE(opened.ok()) << opened.error();
+  EXPECT_EQ(opened.value()->speed(), 2.0);
+  o.progress = [](double) { return false; };
+  auto cancelled = openRecordingSource(path, o);
+  if (!fractions.empty()) {  // the reader reports progress: so it can be cancelled too
+    ASSERT_FALSE(cancelled.ok());
+    EXPECT_NE(cancelled.error().find("cancelled"), std::string::npos);
+  }
+
+  // A missing file names itself.
+  try {
+    makeSource(recordingSpec(dir.file("missing.bag")));
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.bag"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SourceSpec, AnEmptyRecordingIsRefused) {
+  testing::TempDir dir;
+  const std::string path = dir.file("empty.log");
+  { std::ofstream(path) << "# CARMEN log without laser lines\n"; }
+  auto r = openRecordingSource(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("empty.log"), std::string::npos) << r.error();
+}
+
+}  // namespace
+}  // namespace lidarmap::session

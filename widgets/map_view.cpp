@@ -1,0 +1,714 @@
+#include "map_view.h"
+
+#include <QFontMetricsF>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QRadialGradient>
+#include <QResizeEvent>
+#include <QVector>
+#include <QWheelEvent>
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace lidarmap::widgets {
+
+namespace {
+
+constexpr double kMinScale = 0.2;     // px/m: 1 km in 200 px
+constexpr double kMaxScale = 4000.0;  // px/m: a 5 cm cell is 200 px
+constexpr double kWheelStep = 1.2;    // zoom factor per wheel notch
+constexpr double kFitMargin = 1.12;   // a fit leaves 12 % around the content
+constexpr int kCoarsestSide = 256;    // the pyramid ends at a level this small
+// Smallest world box a fit shows (m): a fresh map is not blown up to fill the screen.
+constexpr double kMinFitExtent = 6.0;
+
+// The map's colours: map_server's image grey levels (254 free, 0 occupied, 205 unknown) toned
+// so that they sit well in the dark window.
+const QColor kFree(0xf2, 0xf3, 0xf0);
+const QColor kOccupied(0x1c, 0x20, 0x26);
+const QColor kUnknown(0x8a, 0x90, 0x98);
+
+const QColor kBackgroundCentre(0x1d, 0x22, 0x2a);
+const QColor kBackgroundEdge(0x12, 0x15, 0x1a);
+const QColor kMapEdge(0x00, 0x00, 0x00, 90);
+const QColor kGrid(0x4a, 0x8f, 0xd8, 60);
+const QColor kGridLabel(0x9a, 0xa5, 0xb4);
+const QColor kPath(0x1e, 0x88, 0xe5);
+const QColor kPathStart(0x2e, 0xb8, 0x6e);
+const QColor kRobot(0xff, 0x8a, 0x1e);
+const QColor kAxisX(0xe0, 0x40, 0x40);
+const QColor kAxisY(0x30, 0xb0, 0x50);
+const QColor kText(0xd4, 0xda, 0xe3);
+const QColor kTextDim(0x8d, 0x97, 0xa5);
+const QColor kPanel(0x0b, 0x0d, 0x11, 200);
+
+// A "nice" step (1, 2 or 5 times a power of ten) of at least `min_value`.
+double niceStep(double min_value) {
+  const double p = std::pow(10.0, std::floor(std::log10(std::max(min_value, 1e-6))));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * p >= min_value) return m * p;
+  }
+  return 10.0 * p;
+}
+
+QString metres(double m) {
+  if (std::abs(m) < 1.0 && m != 0.0) return QStringLiteral("%1 cm").arg(m * 100.0, 0, 'f', 0);
+  return QStringLiteral("%1 m").arg(m, 0, 'f', m == std::floor(m) ? 0 : 1);
+}
+
+// A coordinate with a real minus sign (U+2212).
+QString coordinate(double v, int decimals) {
+  const QString s = QString::number(std::abs(v), 'f', decimals);
+  return (v < 0 && s != QString::number(0.0, 'f', decimals) ? QStringLiteral("\u2212") : QString()) +
+         s;
+}
+
+void drawPanel(QPainter& p, const QRectF& r) {
+  p.setPen(QPen(QColor(255, 255, 255, 24), 1.0));
+  p.setBrush(kPanel);
+  p.drawRoundedRect(r, 5, 5);
+}
+
+// The colour of every int8 cell value, indexed by the value as uint8 (-1 -> 255).
+const std::array<QRgb, 256>& colourTable() {
+  static const std::array<QRgb, 256> table = [] {
+    std::array<QRgb, 256> t{};
+    t.fill(kUnknown.rgb());
+    for (int v = 0; v <= 100; ++v) {
+      const double f = v / 100.0;
+      const auto mix = [f](int a, int b) { return static_cast<int>(std::lround(a + (b - a) * f)); };
+      t[static_cast<std::size_t>(v)] = qRgb(mix(kFree.red(), kOccupied.red()),
+                                            mix(kFree.green(), kOccupied.green()),
+                                            mix(kFree.blue(), kOccupied.blue()));
+    }
+    return t;
+  }();
+  return table;
+}
+
+// Converts cells (rows from the bottom) into an image (rows from the top).
+QImage toImage(const int8_t* cells, int width, int height) {
+  QImage image(width, height, QImage::Format_RGB32);
+  if (image.isNull()) return image;
+  const std::array<QRgb, 256>& table = colourTable();
+  for (int y = 0; y < height; ++y) {
+    const int8_t* src = cells + static_cast<std::size_t>(height - 1 - y) * width;
+    auto* dst = reinterpret_cast<QRgb*>(image.scanLine(y));
+    for (int x = 0; x < width; ++x) dst[x] = table[static_cast<uint8_t>(src[x])];
+  }
+  return image;
+}
+
+// Halves a grid of cell values: each value is the highest of the (up to) four it covers, so an
+// occupied cell survives, a known cell beats unknown (-1), and unknown stays only where all are.
+std::vector<int8_t> halve(const std::vector<int8_t>& cells, int width, int height, int& out_w,
+                          int& out_h) {
+  out_w = (width + 1) / 2;
+  out_h = (height + 1) / 2;
+  std::vector<int8_t> out(static_cast<std::size_t>(out_w) * out_h);
+  for (int y = 0; y < out_h; ++y) {
+    const int8_t* r0 = cells.data() + static_cast<std::size_t>(2 * y) * width;
+    const int8_t* r1 = 2 * y + 1 < height ? r0 + width : r0;
+    int8_t* dst = out.data() + static_cast<std::size_t>(y) * out_w;
+    for (int x = 0; x < out_w; ++x) {
+      const int a = 2 * x, b = std::min(2 * x + 1, width - 1);
+      dst[x] = std::max(std::max(r0[a], r0[b]), std::max(r1[a], r1[b]));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+MapView::MapView(QWidget* parent) : QWidget(parent) {
+  setAttribute(Qt::WA_OpaquePaintEvent);
+  setMouseTracking(true);
+  setFocusPolicy(Qt::StrongFocus);
+  setCursor(Qt::CrossCursor);
+  placeholder_ = tr("No map yet \u2014 connect a source or open a recording");
+}
+
+QRgb MapView::cellColour(int value) {
+  return colourTable()[static_cast<uint8_t>(static_cast<int8_t>(std::clamp(value, -128, 127)))];
+}
+
+void MapView::setMap(std::shared_ptr<const session::MapImage> map) {
+  if (map == map_) return;
+  if (!map) {
+    map_.reset();
+    imaged_.reset();
+    levels_.clear();
+    fitted_ = false;
+    update();
+    return;
+  }
+  map_ = std::move(map);
+  autoFitIfNeeded();
+  update();
+}
+
+void MapView::setPose(const Pose2D& pose) {
+  pose_ = pose;
+  has_pose_ = true;
+  autoFitIfNeeded();
+  update();
+}
+
+void MapView::clearPose() {
+  if (!has_pose_) return;
+  has_pose_ = false;
+  update();
+}
+
+void MapView::setTrajectory(std::shared_ptr<const std::vector<Pose2D>> trajectory) {
+  if (trajectory == trajectory_) return;
+  trajectory_ = std::move(trajectory);
+  rebuildPath();
+  update();
+}
+
+void MapView::clear() {
+  setMap(nullptr);
+  has_pose_ = false;
+  trajectory_.reset();
+  path_.clear();
+  auto_fit_ = true;
+  fitted_ = false;
+  update();
+}
+
+void MapView::setPlaceholderText(const QString& text) {
+  if (text == placeholder_) return;
+  placeholder_ = text;
+  update();
+}
+
+void MapView::setBanner(const QString& text) {
+  if (text == banner_) return;
+  banner_ = text;
+  update();
+}
+
+void MapView::setShowGrid(bool on) {
+  show_grid_ = on;
+  update();
+}
+
+void MapView::setShowPath(bool on) {
+  show_path_ = on;
+  update();
+}
+
+QPointF MapView::toWidget(double x, double y) const {
+  return {width() / 2.0 + (x - centre_.x()) * scale_, height() / 2.0 - (y - centre_.y()) * scale_};
+}
+
+QPointF MapView::toWorld(const QPointF& w) const {
+  return {centre_.x() + (w.x() - width() / 2.0) / scale_,
+          centre_.y() - (w.y() - height() / 2.0) / scale_};
+}
+
+QRectF MapView::visibleWorld() const {
+  const QPointF a = toWorld(QPointF(0, 0));
+  const QPointF b = toWorld(QPointF(width(), height()));
+  return QRectF(QPointF(a.x(), b.y()), QPointF(b.x(), a.y()));  // y up: b is the bottom
+}
+
+// ---- content and fitting ----
+
+void MapView::rebuildPath() {
+  path_.clear();
+  if (!trajectory_ || trajectory_->empty()) return;
+  // Poses closer than 1 cm to the last kept one add nothing at any sensible zoom.
+  constexpr double kMinStep = 0.01;
+  path_.reserve(static_cast<int>(std::min<std::size_t>(trajectory_->size(), 1u << 20)));
+  QPointF last(trajectory_->front().x, trajectory_->front().y);
+  path_.push_back(last);
+  for (const Pose2D& p : *trajectory_) {
+    const QPointF q(p.x, p.y);
+    if (std::abs(q.x() - last.x()) + std::abs(q.y() - last.y()) < kMinStep) continue;
+    path_.push_back(q);
+    last = q;
+  }
+  const Pose2D& end = trajectory_->back();
+  if (path_.back() != QPointF(end.x, end.y)) path_.push_back(QPointF(end.x, end.y));
+}
+
+QRectF MapView::contentBox() const {
+  QRectF box;
+  if (map_ && !map_->known.empty()) {
+    const double r = map_->resolution;
+    box = QRectF(QPointF(map_->origin_x + map_->known.min_x * r,
+                         map_->origin_y + map_->known.min_y * r),
+                 QPointF(map_->origin_x + (map_->known.max_x + 1) * r,
+                         map_->origin_y + (map_->known.max_y + 1) * r));
+  }
+  if (has_pose_) {
+    const QRectF robot(pose_.x - 0.5, pose_.y - 0.5, 1.0, 1.0);
+    box = box.isNull() ? robot : box.united(robot);
+  }
+  return box;
+}
+
+void MapView::autoFitIfNeeded() {
+  if (!auto_fit_) return;
+  const QRectF box = contentBox();
+  if (box.isNull()) return;
+  if (!fitted_) {
+    applyFit();
+    return;
+  }
+  // Refit when the content leaves the view (less a small border) or fills well under half of it.
+  const QRectF view = visibleWorld();
+  const double border = 12.0 / scale_;
+  const QRectF inner = view.adjusted(border, border, -border, -border);
+  const bool outside = !inner.contains(box);
+  const bool small = box.width() < 0.45 * view.width() && box.height() < 0.45 * view.height() &&
+                     std::max(box.width(), box.height()) * kFitMargin > kMinFitExtent;
+  if (outside || small) applyFit();
+}
+
+void MapView::applyFit() {
+  const QRectF box = contentBox();
+  if (box.isNull()) {
+    centre_ = QPointF();
+    scale_ = std::clamp(std::min(width(), height()) / (2.0 * kMinFitExtent), kMinScale, kMaxScale);
+    return;
+  }
+  const double w = std::max(box.width() * kFitMargin, kMinFitExtent);
+  const double h = std::max(box.height() * kFitMargin, kMinFitExtent);
+  scale_ = std::clamp(std::min(std::max(40.0, width() - 16.0) / w,
+                               std::max(40.0, height() - 16.0) / h),
+                      kMinScale, kMaxScale);
+  centre_ = box.center();
+  fitted_ = true;
+}
+
+void MapView::fit() {
+  auto_fit_ = true;
+  applyFit();
+  update();
+  emit viewChanged();
+}
+
+void MapView::zoomIn() {
+  zoomAbout(QPointF(width() / 2.0, height() / 2.0), kWheelStep * kWheelStep);
+}
+
+void MapView::zoomOut() {
+  zoomAbout(QPointF(width() / 2.0, height() / 2.0), 1.0 / (kWheelStep * kWheelStep));
+}
+
+void MapView::zoomAbout(const QPointF& pos, double factor) {
+  const double next = std::clamp(scale_ * factor, kMinScale, kMaxScale);
+  if (next == scale_) return;
+  // Keep the world point under `pos` where it is.
+  const QPointF world = toWorld(pos);
+  scale_ = next;
+  centre_ = QPointF(world.x() - (pos.x() - width() / 2.0) / scale_,
+                    world.y() + (pos.y() - height() / 2.0) / scale_);
+  userTookOver();
+  update();
+  emit viewChanged();
+}
+
+void MapView::userTookOver() { auto_fit_ = false; }
+
+// ---- events ----
+
+void MapView::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  if (auto_fit_) applyFit();
+}
+
+void MapView::wheelEvent(QWheelEvent* event) {
+  const double notches = event->angleDelta().y() / 120.0;
+  if (notches != 0.0) zoomAbout(event->position(), std::pow(kWheelStep, notches));
+  event->accept();
+}
+
+void MapView::mousePressEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton || event->button() == Qt::MiddleButton) {
+    dragging_ = true;
+    drag_last_ = event->localPos();
+    setCursor(Qt::ClosedHandCursor);
+    event->accept();
+    return;
+  }
+  QWidget::mousePressEvent(event);
+}
+
+void MapView::mouseMoveEvent(QMouseEvent* event) {
+  hovering_ = true;
+  hover_pos_ = event->localPos();
+  if (dragging_) {
+    const QPointF delta = event->localPos() - drag_last_;
+    drag_last_ = event->localPos();
+    if (!delta.isNull()) {
+      centre_ += QPointF(-delta.x() / scale_, delta.y() / scale_);
+      userTookOver();
+      emit viewChanged();
+    }
+  }
+  emit cursorMoved(toWorld(hover_pos_));
+  update();
+}
+
+void MapView::mouseReleaseEvent(QMouseEvent* event) {
+  if (dragging_ && (event->button() == Qt::LeftButton || event->button() == Qt::MiddleButton)) {
+    dragging_ = false;
+    setCursor(Qt::CrossCursor);
+    event->accept();
+    return;
+  }
+  QWidget::mouseReleaseEvent(event);
+}
+
+void MapView::mouseDoubleClickEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton) {
+    fit();
+    event->accept();
+    return;
+  }
+  QWidget::mouseDoubleClickEvent(event);
+}
+
+void MapView::leaveEvent(QEvent* event) {
+  hovering_ = false;
+  update();
+  QWidget::leaveEvent(event);
+}
+
+// ---- painting ----
+
+void MapView::rebuildImages() {
+  if (map_ == imaged_) return;
+  levels_.clear();
+  imaged_ = map_;
+  if (!map_ || map_->width <= 0 || map_->height <= 0 ||
+      map_->cells.size() != static_cast<std::size_t>(map_->width) * map_->height)
+    return;
+  ++image_builds_;
+  levels_.push_back({toImage(map_->cells.data(), map_->width, map_->height), 1});
+  // Halved levels until the coarsest fits in kCoarsestSide pixels.
+  std::vector<int8_t> cells;
+  const std::vector<int8_t>* from = &map_->cells;
+  int w = map_->width, h = map_->height, factor = 1;
+  while (std::max(w, h) > kCoarsestSide) {
+    int hw = 0, hh = 0;
+    std::vector<int8_t> half = halve(*from, w, h, hw, hh);
+    cells = std::move(half);
+    from = &cells;
+    w = hw;
+    h = hh;
+    factor *= 2;
+    levels_.push_back({toImage(cells.data(), w, h), factor});
+  }
+}
+
+void MapView::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing, true);
+  p.setRenderHint(QPainter::TextAntialiasing, true);
+  paintBackground(p);
+  paintMap(p);
+  if (show_grid_) paintGrid(p);
+  paintOriginAxes(p);
+  if (show_path_) paintPath(p);
+  if (has_pose_) paintRobot(p);
+  paintOverlay(p);
+}
+
+void MapView::paintBackground(QPainter& p) const {
+  const QPointF c(width() / 2.0, height() / 2.0);
+  QRadialGradient g(c, std::hypot(width(), height()) / 2.0);
+  g.setColorAt(0.0, kBackgroundCentre);
+  g.setColorAt(1.0, kBackgroundEdge);
+  p.fillRect(rect(), g);
+}
+
+void MapView::paintMap(QPainter& p) {
+  rebuildImages();
+  if (!imaged_ || levels_.empty()) return;
+  const session::MapImage& m = *imaged_;
+  // The level whose pixels are at least one screen pixel (or the coarsest).
+  const double cell_px = m.resolution * scale_;
+  std::size_t k = 0;
+  while (k + 1 < levels_.size() && levels_[k].cells * cell_px < 1.0) ++k;
+  const Level& level = levels_[k];
+  const double px_m = m.resolution * level.cells;  // metres per level pixel
+  const int iw = level.image.width(), ih = level.image.height();
+  const double top = m.origin_y + ih * px_m;  // world y of the image's top edge
+
+  // The visible part of the image, in whole level pixels.
+  const QRectF view = visibleWorld();
+  const int x0 = std::max(0, static_cast<int>(std::floor((view.left() - m.origin_x) / px_m)));
+  const int x1 = std::min(iw, static_cast<int>(std::ceil((view.right() - m.origin_x) / px_m)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((top - view.bottom()) / px_m)));
+  const int y1 = std::min(ih, static_cast<int>(std::ceil((top - view.top()) / px_m)));
+  if (x1 > x0 && y1 > y0) {
+    const QPointF tl = toWidget(m.origin_x + x0 * px_m, top - y0 * px_m);
+    const QPointF br = toWidget(m.origin_x + x1 * px_m, top - y1 * px_m);
+    // Crisp cells when magnified; filtered only when the coarsest level is still shrunk.
+    p.setRenderHint(QPainter::SmoothPixmapTransform, level.cells * cell_px < 1.0);
+    p.drawImage(QRectF(tl, br), level.image, QRectF(x0, y0, x1 - x0, y1 - y0));
+    p.setRenderHint(QPainter::SmoothPixmapTransform, false);
+  }
+  // The map's edge.
+  const QPointF a = toWidget(m.origin_x, m.origin_y + m.heightMetres());
+  const QPointF b = toWidget(m.origin_x + m.widthMetres(), m.origin_y);
+  p.setPen(QPen(kMapEdge, 1.0));
+  p.setBrush(Qt::NoBrush);
+  p.drawRect(QRectF(a, b));
+}
+
+void MapView::paintGrid(QPainter& p) const {
+  const double step = niceStep(70.0 / scale_);  // lines at least 70 px apart
+  const QRectF view = visibleWorld();
+  QPen pen(kGrid, 1.0);
+  pen.setCosmetic(true);
+  p.setPen(pen);
+  QVector<QLineF> lines;
+  const double gx0 = std::ceil(view.left() / step) * step;
+  const double gy0 = std::ceil(view.top() / step) * step;
+  for (double x = gx0; x <= view.right(); x += step)
+    lines.push_back(QLineF(toWidget(x, view.top()), toWidget(x, view.bottom())));
+  for (double y = gy0; y <= view.bottom(); y += step)
+    lines.push_back(QLineF(toWidget(view.left(), y), toWidget(view.right(), y)));
+  p.setRenderHint(QPainter::Antialiasing, false);
+  p.drawLines(lines);
+  p.setRenderHint(QPainter::Antialiasing, true);
+
+  // Labels along the top (x) and the left (y) edges.
+  QFont f = font();
+  f.setPixelSize(10);
+  p.setFont(f);
+  const QFontMetricsF fm(f);
+  const int decimals = step < 1.0 ? (step < 0.1 ? 2 : 1) : 0;
+  const auto label = [&](const QPointF& at, const QString& text, bool centred) {
+    const double tw = fm.horizontalAdvance(text);
+    const QRectF box(centred ? at.x() - tw / 2 - 3 : at.x(), at.y(), tw + 6, fm.height());
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(0x12, 0x15, 0x1a, 170));
+    p.drawRoundedRect(box, 3, 3);
+    p.setPen(kGridLabel);
+    p.drawText(box, Qt::AlignCenter, text);
+  };
+  for (double x = gx0; x <= view.right(); x += step) {
+    const QPointF w = toWidget(x, 0);
+    if (w.x() < 40 || w.x() > width() - 40) continue;
+    label(QPointF(w.x(), 3), coordinate(std::abs(x) < step * 1e-6 ? 0.0 : x, decimals), true);
+  }
+  for (double y = gy0; y <= view.bottom(); y += step) {
+    const QPointF w = toWidget(0, y);
+    if (w.y() < 24 || w.y() > height() - 24) continue;
+    label(QPointF(3, w.y() - fm.height() / 2), coordinate(std::abs(y) < step * 1e-6 ? 0.0 : y, decimals),
+          false);
+  }
+}
+
+void MapView::paintOriginAxes(QPainter& p) const {
+  const QPointF o = toWidget(0, 0);
+  if (!rect().adjusted(-40, -40, 40, 40).contains(o.toPoint())) return;
+  const double len = std::clamp(0.5 * scale_, 18.0, 42.0);  // half a metre, readable
+  const auto arrow = [&](const QPointF& dir, const QColor& c) {
+    const QPointF tip = o + dir * len;
+    const QPointF n(-dir.y(), dir.x());
+    p.setPen(QPen(c, 2.0, Qt::SolidLine, Qt::RoundCap));
+    p.drawLine(o, tip - dir * 5.0);
+    QPainterPath head;
+    head.moveTo(tip);
+    head.lineTo(tip - dir * 7.0 + n * 3.5);
+    head.lineTo(tip - dir * 7.0 - n * 3.5);
+    head.closeSubpath();
+    p.setPen(Qt::NoPen);
+    p.setBrush(c);
+    p.drawPath(head);
+  };
+  arrow(QPointF(1, 0), kAxisX);
+  arrow(QPointF(0, -1), kAxisY);
+}
+
+void MapView::paintPath(QPainter& p) const {
+  if (path_.size() < 2) {
+    return;
+  }
+  // Screen-space simplification: points closer than 1.5 px to the last drawn one are skipped.
+  QPolygonF screen;
+  screen.reserve(std::min(path_.size(), 20000));
+  QPointF last = toWidget(path_.front().x(), path_.front().y());
+  screen.push_back(last);
+  for (int i = 1; i < path_.size(); ++i) {
+    const QPointF w = toWidget(path_[i].x(), path_[i].y());
+    if (i + 1 < path_.size() && std::abs(w.x() - last.x()) + std::abs(w.y() - last.y()) < 1.5)
+      continue;
+    screen.push_back(w);
+    last = w;
+  }
+  QPen halo(QColor(255, 255, 255, 110), 4.5, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin);
+  p.setPen(halo);
+  p.setBrush(Qt::NoBrush);
+  p.drawPolyline(screen);
+  p.setPen(QPen(kPath, 2.2, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+  p.drawPolyline(screen);
+  // Where the path began.
+  p.setPen(QPen(Qt::white, 1.5));
+  p.setBrush(kPathStart);
+  p.drawEllipse(screen.front(), 4.5, 4.5);
+}
+
+void MapView::paintRobot(QPainter& p) const {
+  const QPointF o = toWidget(pose_.x, pose_.y);
+  // An arrow of constant size, pointing along the heading (screen y is down: angle negated).
+  const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
+  const auto at = [&](double fx, double fy) {  // forward/left in px -> widget
+    return o + QPointF(c * fx - s * fy, -(s * fx + c * fy));
+  };
+  QPainterPath arrow;
+  arrow.moveTo(at(15, 0));
+  arrow.lineTo(at(-9, 9.5));
+  arrow.lineTo(at(-4, 0));
+  arrow.lineTo(at(-9, -9.5));
+  arrow.closeSubpath();
+  p.setPen(QPen(QColor(0, 0, 0, 190), 2.0, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+  p.setBrush(kRobot);
+  p.drawPath(arrow);
+}
+
+void MapView::paintOverlay(QPainter& p) const {
+  QFont f = font();
+  f.setPixelSize(12);
+  QFont bold = f;
+  bold.setBold(true);
+  const QFontMetricsF fm(f);
+  const double pad = 8.0;
+  const double line = fm.height() + 2.0;
+  const double top_gap = show_grid_ ? 22.0 : pad;  // below the grid's x labels
+  const double left_gap = show_grid_ ? 46.0 : pad;
+
+  // Top left: what the map is.
+  QStringList lines;
+  QString title = tr("Map");
+  if (map_) {
+    const session::MapImage& m = *map_;
+    lines << tr("%1 \u00d7 %2 cells \u00b7 %3 \u00d7 %4 m \u00b7 %5 cm/cell")
+                 .arg(m.width)
+                 .arg(m.height)
+                 .arg(m.widthMetres(), 0, 'f', 1)
+                 .arg(m.heightMetres(), 0, 'f', 1)
+                 .arg(m.resolution * 100.0, 0, 'g', 3);
+    const double area = m.known_cells * m.resolution * m.resolution;
+    lines << tr("known %1 m\u00b2 \u00b7 revision %2").arg(area, 0, 'f', 1).arg(m.revision);
+  } else {
+    lines << tr("world frame \u00b7 x right \u00b7 y up");
+  }
+  if (has_pose_) {
+    lines << tr("pose x %1 m \u00b7 y %2 m \u00b7 \u03b8 %3\u00b0")
+                 .arg(coordinate(pose_.x, 2), coordinate(pose_.y, 2),
+                      coordinate(radToDeg(pose_.theta), 1));
+  }
+  double w = QFontMetricsF(bold).horizontalAdvance(title);
+  for (const QString& s : lines) w = std::max(w, fm.horizontalAdvance(s));
+  const QRectF info(left_gap, top_gap, w + 2 * pad, line * (lines.size() + 1) + pad);
+  drawPanel(p, info);
+  p.setFont(bold);
+  p.setPen(kText);
+  p.drawText(QPointF(info.left() + pad, info.top() + pad / 2 + fm.ascent() + 1), title);
+  p.setFont(f);
+  p.setPen(kTextDim);
+  for (int i = 0; i < lines.size(); ++i) {
+    p.drawText(QPointF(info.left() + pad, info.top() + pad / 2 + fm.ascent() + 1 + line * (i + 1)),
+               lines[i]);
+  }
+
+  // Top right: the legend.
+  {
+    struct Entry {
+      QColor colour;
+      QString text;
+      bool line;
+    };
+    const Entry entries[] = {{kFree, tr("free"), false},
+                             {kOccupied, tr("occupied"), false},
+                             {kUnknown, tr("unknown"), false},
+                             {kPath, tr("path"), true}};
+    double tw = 0;
+    for (const Entry& e : entries) tw += 14 + 4 + fm.horizontalAdvance(e.text) + 12;
+    const QRectF box(width() - pad - tw - pad, top_gap, tw + pad, line + pad / 2);
+    drawPanel(p, box);
+    double x = box.left() + pad;
+    const double cy = box.center().y();
+    for (const Entry& e : entries) {
+      if (e.line) {
+        p.setPen(QPen(e.colour, 2.4, Qt::SolidLine, Qt::RoundCap));
+        p.drawLine(QPointF(x + 1, cy), QPointF(x + 13, cy));
+      } else {
+        p.setPen(QPen(QColor(255, 255, 255, 150), 1.0));
+        p.setBrush(e.colour);
+        p.drawRect(QRectF(x + 1, cy - 5, 11, 10));
+      }
+      p.setPen(kTextDim);
+      p.drawText(QPointF(x + 18, cy + fm.ascent() / 2 - 1), e.text);
+      x += 14 + 4 + fm.horizontalAdvance(e.text) + 12;
+    }
+  }
+
+  // Bottom right: a scale bar.
+  {
+    const double bar_m = niceStep(90.0 / scale_);
+    const double bar_px = bar_m * scale_;
+    const QString text = metres(bar_m);
+    const double bw = std::max(bar_px, fm.horizontalAdvance(text)) + 2 * pad;
+    const QRectF box(width() - pad - bw, height() - pad - (line + 14), bw, line + 14);
+    drawPanel(p, box);
+    const double y = box.bottom() - 8;
+    const double x0 = box.right() - pad - bar_px;
+    p.setPen(QPen(kText, 1.6));
+    p.drawLine(QPointF(x0, y), QPointF(x0 + bar_px, y));
+    p.drawLine(QPointF(x0, y - 4), QPointF(x0, y + 1));
+    p.drawLine(QPointF(x0 + bar_px, y - 4), QPointF(x0 + bar_px, y + 1));
+    p.drawText(QRectF(box.left(), box.top() + 2, box.width(), line), Qt::AlignCenter, text);
+  }
+
+  // Bottom left: the cursor's world position and the cell under it.
+  if (hovering_) {
+    const QPointF wpos = toWorld(hover_pos_);
+    QString text = tr("x %1 m   y %2 m").arg(coordinate(wpos.x(), 2), coordinate(wpos.y(), 2));
+    if (map_) {
+      const int cx = static_cast<int>(std::floor((wpos.x() - map_->origin_x) / map_->resolution));
+      const int cy = static_cast<int>(std::floor((wpos.y() - map_->origin_y) / map_->resolution));
+      if (cx >= 0 && cy >= 0 && cx < map_->width && cy < map_->height) {
+        const int v = map_->at(cx, cy);
+        text += tr("   cell %1, %2: %3")
+                    .arg(cx)
+                    .arg(cy)
+                    .arg(v < 0 ? tr("unknown") : tr("%1 %").arg(v));
+      }
+    }
+    const double tw = fm.horizontalAdvance(text);
+    const QRectF box(pad, height() - pad - line - pad / 2, tw + 2 * pad, line + pad / 2);
+    drawPanel(p, box);
+    p.setPen(kText);
+    p.drawText(box, Qt::AlignCenter, text);
+  }
+
+  // Centre: why there is no map; bottom: the banner over one.
+  const QString text = !map_ ? placeholder_ : banner_;
+  if (!text.isEmpty()) {
+    QFont big = f;
+    big.setPixelSize(15);
+    const QFontMetricsF bm(big);
+    const double tw = bm.horizontalAdvance(text);
+    const double bh = bm.height() + 14;
+    const QRectF box(width() / 2.0 - tw / 2 - 14,
+                     map_ ? height() - pad - bh - (line + 14) - pad : height() * 0.4, tw + 28, bh);
+    drawPanel(p, box);
+    p.setFont(big);
+    p.setPen(kText);
+    p.drawText(box, Qt::AlignCenter, text);
+  }
+}
+
+}  // namespace lidarmap::widgets

@@ -1,0 +1,150 @@
+#pragma once
+
+#include <QImage>
+#include <QPointF>
+#include <QPolygonF>
+#include <QRectF>
+#include <QString>
+#include <QWidget>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "geometry/pose2d.h"
+#include "session/map_image.h"
+
+namespace lidarmap::widgets {
+
+// Draws an occupancy map the way map_server's images and RViz show one: free cells light,
+// occupied cells dark, unknown cells mid-grey (intermediate occupancy shaded between free and
+// occupied), with the robot's pose as an arrow, its path as a line, a metric grid, the map
+// origin's axes (x red, y green) and a scale bar. World frame: x right, y up, metres.
+//
+// Interaction: the wheel zooms about the cursor, a left or middle drag pans, a double click fits.
+// Until the user zooms or pans, the view keeps the known part of the map and the robot in view
+// as the map grows (with hysteresis, so it does not breathe with every update).
+//
+// Drawing cost does not grow with the map: each map revision is converted once (at the first
+// paint after it arrived) into a QImage and a pyramid of halved images whose pixels keep the
+// highest occupancy of the cells they cover (so walls stay visible when zoomed out); a paint
+// draws the visible part of the level that matches the zoom. The path is simplified once per
+// trajectory and again in screen space per paint. It never opens a socket or a file.
+class MapView : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit MapView(QWidget* parent = nullptr);
+
+  // Shows `map` (nullptr: no map). The image is rebuilt only when the pointer changes.
+  void setMap(std::shared_ptr<const session::MapImage> map);
+  std::shared_ptr<const session::MapImage> map() const { return map_; }
+  void setPose(const Pose2D& pose);
+  void clearPose();
+  bool hasPose() const { return has_pose_; }
+  const Pose2D& pose() const { return pose_; }
+  // The path, oldest pose first (nullptr: none).
+  void setTrajectory(std::shared_ptr<const std::vector<Pose2D>> trajectory);
+  std::shared_ptr<const std::vector<Pose2D>> trajectory() const { return trajectory_; }
+  // Forgets map, pose and path, and fits again when the next map comes.
+  void clear();
+
+  // Shown in the middle while there is no map.
+  void setPlaceholderText(const QString& text);
+  // Shown at the bottom over the map (e.g. "Disconnected — showing the last map"); empty: none.
+  void setBanner(const QString& text);
+  QString banner() const { return banner_; }
+
+  void setShowGrid(bool on);
+  void setShowPath(bool on);
+  bool showGrid() const { return show_grid_; }
+  bool showPath() const { return show_path_; }
+
+  // How often a map was converted into images (tests: once per revision, not per paint).
+  uint64_t imageBuilds() const { return image_builds_; }
+  // Pyramid levels of the current image (0 before the first paint with a map).
+  int imageLevels() const { return static_cast<int>(levels_.size()); }
+
+  double pixelsPerMetre() const { return scale_; }
+  bool autoFit() const { return auto_fit_; }
+  // World (m) <-> widget pixels.
+  QPointF toWidget(double x, double y) const;
+  QPointF toWorld(const QPointF& widget_pos) const;
+  // The colour a cell value (-1, 0..100) is drawn with.
+  static QRgb cellColour(int value);
+
+  QSize sizeHint() const override { return {900, 700}; }
+  QSize minimumSizeHint() const override { return {240, 200}; }
+
+ public slots:
+  // Fits the known part of the map and the robot into the view and keeps doing so as the map
+  // grows, until the user zooms or pans.
+  void fit();
+  void zoomIn();
+  void zoomOut();
+
+ signals:
+  // The cursor's position in the world frame (m); emitted while hovering.
+  void cursorMoved(QPointF world_xy);
+  void viewChanged();
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void mouseDoubleClickEvent(QMouseEvent* event) override;
+  void leaveEvent(QEvent* event) override;
+
+ private:
+  // One level of the image pyramid: `cells` map cells per pixel side; pixel row 0 is the top.
+  struct Level {
+    QImage image;
+    int cells = 1;
+  };
+
+  void rebuildImages();   // the pyramid of map_, when it is not that of imaged_
+  void rebuildPath();     // path_ from trajectory_
+  QRectF contentBox() const;  // world box to fit: known map cells and the robot (empty: none)
+  void autoFitIfNeeded();
+  void applyFit();
+  void zoomAbout(const QPointF& widget_pos, double factor);
+  void userTookOver();
+  QRectF visibleWorld() const;
+
+  void paintBackground(QPainter& p) const;
+  void paintMap(QPainter& p);
+  void paintGrid(QPainter& p) const;
+  void paintOriginAxes(QPainter& p) const;
+  void paintPath(QPainter& p) const;
+  void paintRobot(QPainter& p) const;
+  void paintOverlay(QPainter& p) const;
+
+  std::shared_ptr<const session::MapImage> map_;
+  std::shared_ptr<const session::MapImage> imaged_;  // the map levels_ show
+  std::vector<Level> levels_;
+  uint64_t image_builds_ = 0;
+
+  bool has_pose_ = false;
+  Pose2D pose_;
+  std::shared_ptr<const std::vector<Pose2D>> trajectory_;
+  QPolygonF path_;  // world metres, simplified
+
+  QString placeholder_;
+  QString banner_;
+  bool show_grid_ = true;
+  bool show_path_ = true;
+
+  double scale_ = 20.0;  // pixels per metre
+  QPointF centre_;       // world point at the widget's centre
+  bool auto_fit_ = true;
+  bool fitted_ = false;  // a fit to content has been applied since the last clear()
+
+  bool dragging_ = false;
+  QPointF drag_last_;
+  bool hovering_ = false;
+  QPointF hover_pos_;
+};
+
+}  // namespace lidarmap::widgets
