@@ -11,3 +11,7 @@ target_compile_definitions(bench_recording_read PRIVATE LIDARMAP_SHARED_DIR="${L
 
 add_executable(bench_hector bench_hector.cpp)
 target_link_libraries(bench_hector PRIVATE lidarmap_engine benchmark::benchmark)
+
+# Detection recall on simulated legs (prints a table; not a Google Benchmark).
+add_executable(bench_detection bench_detection.cpp)
+target_link_libraries(bench_detection PRIVATE lidarmap_engine)
