@@ -284,9 +284,9 @@ Result<std::string> readWhole(const std::string& path) {
   return buf;
 }
 
-Result<Walker> walk(const std::string& path, bool keep, const std::function<bool(double)>* progress) {
-  auto buf = readWhole(path);
-  if (!buf) return Result<Walker>::failure(buf.error());
+Result<Walker> walkBytes(const std::string& bytes, const std::string& path, bool keep,
+                         const std::function<bool(double)>* progress) {
+  const std::string* buf = &bytes;
   if (buf->size() < kMagicLen || std::memcmp(buf->data(), kMagic, kMagicLen) != 0) {
     if (buf->rfind("#ROSBAG V", 0) == 0) {
       return Result<Walker>::failure(path + " is a ROS bag of another version (only V2.0 is read): '" +
@@ -299,6 +299,14 @@ Result<Walker> walk(const std::string& path, bool keep, const std::function<bool
   if (w.cancelled) return Result<Walker>::failure("cancelled");
   return w;
 }
+
+Result<Walker> walk(const std::string& path, bool keep, const std::function<bool(double)>* progress) {
+  auto buf = readWhole(path);
+  if (!buf) return Result<Walker>::failure(buf.error());
+  return walkBytes(*buf, path, keep, progress);
+}
+
+Result<Recording> fromWalker(Walker& w, const std::string& path, const BagReadOptions& options);
 
 }  // namespace
 
@@ -327,6 +335,18 @@ Result<std::vector<BagTopic>> listBagTopics(const std::string& path) {
 Result<Recording> readRosBag(const std::string& path, const BagReadOptions& options) {
   auto w = walk(path, true, &options.progress);
   if (!w) return Result<Recording>::failure(w.error());
+  return fromWalker(w.value(), path, options);
+}
+
+Result<Recording> parseRosBag(const std::string& bytes, const std::string& name, const BagReadOptions& options) {
+  auto w = walkBytes(bytes, name, true, &options.progress);
+  if (!w) return Result<Recording>::failure(w.error());
+  return fromWalker(w.value(), name, options);
+}
+
+namespace {
+Result<Recording> fromWalker(Walker& walker, const std::string& path, const BagReadOptions& options) {
+  Walker* w = &walker;
   Recording rec;
   rec.format = "rosbag";
   rec.path = path;
@@ -448,5 +468,7 @@ Result<Recording> readRosBag(const std::string& path, const BagReadOptions& opti
   }
   return rec;
 }
+
+}  // namespace
 
 }  // namespace lidarmap::io

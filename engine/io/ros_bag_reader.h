@@ -37,6 +37,8 @@ struct BagReadOptions {
 // decoded; other message types are counted per topic and skipped (reported as issues).
 // Fails only when the file is not a bag or holds no LaserScan at all.
 Result<Recording> readRosBag(const std::string& path, const BagReadOptions& options = {});
+// The same on a bag already in memory (`name` appears in messages; tests and fuzzing).
+Result<Recording> parseRosBag(const std::string& bytes, const std::string& name, const BagReadOptions& options = {});
 
 // The topics of a bag with their types and message counts (walks the records as above).
 Result<std::vector<BagTopic>> listBagTopics(const std::string& path);
