@@ -15,3 +15,6 @@ target_link_libraries(bench_hector PRIVATE lidarmap_engine benchmark::benchmark)
 # Detection recall on simulated legs (prints a table; not a Google Benchmark).
 add_executable(bench_detection bench_detection.cpp)
 target_link_libraries(bench_detection PRIVATE lidarmap_engine)
+
+add_executable(bench_odometry bench_odometry.cpp)
+target_link_libraries(bench_odometry PRIVATE lidarmap_engine benchmark::benchmark)
