@@ -1,5 +1,7 @@
 // lidarmap-cli map | truth: mapping recordings, and the ground truth to score them against.
 #include <sys/resource.h>
+#include <memory>
+#include <optional>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +15,8 @@
 #include "io/map_file.h"
 #include "io/recording_io.h"
 #include "slam/hector_mapper.h"
+#include "slam/occupancy_grid.h"
+#include "slam/scan_matcher_odometry.h"
 
 namespace lidarmap::cli {
 namespace {
@@ -81,22 +85,34 @@ int runMap(const std::vector<std::string>& argv) {
          {"use-odometry"});
   if (a.help() || !a.has("input")) {
     std::printf(
-        "usage: lidarmap-cli map --input REC [--mapper hector] [--options FILE.yaml] [--resolution R]\n"
+        "usage: lidarmap-cli map --input REC [--mapper hector|odometry] [--options FILE.yaml] [--resolution R]\n"
         "                        [--map OUT.yaml] [--trajectory OUT.txt] [--use-odometry] [--topic T]\n"
         "                        [--mode trinary|scale|raw] [--image-format pgm|png]\n"
         "Maps a recording (ROS 1 bag or CARMEN log) and writes a map_server map (pgm + yaml) and the\n"
         "trajectory, one line per scan: 'timestamp x y theta' (s, m, rad; timestamps as in the input).\n"
         "Options files use hector_mapping's parameter names (map_resolution, map_multi_res_levels,\n"
-        "update_factor_free, update_factor_occupied, map_update_distance_thresh, ...).\n"
+        "update_factor_free, update_factor_occupied, map_update_distance_thresh, ...); with\n"
+        "--mapper odometry (laser odometry alone, for comparison) laser_scan_matcher's (kf_dist_linear,\n"
+        "kf_dist_angular, max_iterations, ...).\n"
         "Ends with a line 'RESULT scans=... seconds=... scans_per_s=... map_cells=WxH resolution=...\n"
         "peak_rss_mb=... poor_matches=... recoveries=...' for scripts.\n");
     if (!a.help()) throw UsageError("--input is required");
     return 0;
   }
   const std::string mapper = a.get("mapper", "hector");
-  if (mapper != "hector") throw UsageError("--mapper must be hector (the particle filter comes with issue 5)");
+  if (mapper != "hector" && mapper != "odometry") {
+    throw UsageError("--mapper must be hector or odometry (the particle filter is not built yet)");
+  }
   slam::HectorOptions opts;
-  if (a.has("options")) {
+  slam::ScanMatcherOdometryOptions odo_opts;
+  if (a.has("options") && mapper == "odometry") {
+    auto o = slam::loadScanMatcherOdometryOptions(a.get("options"));
+    if (!o) {
+      std::fprintf(stderr, "lidarmap-cli map: %s\n", o.error().c_str());
+      return 1;
+    }
+    odo_opts = *o;
+  } else if (a.has("options")) {
     auto o = slam::loadHectorOptions(a.get("options"));
     if (!o) {
       std::fprintf(stderr, "lidarmap-cli map: %s\n", o.error().c_str());
@@ -137,13 +153,40 @@ int runMap(const std::vector<std::string>& argv) {
     }
   }
   installSignalHandlers();
-  slam::HectorMapper m(opts);
+  // hector: the Hector-style mapper. odometry: laser odometry alone (keyframe ICP), its scans
+  // integrated into a grid at the odometry poses, to compare.
+  std::unique_ptr<slam::HectorMapper> hector;
+  std::unique_ptr<slam::ScanMatcherOdometry> odo;
+  std::unique_ptr<slam::OccupancyGrid> odo_grid;
+  if (mapper == "hector") {
+    hector = std::make_unique<slam::HectorMapper>(opts);
+  } else {
+    odo = std::make_unique<slam::ScanMatcherOdometry>(odo_opts);
+    slam::GridUpdateOptions g;
+    g.update_factor_free = opts.update_factor_free;
+    g.update_factor_occupied = opts.update_factor_occupied;
+    odo_grid = std::make_unique<slam::OccupancyGrid>(opts.map_resolution, 20.0, g);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t done = 0;
   const std::size_t total = rec->scans.size();
+  std::optional<Pose2D> last_odom, last_update;
   for (const auto& s : rec->scans) {
     if (interrupted()) break;
-    const Pose2D p = m.process(s.scan, s.odometry);
+    Pose2D p;
+    if (hector) {
+      p = hector->process(s.scan, s.odometry);
+    } else {
+      std::optional<Pose2D> prior;
+      if (opts.use_odometry && s.odometry && last_odom) prior = last_odom->inverse().compose(*s.odometry);
+      p = odo->process(s.scan, prior);
+      if (!last_update || std::hypot(p.x - last_update->x, p.y - last_update->y) >= opts.map_update_distance_thresh ||
+          std::abs(normalizeAngle(p.theta - last_update->theta)) >= opts.map_update_angle_thresh) {
+        odo_grid->update(s.scan, p, opts.laser_min_dist, opts.laser_max_dist);
+        last_update = p;
+      }
+    }
+    if (s.odometry) last_odom = s.odometry;
     if (traj) {
       writeStamp(traj, *rec, s.scan.stamp);
       std::fprintf(traj, " %.6f %.6f %.6f\n", p.x, p.y, p.theta);
@@ -152,19 +195,28 @@ int runMap(const std::vector<std::string>& argv) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (traj) std::fclose(traj);
-  const io::OccupancyMap map = toMap(m.map(0));
+  const io::OccupancyMap map = toMap(hector ? hector->map(0) : *odo_grid);
   if (a.has("map")) {
     if (auto st = io::saveMap(map, a.get("map"), save); !st) {
       std::fprintf(stderr, "lidarmap-cli map: %s\n", st.error().c_str());
       return 1;
     }
   }
-  const auto& st = m.stats();
-  std::printf("RESULT scans=%zu seconds=%.3f scans_per_s=%.0f map_cells=%dx%d resolution=%g peak_rss_mb=%.0f "
-              "map_updates=%llu poor_matches=%llu recoveries=%llu degenerate=%llu unobservable=%llu\n",
-              done, seconds, seconds > 0 ? done / seconds : 0.0, map.width, map.height, opts.map_resolution, peakRssMb(),
-              static_cast<unsigned long long>(st.map_updates), static_cast<unsigned long long>(st.poor_matches),
-              static_cast<unsigned long long>(st.recoveries), static_cast<unsigned long long>(st.degenerate), static_cast<unsigned long long>(st.unobservable));
+  std::printf("RESULT mapper=%s scans=%zu seconds=%.3f scans_per_s=%.0f map_cells=%dx%d resolution=%g peak_rss_mb=%.0f",
+              mapper.c_str(), done, seconds, seconds > 0 ? done / seconds : 0.0, map.width, map.height,
+              opts.map_resolution, peakRssMb());
+  if (hector) {
+    const auto& st = hector->stats();
+    std::printf(" map_updates=%llu poor_matches=%llu recoveries=%llu degenerate=%llu unobservable=%llu",
+                static_cast<unsigned long long>(st.map_updates), static_cast<unsigned long long>(st.poor_matches),
+                static_cast<unsigned long long>(st.recoveries), static_cast<unsigned long long>(st.degenerate),
+                static_cast<unsigned long long>(st.unobservable));
+  } else {
+    const auto& st = odo->stats();
+    std::printf(" keyframes=%llu failed=%llu not_converged=%llu", static_cast<unsigned long long>(st.keyframes),
+                static_cast<unsigned long long>(st.failed), static_cast<unsigned long long>(st.not_converged));
+  }
+  std::printf("\n");
   return interrupted() ? 130 : 0;
 }
 
