@@ -45,7 +45,8 @@ std::size_t BoundedDistance::compute(const uint8_t* cells, std::size_t stride, i
     for (std::size_t x = 0; x < w; ++x) {
       const bool src = is_source[c[x]];
       sources += src ? 1 : 0;
-      const uint16_t from_below = below ? static_cast<uint16_t>(std::min<int>(below[x] + 1, cap)) : cap;
+      const uint16_t from_below =
+          below ? static_cast<uint16_t>(std::min<int>(below[x] + 1, cap)) : cap;
       g[x] = src ? 0 : from_below;
     }
   }
@@ -75,7 +76,11 @@ std::size_t BoundedDistance::compute(const uint8_t* cells, std::size_t stride, i
       const int gq = g[q];
       if (gq > max_d) continue;
       const int h = half_[static_cast<std::size_t>(gq)];
-      const int lo = std::max(x0, q - h), hi = std::min(xn - 1, q + h);
+      int lo = std::max(x0, q - h), hi = std::min(xn - 1, q + h);
+      // A neighbour with a smaller g is at least as near for every x on its side (its parabola
+      // g'^2 + (x - q -+ 1)^2 lies below when g' <= g - 1), and its range covers that side.
+      if (q + 1 < q1 && g[q + 1] < gq) hi = std::min(hi, q);
+      if (q - 1 >= q0 && g[q - 1] < gq) lo = std::max(lo, q);
       const int32_t g2 = gq * gq;
       const int32_t* s = sq - q;  // s[x] = (x - q)^2
       for (int x = lo; x <= hi; ++x) best[x] = std::min(best[x], g2 + s[x]);

@@ -19,7 +19,8 @@ namespace lidarmap::costmap {
 // d^2(x) = min over q of g(q)^2 + (x - q)^2. The row pass only looks at columns q with
 // g(q) <= max_distance and only at x with (x - q)^2 <= max_distance^2 - g(q)^2: a minimum that
 // lies within the bound always comes from such a pair, so the bounded result is exact, and the
-// work is proportional to the cells near sources instead of (window x bound).
+// work is proportional to the cells near sources instead of (window x bound). A column whose
+// neighbour has a smaller g is dominated on that side and stamps only the other half.
 //
 // Reuses its buffers between calls; not thread-safe.
 class BoundedDistance {
@@ -36,10 +37,10 @@ class BoundedDistance {
                       int xn, int yn, const std::function<void(int, const int32_t*)>& row);
 
  private:
-  std::vector<uint16_t> g_;      // vertical distances, width x height
-  std::vector<int32_t> best_;    // one window row
-  std::vector<int32_t> sq_;      // sq_[k + max] = k^2 for k in [-max, max]
-  std::vector<int32_t> half_;    // half_[g] = floor(sqrt(max^2 - g^2))
+  std::vector<uint16_t> g_;    // vertical distances, width x height
+  std::vector<int32_t> best_;  // one window row
+  std::vector<int32_t> sq_;    // sq_[k + max] = k^2 for k in [-max, max]
+  std::vector<int32_t> half_;  // half_[g] = floor(sqrt(max^2 - g^2))
   int table_max_ = -1;
 };
 

@@ -26,8 +26,8 @@ void forWindow(Costmap2D& master, const Costmap2D& layer, int min_i, int min_j, 
 
 }  // namespace
 
-void updateWithOverwrite(Costmap2D& master, const Costmap2D& layer, int min_i, int min_j,
-                         int max_i, int max_j) {
+void updateWithOverwrite(Costmap2D& master, const Costmap2D& layer, int min_i, int min_j, int max_i,
+                         int max_j) {
   forWindow(master, layer, min_i, min_j, max_i, max_j, [](uint8_t& m, uint8_t l) {
     if (l != kNoInformation) m = l;
   });
@@ -54,8 +54,8 @@ void updateWithMaxWithoutUnknownOverwrite(Costmap2D& master, const Costmap2D& la
   });
 }
 
-void updateWithAddition(Costmap2D& master, const Costmap2D& layer, int min_i, int min_j,
-                        int max_i, int max_j) {
+void updateWithAddition(Costmap2D& master, const Costmap2D& layer, int min_i, int min_j, int max_i,
+                        int max_j) {
   forWindow(master, layer, min_i, min_j, max_i, max_j, [](uint8_t& m, uint8_t l) {
     if (l == kNoInformation) return;
     if (m == kNoInformation) {

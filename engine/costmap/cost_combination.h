@@ -25,16 +25,16 @@ enum class CombinationMethod {
   kAddition,
 };
 
-void updateWithOverwrite(Costmap2D& master, const Costmap2D& layer, int min_i, int min_j,
-                         int max_i, int max_j);
+void updateWithOverwrite(Costmap2D& master, const Costmap2D& layer, int min_i, int min_j, int max_i,
+                         int max_j);
 void updateWithTrueOverwrite(Costmap2D& master, const Costmap2D& layer, int min_i, int min_j,
                              int max_i, int max_j);
 void updateWithMax(Costmap2D& master, const Costmap2D& layer, int min_i, int min_j, int max_i,
                    int max_j);
 void updateWithMaxWithoutUnknownOverwrite(Costmap2D& master, const Costmap2D& layer, int min_i,
                                           int min_j, int max_i, int max_j);
-void updateWithAddition(Costmap2D& master, const Costmap2D& layer, int min_i, int min_j,
-                        int max_i, int max_j);
+void updateWithAddition(Costmap2D& master, const Costmap2D& layer, int min_i, int min_j, int max_i,
+                        int max_j);
 // Dispatches to the function named by `method`.
 void combine(CombinationMethod method, Costmap2D& master, const Costmap2D& layer, int min_i,
              int min_j, int max_i, int max_j);

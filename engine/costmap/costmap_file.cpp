@@ -10,11 +10,9 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
-#include <sstream>
 #include <system_error>
 #include <vector>
 
@@ -122,7 +120,8 @@ std::string yamlText(const Costmap2D& c, const std::string& image) {
 }
 
 bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 Status writeTogether(const std::string& image_path, const std::string& image_bytes,
@@ -184,7 +183,9 @@ Status saveCostmap(const Costmap2D& costmap, const std::string& yaml_path) {
 
 Result<Costmap2D> loadCostmap(const std::string& yaml_path) {
   using R = Result<Costmap2D>;
-  auto fail = [&](const std::string& what) { return R::failure("costmap " + yaml_path + ": " + what); };
+  auto fail = [&](const std::string& what) {
+    return R::failure("costmap " + yaml_path + ": " + what);
+  };
   YAML::Node root;
   try {
     root = YAML::LoadFile(yaml_path);
@@ -194,8 +195,8 @@ Result<Costmap2D> loadCostmap(const std::string& yaml_path) {
     return fail(std::string("malformed YAML: ") + e.what());
   }
   if (!root.IsMap()) return fail("expected a mapping of key: value");
-  static const std::set<std::string> kKeys = {"image", "mode", "resolution", "origin",
-                                              "negate", "occupied_thresh", "free_thresh"};
+  static const std::set<std::string> kKeys = {
+      "image", "mode", "resolution", "origin", "negate", "occupied_thresh", "free_thresh"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!kKeys.count(key)) return fail("unknown key '" + key + "'");

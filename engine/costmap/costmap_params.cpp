@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -69,6 +71,17 @@ constexpr IgnoredKey kIgnoredKeys[] = {
 
 // Keys that hold a costmap under them.
 const std::set<std::string> kWrapperKeys = {"global_costmap", "local_costmap", "costmap"};
+
+// yaml-cpp: a missing key of a const node is an invalid node whose IsScalar()/IsMap() throw;
+// these ask IsDefined() first.
+bool isScalarAt(const YAML::Node& n, const std::string& key) {
+  const YAML::Node c = n[key];
+  return c.IsDefined() && c.IsScalar();
+}
+bool isMapAt(const YAML::Node& n, const std::string& key) {
+  const YAML::Node c = n[key];
+  return c.IsDefined() && c.IsMap();
+}
 
 bool ignored(const char* scope, const std::string& key) {
   for (const IgnoredKey& k : kIgnoredKeys) {
@@ -302,7 +315,8 @@ class Parser {
   explicit Parser(LoadedCostmapParams& out) : out_(out), p_(out.params) {}
 
   Status parseCostmap(const YAML::Node& node) {
-    if (!node.IsMap()) return Status::failure("the costmap parameters must be a mapping of key: value");
+    if (!node.IsMap())
+      return Status::failure("the costmap parameters must be a mapping of key: value");
     // Pass 1: what names the other keys.
     if (const YAML::Node plugins = node["plugins"]; plugins.IsDefined()) {
       if (Status s = readPlugins(plugins); !s) return s;
@@ -310,6 +324,7 @@ class Parser {
     if (const YAML::Node src = node["observation_sources"]; src.IsDefined()) {
       if (Status s = readSources(src, "observation_sources", top_sources_); !s) return s;
     }
+    resolvePlugins(node);
     // Pass 2: the costmap's own keys and the flat layer keys; sections are collected.
     Setters costmap = costmapSetters();
     Setters flat = flatLayerSetters(p_);
@@ -336,25 +351,19 @@ class Parser {
       if (ignored("costmap", key)) continue;
       if (value.IsMap()) {
         if (isTopSource(key)) continue;  // read with the obstacle layer
-        std::optional<LayerKind> kind;
-        std::string type;
-        if (auto d = declared_.find(key); d != declared_.end()) {
-          type = d->second;
-        } else if (const YAML::Node t = value["plugin"]; t.IsScalar()) {
-          type = t.Scalar();
+        if (declared_.count(key)) {
+          const std::optional<LayerKind> kind = declaredKind(key);
+          if (kind) sections.push_back({*kind, key, value});
+          continue;  // an unsupported plugin was reported by resolvePlugins
         }
-        kind = type.empty() ? kindFromName(key) : kindFromType(type);
-        if (!type.empty() && !kind) {
-          out_.warnings.push_back("layer '" + key + "' of type '" + type +
-                                  "' is not supported and is left out");
+        std::optional<LayerKind> kind = kindFromName(key);
+        if (isScalarAt(value, "plugin")) kind = kindFromType(value["plugin"].Scalar());
+        if (kind && !declared_.empty()) {
+          out_.warnings.push_back("layer section '" + key +
+                                  "' is not named in plugins and is left out");
           continue;
         }
         if (kind) {
-          if (!declared_.empty() && !declared_.count(key)) {
-            out_.warnings.push_back("layer section '" + key +
-                                    "' is not named in plugins and is left out");
-            continue;
-          }
           sections.push_back({*kind, key, value});
           continue;
         }
@@ -376,7 +385,7 @@ class Parser {
     // Pass 4: observation sources (the obstacle section's, else the costmap level's).
     if (Status s = applySources(node); !s) return s;
 
-    if (!declared_order_.empty()) {
+    if (!declared_names_.empty()) {
       p_.plugins.clear();
       std::set<LayerKind> used;
       for (const auto& [name, kind] : declared_order_) {
@@ -429,9 +438,9 @@ class Parser {
       std::string name, type;
       if (e.IsScalar()) {
         name = e.Scalar();
-      } else if (e.IsMap() && e["name"].IsScalar()) {
+      } else if (e.IsMap() && isScalarAt(e, "name")) {
         name = e["name"].Scalar();
-        if (e["type"].IsScalar()) type = e["type"].Scalar();
+        if (isScalarAt(e, "type")) type = e["type"].Scalar();
         for (const auto& kv : e) {
           const std::string k = kv.first.as<std::string>();
           if (k != "name" && k != "type") {
@@ -445,6 +454,35 @@ class Parser {
       declared_names_.push_back(name);
     }
     return Status::success();
+  }
+
+  // The kind of each plugin in `plugins`, from its type (ROS 1: in the list; nav2: the section's
+  // `plugin` key) or else its name; unsupported ones are reported and left out.
+  void resolvePlugins(const YAML::Node& top) {
+    for (const std::string& name : declared_names_) {
+      std::string type = declared_[name];
+      if (type.empty()) {
+        if (isMapAt(top, name) && isScalarAt(top[name], "plugin")) {
+          type = top[name]["plugin"].Scalar();
+        }
+      }
+      const std::optional<LayerKind> kind = type.empty() ? kindFromName(name) : kindFromType(type);
+      if (!kind) {
+        out_.warnings.push_back("plugin '" + name + "'" +
+                                (type.empty() ? std::string(" has no known type")
+                                              : " of type '" + type + "' is not supported") +
+                                " and is left out");
+        continue;
+      }
+      declared_order_.emplace_back(name, *kind);
+    }
+  }
+
+  std::optional<LayerKind> declaredKind(const std::string& name) const {
+    for (const auto& [n, k] : declared_order_) {
+      if (n == name) return k;
+    }
+    return std::nullopt;
   }
 
   bool isTopSource(const std::string& key) const {
@@ -495,45 +533,21 @@ class Parser {
       }
       return Status::failure("unknown key '" + path + "'");
     }
-    if (kind == LayerKind::kObstacle) {
-      declared_order_kind(name, kind);
-    } else {
-      declared_order_kind(name, kind);
-    }
     return Status::success();
   }
 
-  // Records the order of the layers named in plugins that are configured or recognised.
-  void declared_order_kind(const std::string&, LayerKind) {}
-
   Status applySources(const YAML::Node& top) {
-    // The declared plugin order with kinds (recognised types only).
-    for (const std::string& name : declared_names_) {
-      const std::string& type = declared_[name];
-      std::optional<LayerKind> kind;
-      if (!type.empty()) {
-        kind = kindFromType(type);
-      } else if (const YAML::Node sec = top[name]; sec.IsMap() && sec["plugin"].IsScalar()) {
-        kind = kindFromType(sec["plugin"].Scalar());
-      } else {
-        kind = kindFromName(name);
-        if (!kind) {
-          out_.warnings.push_back("plugin '" + name + "' has no known type and is left out");
-        }
-      }
-      if (kind) declared_order_.emplace_back(name, *kind);
-    }
-
     const std::vector<std::string>& names = section_has_sources_ ? section_sources_ : top_sources_;
     bool applied = false;
     for (const std::string& src : names) {
       YAML::Node node;
-      if (section_has_sources_ && obstacle_section_[src].IsMap()) {
+      if (section_has_sources_ && isMapAt(obstacle_section_, src)) {
         node = obstacle_section_[src];
-      } else if (top[src].IsMap()) {
+      } else if (isMapAt(top, src)) {
         node = top[src];
       } else {
-        return Status::failure("observation source '" + src + "' is named in observation_sources "
+        return Status::failure("observation source '" + src +
+                               "' is named in observation_sources "
                                "but has no section");
       }
       ObstacleLayerOptions o = p_.obstacle_layer;
@@ -606,9 +620,10 @@ Result<YAML::Node> findCostmapNode(const YAML::Node& root, const std::string& se
     } else if (!wrappers.empty()) {
       std::string list;
       for (const std::string& w : wrappers) list += (list.empty() ? "" : ", ") + w;
-      return Result<YAML::Node>::failure("the file holds more than one costmap or other "
-                                         "sections next to " + list +
-                                         "; choose the section to read");
+      return Result<YAML::Node>::failure(
+          "the file holds more than one costmap or other "
+          "sections next to " +
+          list + "; choose the section to read");
     }
   }
   // nav2: <name>: <name>: ros__parameters: {...}
@@ -618,6 +633,13 @@ Result<YAML::Node> findCostmapNode(const YAML::Node& root, const std::string& se
     node = node[k];
   }
   return node;
+}
+
+// The shortest text that reads back as the same double (locale-independent), as a plain scalar.
+std::string shortest(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace
@@ -658,8 +680,7 @@ Result<LoadedCostmapParams> parseCostmapParams(const std::string& yaml_text,
   return out;
 }
 
-Result<LoadedCostmapParams> loadCostmapParams(const std::string& path,
-                                              const std::string& section) {
+Result<LoadedCostmapParams> loadCostmapParams(const std::string& path, const std::string& section) {
   std::ifstream in(path);
   if (!in) return Result<LoadedCostmapParams>::failure("cannot open costmap parameters " + path);
   std::stringstream ss;
@@ -671,66 +692,76 @@ Result<LoadedCostmapParams> loadCostmapParams(const std::string& path,
 
 std::string formatCostmapParams(const CostmapParams& p) {
   YAML::Emitter e;
-  e.SetDoublePrecision(17);
   const CostmapOptions& c = p.costmap;
   e << YAML::BeginMap;
-  e << YAML::Key << "resolution" << YAML::Value << c.resolution;
-  e << YAML::Key << "width" << YAML::Value << c.width;
-  e << YAML::Key << "height" << YAML::Value << c.height;
-  e << YAML::Key << "origin_x" << YAML::Value << c.origin_x;
-  e << YAML::Key << "origin_y" << YAML::Value << c.origin_y;
+  e << YAML::Key << "resolution" << YAML::Value << shortest(c.resolution);
+  e << YAML::Key << "width" << YAML::Value << shortest(c.width);
+  e << YAML::Key << "height" << YAML::Value << shortest(c.height);
+  e << YAML::Key << "origin_x" << YAML::Value << shortest(c.origin_x);
+  e << YAML::Key << "origin_y" << YAML::Value << shortest(c.origin_y);
   e << YAML::Key << "rolling_window" << YAML::Value << c.rolling_window;
   e << YAML::Key << "track_unknown_space" << YAML::Value << c.track_unknown_space;
-  e << YAML::Key << "robot_radius" << YAML::Value << c.robot_radius;
-  if (!c.footprint.empty()) {
+  if (c.footprint.empty()) {
+    e << YAML::Key << "robot_radius" << YAML::Value << shortest(c.robot_radius);
+  } else {
     e << YAML::Key << "footprint" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (const Point2D& q : c.footprint) e << YAML::Flow << YAML::BeginSeq << q.x << q.y << YAML::EndSeq;
+    for (const Point2D& q : c.footprint)
+      e << YAML::Flow << YAML::BeginSeq << shortest(q.x) << shortest(q.y) << YAML::EndSeq;
     e << YAML::EndSeq;
   }
-  e << YAML::Key << "footprint_padding" << YAML::Value << c.footprint_padding;
+  e << YAML::Key << "footprint_padding" << YAML::Value << shortest(c.footprint_padding);
   e << YAML::Key << "plugins" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (LayerKind k : p.plugins) e << scopeOf(k);
   e << YAML::EndSeq;
 
+  auto used = [&](LayerKind k) {
+    return std::find(p.plugins.begin(), p.plugins.end(), k) != p.plugins.end();
+  };
   const StaticLayerOptions& s = p.static_layer;
-  e << YAML::Key << "static_layer" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "plugin" << YAML::Value << "nav2_costmap_2d::StaticLayer";
-  e << YAML::Key << "enabled" << YAML::Value << s.enabled;
-  e << YAML::Key << "lethal_cost_threshold" << YAML::Value << s.lethal_cost_threshold;
-  e << YAML::Key << "unknown_cost_value" << YAML::Value << s.unknown_cost_value;
-  e << YAML::Key << "trinary_costmap" << YAML::Value << s.trinary_costmap;
-  e << YAML::Key << "track_unknown_space" << YAML::Value << s.track_unknown_space;
-  e << YAML::Key << "use_maximum" << YAML::Value << s.use_maximum;
-  e << YAML::EndMap;
+  if (used(LayerKind::kStatic)) {
+    e << YAML::Key << "static_layer" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "plugin" << YAML::Value << "nav2_costmap_2d::StaticLayer";
+    e << YAML::Key << "enabled" << YAML::Value << s.enabled;
+    e << YAML::Key << "lethal_cost_threshold" << YAML::Value << s.lethal_cost_threshold;
+    e << YAML::Key << "unknown_cost_value" << YAML::Value << s.unknown_cost_value;
+    e << YAML::Key << "trinary_costmap" << YAML::Value << s.trinary_costmap;
+    e << YAML::Key << "track_unknown_space" << YAML::Value << s.track_unknown_space;
+    e << YAML::Key << "use_maximum" << YAML::Value << s.use_maximum;
+    e << YAML::EndMap;
+  }
 
   const ObstacleLayerOptions& o = p.obstacle_layer;
-  e << YAML::Key << "obstacle_layer" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "plugin" << YAML::Value << "nav2_costmap_2d::ObstacleLayer";
-  e << YAML::Key << "enabled" << YAML::Value << o.enabled;
-  e << YAML::Key << "obstacle_range" << YAML::Value << o.obstacle_range;
-  e << YAML::Key << "obstacle_min_range" << YAML::Value << o.obstacle_min_range;
-  e << YAML::Key << "raytrace_range" << YAML::Value << o.raytrace_range;
-  e << YAML::Key << "raytrace_min_range" << YAML::Value << o.raytrace_min_range;
-  e << YAML::Key << "marking" << YAML::Value << o.marking;
-  e << YAML::Key << "clearing" << YAML::Value << o.clearing;
-  e << YAML::Key << "inf_is_valid" << YAML::Value << o.inf_is_valid;
-  e << YAML::Key << "footprint_clearing_enabled" << YAML::Value << o.footprint_clearing_enabled;
-  e << YAML::Key << "combination_method" << YAML::Value
-    << formatCombinationMethod(o.combination_method);
-  if (o.track_unknown_space) {
-    e << YAML::Key << "track_unknown_space" << YAML::Value << *o.track_unknown_space;
+  if (used(LayerKind::kObstacle)) {
+    e << YAML::Key << "obstacle_layer" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "plugin" << YAML::Value << "nav2_costmap_2d::ObstacleLayer";
+    e << YAML::Key << "enabled" << YAML::Value << o.enabled;
+    e << YAML::Key << "obstacle_range" << YAML::Value << shortest(o.obstacle_range);
+    e << YAML::Key << "obstacle_min_range" << YAML::Value << shortest(o.obstacle_min_range);
+    e << YAML::Key << "raytrace_range" << YAML::Value << shortest(o.raytrace_range);
+    e << YAML::Key << "raytrace_min_range" << YAML::Value << shortest(o.raytrace_min_range);
+    e << YAML::Key << "marking" << YAML::Value << o.marking;
+    e << YAML::Key << "clearing" << YAML::Value << o.clearing;
+    e << YAML::Key << "inf_is_valid" << YAML::Value << o.inf_is_valid;
+    e << YAML::Key << "footprint_clearing_enabled" << YAML::Value << o.footprint_clearing_enabled;
+    e << YAML::Key << "combination_method" << YAML::Value
+      << formatCombinationMethod(o.combination_method);
+    if (o.track_unknown_space) {
+      e << YAML::Key << "track_unknown_space" << YAML::Value << *o.track_unknown_space;
+    }
+    e << YAML::EndMap;
   }
-  e << YAML::EndMap;
 
   const InflationOptions& f = p.inflation_layer;
-  e << YAML::Key << "inflation_layer" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "plugin" << YAML::Value << "nav2_costmap_2d::InflationLayer";
-  e << YAML::Key << "enabled" << YAML::Value << f.enabled;
-  e << YAML::Key << "inflation_radius" << YAML::Value << f.inflation_radius;
-  e << YAML::Key << "cost_scaling_factor" << YAML::Value << f.cost_scaling_factor;
-  e << YAML::Key << "inflate_unknown" << YAML::Value << f.inflate_unknown;
-  e << YAML::Key << "inflate_around_unknown" << YAML::Value << f.inflate_around_unknown;
-  e << YAML::EndMap;
+  if (used(LayerKind::kInflation)) {
+    e << YAML::Key << "inflation_layer" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "plugin" << YAML::Value << "nav2_costmap_2d::InflationLayer";
+    e << YAML::Key << "enabled" << YAML::Value << f.enabled;
+    e << YAML::Key << "inflation_radius" << YAML::Value << shortest(f.inflation_radius);
+    e << YAML::Key << "cost_scaling_factor" << YAML::Value << shortest(f.cost_scaling_factor);
+    e << YAML::Key << "inflate_unknown" << YAML::Value << f.inflate_unknown;
+    e << YAML::Key << "inflate_around_unknown" << YAML::Value << f.inflate_around_unknown;
+    e << YAML::EndMap;
+  }
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

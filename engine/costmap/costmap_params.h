@@ -54,7 +54,8 @@ Result<LoadedCostmapParams> parseCostmapParams(const std::string& yaml_text,
                                                const std::string& section = "");
 Result<LoadedCostmapParams> loadCostmapParams(const std::string& path,
                                               const std::string& section = "");
-// YAML that parseCostmapParams reads back to the same params (nav2-style layer sections).
+// YAML that parseCostmapParams reads back to the same params (nav2-style layer sections, for
+// the layers in `plugins` only).
 std::string formatCostmapParams(const CostmapParams& params);
 
 // The documented costmap_2d / nav2_costmap_2d keys that are accepted and ignored, as

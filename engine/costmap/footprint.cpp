@@ -4,8 +4,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <system_error>
 #include <limits>
+#include <system_error>
 
 namespace lidarmap::costmap {
 
@@ -33,18 +33,15 @@ std::string formatNumber(double v) {
 Footprint::Footprint() : Footprint(fromRadius(0.46)) {}
 
 Footprint Footprint::fromRadius(double radius, double padding) {
-  Footprint f;
-  f.circle_ = true;
   const double r = std::max(0.0, radius + padding);
-  f.inscribed_ = r;
-  f.circumscribed_ = r;
   // A 16-gon whose edges touch the circle from outside covers every cell the circle covers.
   const double vr = r / std::cos(M_PI / kCirclePoints);
+  std::vector<Point2D> polygon;
   for (int k = 0; k < kCirclePoints; ++k) {
     const double a = 2.0 * M_PI * k / kCirclePoints;
-    f.polygon_.push_back({vr * std::cos(a), vr * std::sin(a)});
+    polygon.push_back({vr * std::cos(a), vr * std::sin(a)});
   }
-  return f;
+  return Footprint(true, std::move(polygon), r, r);
 }
 
 Result<Footprint> Footprint::fromPolygon(const std::vector<Point2D>& polygon, double padding) {
@@ -52,34 +49,29 @@ Result<Footprint> Footprint::fromPolygon(const std::vector<Point2D>& polygon, do
     return Result<Footprint>::failure("a footprint polygon needs at least 3 points, got " +
                                       std::to_string(polygon.size()));
   }
-  Footprint f;
-  f.circle_ = false;
+  std::vector<Point2D> padded;
   for (const Point2D& p : polygon) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
       return Result<Footprint>::failure("a footprint point is not a finite number");
     }
-    f.polygon_.push_back({p.x + sign0(p.x) * padding, p.y + sign0(p.y) * padding});
+    padded.push_back({p.x + sign0(p.x) * padding, p.y + sign0(p.y) * padding});
   }
   double min_d = std::numeric_limits<double>::infinity(), max_d = 0.0;
-  const std::size_t n = f.polygon_.size();
+  const std::size_t n = padded.size();
   for (std::size_t k = 0; k < n; ++k) {
-    const Point2D& a = f.polygon_[k];
-    const Point2D& b = f.polygon_[(k + 1) % n];
+    const Point2D& a = padded[k];
+    const Point2D& b = padded[(k + 1) % n];
     min_d = std::min(min_d, distanceToSegment(0.0, 0.0, a, b));
     max_d = std::max(max_d, std::hypot(a.x, a.y));
   }
-  f.inscribed_ = min_d;
-  f.circumscribed_ = max_d;
-  return f;
+  return Footprint(false, std::move(padded), min_d, max_d);
 }
 
 std::vector<Point2D> labRobotPolygon() {
   return {{0.31, 0.19}, {0.31, -0.19}, {-0.31, -0.19}, {-0.31, 0.19}};
 }
 
-Footprint Footprint::labRobot(double padding) {
-  return *fromPolygon(labRobotPolygon(), padding);
-}
+Footprint Footprint::labRobot(double padding) { return *fromPolygon(labRobotPolygon(), padding); }
 
 std::vector<Point2D> Footprint::transformed(const Pose2D& pose) const {
   std::vector<Point2D> out;

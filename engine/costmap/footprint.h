@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/result.h"
@@ -40,6 +41,12 @@ class Footprint {
   std::string toString() const;
 
  private:
+  Footprint(bool circle, std::vector<Point2D> polygon, double inscribed, double circumscribed)
+      : circle_(circle),
+        polygon_(std::move(polygon)),
+        inscribed_(inscribed),
+        circumscribed_(circumscribed) {}
+
   bool circle_ = true;
   std::vector<Point2D> polygon_;
   double inscribed_ = 0.0;

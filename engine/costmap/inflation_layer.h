@@ -15,8 +15,9 @@ namespace lidarmap::costmap {
 // inflate_around_unknown). Defaults here only.
 struct InflationOptions {
   bool enabled = true;
-  double inflation_radius = 0.55;     // m; cells farther from every lethal cell stay as they are
-  double cost_scaling_factor = 10.0;  // 1/m, the decay rate of the cost outside the inscribed radius
+  double inflation_radius = 0.55;  // m; cells farther from every lethal cell stay as they are
+  double cost_scaling_factor =
+      10.0;  // 1/m, the decay rate of the cost outside the inscribed radius
   // Unknown cells take any inflated cost > 0 (false: only 253 and 254; else they stay unknown).
   bool inflate_unknown = false;
   // Unknown cells are inflated around as if they were lethal (nav2).
@@ -44,8 +45,8 @@ uint8_t inflationCost(double distance, double inscribed_radius, double cost_scal
 //
 // One difference from costmap_2d: there the cut-off is ceil(inflation_radius / resolution)
 // cells, which reaches up to one cell beyond inflation_radius when the radius is not a whole
-// number of cells (0.55 / 0.05 rounds up to 12 cells); here a cell is inflated only when its
-// distance is <= inflation_radius.
+// number of cells (0.57 m at 0.05 m/cell inflates out to 12 cells = 0.60 m); here a cell is
+// inflated only when its distance is <= inflation_radius.
 class InflationLayer : public Layer {
  public:
   explicit InflationLayer(InflationOptions options = {}, std::string name = "inflation");
@@ -54,8 +55,8 @@ class InflationLayer : public Layer {
   // New options (e.g. from the GUI); the next update reinflates the whole map.
   Status setOptions(const InflationOptions& options);
 
-  void updateBounds(double robot_x, double robot_y, double robot_yaw, double* min_x,
-                    double* min_y, double* max_x, double* max_y) override;
+  void updateBounds(double robot_x, double robot_y, double robot_yaw, double* min_x, double* min_y,
+                    double* max_x, double* max_y) override;
   void updateCosts(Costmap2D& master, int min_i, int min_j, int max_i, int max_j) override;
   void matchSize() override;
   void onFootprintChanged() override;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 
 #include "costmap/costmap_2d.h"
 
@@ -61,8 +62,7 @@ class Layer {
 };
 
 // Grows [min_x, max_x] x [min_y, max_y] to contain (x, y) (costmap_2d's touch).
-inline void touch(double x, double y, double* min_x, double* min_y, double* max_x,
-                  double* max_y) {
+inline void touch(double x, double y, double* min_x, double* min_y, double* max_x, double* max_y) {
   if (x < *min_x) *min_x = x;
   if (y < *min_y) *min_y = y;
   if (x > *max_x) *max_x = x;

@@ -20,7 +20,9 @@ std::string formatNumber(double v) {
 }
 
 std::string formatBox(double x0, double y0, double x1, double y1) {
-  auto f = [](double v) { return std::abs(v) >= kNoBound ? std::string(v < 0 ? "-inf" : "inf") : formatNumber(v); };
+  auto f = [](double v) {
+    return std::abs(v) >= kNoBound ? std::string(v < 0 ? "-inf" : "inf") : formatNumber(v);
+  };
   return "[" + f(x0) + ", " + f(y0) + "] - [" + f(x1) + ", " + f(y1) + "]";
 }
 
@@ -100,13 +102,18 @@ void LayeredCostmap::resizeMap(int size_x, int size_y, double resolution, double
   ++version_;
 }
 
+void LayeredCostmap::reset() {
+  master_.resetMap();
+  for (const auto& l : layers_) l->reset();
+  ++version_;
+}
+
 void LayeredCostmap::setFootprint(const Footprint& footprint) {
   footprint_ = footprint;
   for (const auto& l : layers_) l->onFootprintChanged();
 }
 
-void LayeredCostmap::lastBounds(double& min_x, double& min_y, double& max_x,
-                                double& max_y) const {
+void LayeredCostmap::lastBounds(double& min_x, double& min_y, double& max_x, double& max_y) const {
   min_x = min_x_;
   min_y = min_y_;
   max_x = max_x_;

@@ -25,7 +25,7 @@ struct CostmapOptions {
   bool track_unknown_space = false;
   // The robot's outline (robot frame, metres, unpadded); empty: a circle of robot_radius.
   std::vector<Point2D> footprint;
-  double robot_radius = 0.46;  // m
+  double robot_radius = 0.46;       // m
   double footprint_padding = 0.01;  // m
 };
 
@@ -43,6 +43,9 @@ int cellsFor(double metres, double resolution);
 class LayeredCostmap {
  public:
   explicit LayeredCostmap(const CostmapOptions& options = {});
+  // The layers point back at their costmap: not copyable, not movable.
+  LayeredCostmap(const LayeredCostmap&) = delete;
+  LayeredCostmap& operator=(const LayeredCostmap&) = delete;
 
   // Adds a layer after the others; initializes it and tells it the size and footprint.
   void addLayer(std::shared_ptr<Layer> layer);
@@ -54,6 +57,10 @@ class LayeredCostmap {
   // (metres, radians): moves a rolling window, collects the layers' bounds, resets the master
   // inside them and lets each layer write its costs.
   void updateMap(double robot_x, double robot_y, double robot_yaw);
+
+  // Forgets everything: the master takes its default value everywhere and every layer is reset;
+  // the next updateMap rebuilds what the layers still know (the static map).
+  void reset();
 
   // New master geometry (size in cells, m/cell, origin in m); every layer's matchSize is called.
   void resizeMap(int size_x, int size_y, double resolution, double origin_x, double origin_y);

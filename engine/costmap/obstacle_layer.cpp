@@ -73,8 +73,8 @@ void ObstacleLayer::addScan(const LaserScan& scan, const Pose2D& sensor_pose) {
   pending_.push_back({scan, sensor_pose});
 }
 
-void ObstacleLayer::updateBounds(double robot_x, double robot_y, double robot_yaw,
-                                 double* min_x, double* min_y, double* max_x, double* max_y) {
+void ObstacleLayer::updateBounds(double robot_x, double robot_y, double robot_yaw, double* min_x,
+                                 double* min_y, double* max_x, double* max_y) {
   if (parent_) {
     const Costmap2D& m = parent_->costmap();
     if (parent_->isRolling()) grid_.updateOrigin(m.originX(), m.originY());
@@ -136,16 +136,20 @@ void ObstacleLayer::takeScan(const Observation& obs, double* min_x, double* min_
       if (dy < 0.0) t = std::min(t, (map_y0 - oy) / dy);
       if (t < len) end_is_obstacle = false;
       const double ex = ox + dx * t, ey = oy + dy * t;
-      int cx = 0, cy = 0;
-      grid_.worldToMapEnforceBounds(ex, ey, cx, cy);
-      int bx = sx, by = sy;
+      double bx = ox, by = oy;
       if (options_.raytrace_min_range > 0.0) {
         if (options_.raytrace_min_range >= t) continue;
-        grid_.worldToMapEnforceBounds(ox + dx * options_.raytrace_min_range,
-                                      oy + dy * options_.raytrace_min_range, bx, by);
+        bx = ox + dx * options_.raytrace_min_range;
+        by = oy + dy * options_.raytrace_min_range;
       }
-      bresenhamLine(bx, by, cx, cy, [&](int x, int y) {
-        if (end_is_obstacle && x == cx && y == cy) return false;
+      // In cells, divided as worldToMap divides, so that the end cell is the marked one.
+      const double res = grid_.resolution();
+      const int size_y = grid_.sizeY();
+      const double gx1 = (ex - map_x0) / res, gy1 = (ey - map_y0) / res;
+      const int ecx = static_cast<int>(std::floor(gx1)), ecy = static_cast<int>(std::floor(gy1));
+      traverseSegment((bx - map_x0) / res, (by - map_y0) / res, gx1, gy1, [&](int x, int y) {
+        if (end_is_obstacle && x == ecx && y == ecy) return false;
+        if (x < 0 || y < 0 || x >= size_x || y >= size_y) return false;
         cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(size_x) +
               static_cast<std::size_t>(x)] = kFreeSpace;
         return true;

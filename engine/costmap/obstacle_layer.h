@@ -43,9 +43,12 @@ Status validate(const ObstacleLayerOptions& options);
 // Obstacles from laser scans, in a grid of its own with the master's geometry (costmap_2d's
 // ObstacleLayer with one LaserScan source). Each update takes the scans queued since the last
 // one, in order, and for each:
-//   - clears: the cells along every beam, from the sensor's cell (Bresenham lines) up to the
-//     endpoint's cell, which is left as it is, or up to raytrace_range, and for a no-return beam
-//     with inf_is_valid along raytrace_range; a beam leaving the map is cut at its edge;
+//   - clears: every cell the beam passes through (raytrace.h's traverseSegment, from the
+//     sensor's true position) up to the endpoint's cell, which is left as it is, or up to
+//     raytrace_range, and for a no-return beam with inf_is_valid along raytrace_range; a beam
+//     leaving the map is cut at its edge. costmap_2d draws a Bresenham line between the sensor's
+//     and the endpoint's cell centres instead, which can pass beside a cell the beam crosses and
+//     leave a moving person's old cells lethal;
 //   - marks: the endpoint cell of every valid beam nearer than obstacle_range lethal.
 // So a person who walks away is cleared by the beams that now pass through where they stood.
 // Then the footprint at the robot's pose is cleared (footprint_clearing_enabled) and the grid is
@@ -64,8 +67,8 @@ class ObstacleLayer : public Layer {
   std::size_t pendingScans() const { return pending_.size(); }
   static constexpr std::size_t kMaxPendingScans = 64;
 
-  void updateBounds(double robot_x, double robot_y, double robot_yaw, double* min_x,
-                    double* min_y, double* max_x, double* max_y) override;
+  void updateBounds(double robot_x, double robot_y, double robot_yaw, double* min_x, double* min_y,
+                    double* max_x, double* max_y) override;
   void updateCosts(Costmap2D& master, int min_i, int min_j, int max_i, int max_j) override;
   // Takes the master's geometry; what lies in both the old and the new extent is kept.
   void matchSize() override;
@@ -76,12 +79,12 @@ class ObstacleLayer : public Layer {
   const std::vector<Point2D>& transformedFootprint() const { return transformed_footprint_; }
 
   struct Stats {
-    uint64_t scans = 0;            // scans taken into the grid
-    uint64_t dropped_scans = 0;    // queued scans dropped because too many waited
-    uint64_t marked_points = 0;    // endpoints marked lethal
-    uint64_t cleared_beams = 0;    // beams ray-traced
-    uint64_t ignored_beams = 0;    // beams out of [range_min, range_max] (not no-returns)
-    uint64_t sensor_outside = 0;   // scans whose sensor lay outside the map (no clearing)
+    uint64_t scans = 0;           // scans taken into the grid
+    uint64_t dropped_scans = 0;   // queued scans dropped because too many waited
+    uint64_t marked_points = 0;   // endpoints marked lethal
+    uint64_t cleared_beams = 0;   // beams ray-traced
+    uint64_t ignored_beams = 0;   // beams out of [range_min, range_max] (not no-returns)
+    uint64_t sensor_outside = 0;  // scans whose sensor lay outside the map (no clearing)
   };
   const Stats& stats() const { return stats_; }
 
@@ -90,8 +93,7 @@ class ObstacleLayer : public Layer {
     LaserScan scan;
     Pose2D pose;
   };
-  void takeScan(const Observation& obs, double* min_x, double* min_y, double* max_x,
-                double* max_y);
+  void takeScan(const Observation& obs, double* min_x, double* min_y, double* max_x, double* max_y);
   uint8_t defaultValue() const;
 
   ObstacleLayerOptions options_;

@@ -35,7 +35,8 @@ uint8_t StaticLayer::interpretValue(uint8_t value) const {
 
 Status StaticLayer::setMap(const io::OccupancyMap& map) {
   if (map.width <= 0 || map.height <= 0 || !(map.resolution > 0.0) ||
-      map.data.size() != static_cast<std::size_t>(map.width) * static_cast<std::size_t>(map.height)) {
+      map.data.size() !=
+          static_cast<std::size_t>(map.width) * static_cast<std::size_t>(map.height)) {
     return Status::failure("static layer: the map is empty or its size does not match its data");
   }
   if (std::abs(map.origin_yaw) > 1e-9) {
@@ -49,7 +50,8 @@ Status StaticLayer::setMap(const io::OccupancyMap& map) {
   uint8_t table[256];
   for (int v = 0; v < 256; ++v) table[v] = interpretValue(static_cast<uint8_t>(v));
   uint8_t* out = grid_.data();
-  for (std::size_t k = 0; k < map.data.size(); ++k) out[k] = table[static_cast<uint8_t>(map.data[k])];
+  for (std::size_t k = 0; k < map.data.size(); ++k)
+    out[k] = table[static_cast<uint8_t>(map.data[k])];
   has_map_ = true;
   has_updated_data_ = true;
   resizeParent();
@@ -69,8 +71,8 @@ void StaticLayer::resizeParent() {
 
 void StaticLayer::reset() { has_updated_data_ = has_map_; }
 
-void StaticLayer::updateBounds(double, double, double, double* min_x, double* min_y,
-                               double* max_x, double* max_y) {
+void StaticLayer::updateBounds(double, double, double, double* min_x, double* min_y, double* max_x,
+                               double* max_y) {
   if (!has_map_) return;
   const bool rolling = parent_ && parent_->isRolling();
   if (!rolling && !has_updated_data_) return;

@@ -52,8 +52,8 @@ class StaticLayer : public Layer {
   //   else trinary_costmap -> 0, or value / threshold * 254 truncated
   uint8_t interpretValue(uint8_t value) const;
 
-  void updateBounds(double robot_x, double robot_y, double robot_yaw, double* min_x,
-                    double* min_y, double* max_x, double* max_y) override;
+  void updateBounds(double robot_x, double robot_y, double robot_yaw, double* min_x, double* min_y,
+                    double* max_x, double* max_y) override;
   void updateCosts(Costmap2D& master, int min_i, int min_j, int max_i, int max_j) override;
   void reset() override;
   // The map's costs, in the map's own geometry.

@@ -18,3 +18,7 @@ target_link_libraries(bench_detection PRIVATE lidarmap_engine)
 
 add_executable(bench_odometry bench_odometry.cpp)
 target_link_libraries(bench_odometry PRIVATE lidarmap_engine benchmark::benchmark)
+
+# Costmap updates: full 2048^2 inflation, one-scan obstacle layer, 10 m rolling window.
+add_executable(bench_costmap bench_costmap.cpp)
+target_link_libraries(bench_costmap PRIVATE lidarmap_engine benchmark::benchmark)
