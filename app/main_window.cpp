@@ -8,12 +8,14 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QGuiApplication>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressBar>
+#include <QScreen>
 #include <QStatusBar>
 #include <QToolBar>
 #include <algorithm>
@@ -72,8 +74,9 @@ QString signedNumber(double v, int decimals) {
   return s;
 }
 
-QString seconds(double s) {
-  if (s < 60.0) return QStringLiteral("%1 s").arg(s, 0, 'f', 1);
+// A replay position as "12.3 s", or as "m:ss" when the recording is a minute or longer.
+QString replayTime(double s, double duration) {
+  if (duration < 60.0) return QStringLiteral("%1 s").arg(s, 0, 'f', 1);
   const int total = static_cast<int>(s);
   return QStringLiteral("%1:%2").arg(total / 60).arg(total % 60, 2, 10, QLatin1Char('0'));
 }
@@ -113,9 +116,14 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   connect(worker_, &MappingWorker::mapSaved, this, &MainWindow::onMapSaved);
   worker_thread_.start();
 
-  resize(1360, 860);
+  // Wide enough for the status bar's figures, but never wider than the screen.
+  const QRect screen = QGuiApplication::primaryScreen()
+                           ? QGuiApplication::primaryScreen()->availableGeometry()
+                           : QRect(0, 0, 1600, 1000);
+  resize(std::min(1440, screen.width() - 40), std::min(880, screen.height() - 60));
   resizeDocks({scan_dock_}, {400}, Qt::Horizontal);
   updateConnectionUi();
+  updateMapBanner();
   if (!options_.open_recording.isEmpty()) {
     openRecording(options_.open_recording);
   } else if (options_.connect_at_start) {
@@ -169,8 +177,9 @@ void MainWindow::createActions() {
   fit_action_ = new QAction(fitIcon(), tr("&Fit Map"), this);
   fit_action_->setIconText(tr("Fit"));
   fit_action_->setShortcuts({QKeySequence(Qt::CTRL | Qt::Key_0), QKeySequence(Qt::Key_F)});
-  fit_action_->setToolTip(tr("Fit the map into the view and follow it as it grows (also: double "
-                             "click)"));
+  fit_action_->setToolTip(
+      tr("Fit the map into the view and follow it as it grows (also: double "
+         "click)"));
   connect(fit_action_, &QAction::triggered, map_view_, &widgets::MapView::fit);
 
   zoom_in_action_ = new QAction(tr("Zoom &In"), this);
@@ -309,9 +318,16 @@ void MainWindow::createConnectionBar() {
   for (double v : kSpeeds) speed_box_->addItem(speedText(v), v);
   speed_box_->setToolTip(tr("Replay speed of recordings (max: as fast as the mapper goes)"));
   bar->addWidget(speed_box_);
+  progress_bar_ = new QProgressBar(bar);
+  progress_bar_->setObjectName(QStringLiteral("replayProgress"));
+  progress_bar_->setRange(0, 1000);
+  progress_bar_->setTextVisible(true);
+  progress_bar_->setFixedWidth(170);
+  progress_bar_->setToolTip(tr("Where the replay is in the recording"));
+  progress_action_ = bar->addWidget(progress_bar_);
+  progress_action_->setVisible(false);
   setReplaySpeed(options_.replay_speed);
-  connect(speed_box_, QOverload<int>::of(&QComboBox::activated), this,
-          &MainWindow::onSpeedChosen);
+  connect(speed_box_, QOverload<int>::of(&QComboBox::activated), this, &MainWindow::onSpeedChosen);
   bar->addSeparator();
   bar->addAction(save_map_action_);
   bar->addAction(fit_action_);
@@ -351,23 +367,16 @@ void MainWindow::createStatusBar() {
   source_label_ = new ElidedLabel(bar);
   source_label_->setObjectName(QStringLiteral("sourceLabel"));
   pose_label_ = label("poseLabel", 200);
-  pose_label_->setToolTip(tr("The laser's pose in the map frame (the first scan's pose is the "
-                             "origin)"));
+  pose_label_->setToolTip(
+      tr("The laser's pose in the map frame (the first scan's pose is the "
+         "origin)"));
   map_label_ = label("mapLabel", 190);
-  mapper_label_ = label("mapperLabel", 190);
+  mapper_label_ = label("mapperLabel", 130);
   rate_label_ = label("rateLabel", 100);
   dropped_label_ = label("droppedLabel", 84);
   total_label_ = label("totalLabel", 96);
-  progress_bar_ = new QProgressBar(bar);
-  progress_bar_->setObjectName(QStringLiteral("replayProgress"));
-  progress_bar_->setRange(0, 1000);
-  progress_bar_->setTextVisible(true);
-  progress_bar_->setFixedWidth(150);
-  progress_bar_->setMaximumHeight(16);
-  progress_bar_->setVisible(false);
   bar->addWidget(state_label_);
   bar->addWidget(source_label_, 1);
-  bar->addPermanentWidget(progress_bar_);
   bar->addPermanentWidget(pose_label_);
   bar->addPermanentWidget(map_label_);
   bar->addPermanentWidget(mapper_label_);
@@ -376,7 +385,9 @@ void MainWindow::createStatusBar() {
   bar->addPermanentWidget(total_label_);
   session::Snapshot empty;
   empty.source_status.state = "disconnected";
+  empty.mapping = options_.session.mapping;
   updateStatus(empty);
+  updateMapping(empty);
 }
 
 QString MainWindow::stateText() const { return state_text_; }
@@ -393,9 +404,7 @@ QString MainWindow::mappingText() const {
          QStringLiteral(" \u00b7 ") + mapper_label_->text();
 }
 
-double MainWindow::replaySpeed() const {
-  return speed_box_->currentData().toDouble();
-}
+double MainWindow::replaySpeed() const { return speed_box_->currentData().toDouble(); }
 
 void MainWindow::setReplaySpeed(double speed) {
   speed = speed <= 0.0 ? 0.0 : std::clamp(speed, 0.1, 1000.0);
@@ -510,7 +519,8 @@ void MainWindow::openRecordingDialog() {
 }
 
 void MainWindow::saveMapTo(const QString& yaml_path) {
-  statusBar()->showMessage(tr("Saving the map to %1\u2026").arg(QDir::toNativeSeparators(yaml_path)));
+  statusBar()->showMessage(
+      tr("Saving the map to %1\u2026").arg(QDir::toNativeSeparators(yaml_path)));
   MappingWorker* worker = worker_;
   QMetaObject::invokeMethod(
       worker_, [worker, yaml_path] { worker->saveMap(yaml_path); }, Qt::QueuedConnection);
@@ -539,10 +549,10 @@ void MainWindow::onMapSaved(const QString& yaml_path, bool ok, const QString& me
   } else {
     statusBar()->showMessage(tr("The map was not saved: %1").arg(message), 10000);
     // Not modal for the application and not waited for: the GUI goes on painting.
-    auto* box = new QMessageBox(QMessageBox::Warning, tr("Save Map"),
-                                tr("The map could not be saved as %1.")
-                                    .arg(QDir::toNativeSeparators(yaml_path)),
-                                QMessageBox::Ok, this);
+    auto* box = new QMessageBox(
+        QMessageBox::Warning, tr("Save Map"),
+        tr("The map could not be saved as %1.").arg(QDir::toNativeSeparators(yaml_path)),
+        QMessageBox::Ok, this);
     box->setObjectName(QStringLiteral("saveMapError"));
     box->setInformativeText(message);
     box->setAttribute(Qt::WA_DeleteOnClose);
@@ -571,7 +581,7 @@ void MainWindow::confirmResetMap() {
 void MainWindow::onOpenProgress(const QString& path, double fraction) {
   if (!connecting_) return;
   const QString name = QFileInfo(path).fileName();
-  progress_bar_->setVisible(true);
+  progress_action_->setVisible(true);
   progress_bar_->setValue(static_cast<int>(std::lround(fraction * 1000.0)));
   progress_bar_->setFormat(tr("reading %1 %").arg(std::lround(fraction * 100.0)));
   source_label_->setFullText(tr("Reading %1\u2026").arg(name));
@@ -630,9 +640,10 @@ void MainWindow::onSnapshot(std::shared_ptr<const session::Snapshot> snapshot) {
 
 void MainWindow::updateMapping(const session::Snapshot& s) {
   if (s.has_pose) {
-    setTextIfChanged(pose_label_, tr("x %1  y %2 m  \u03b8 %3\u00b0")
-                                      .arg(signedNumber(s.pose.x, 2), signedNumber(s.pose.y, 2),
-                                           signedNumber(radToDeg(s.pose.theta), 1)));
+    setTextIfChanged(pose_label_,
+                     tr("x %1  y %2 m  \u03b8 %3\u00b0")
+                         .arg(signedNumber(s.pose.x, 2), signedNumber(s.pose.y, 2),
+                              signedNumber(radToDeg(normalizeAngle(s.pose.theta)), 1)));
   } else {
     setTextIfChanged(pose_label_, s.mapping ? tr("no pose yet") : tr("mapping off"));
   }
@@ -642,22 +653,22 @@ void MainWindow::updateMapping(const session::Snapshot& s) {
                                      .arg(s.map->height)
                                      .arg(s.map->widthMetres(), 0, 'f', 1)
                                      .arg(s.map->heightMetres(), 0, 'f', 1));
-    map_label_->setToolTip(tr("Map grid: %1 \u00d7 %2 cells of %3 cm, %4 known (%5 m\u00b2)")
-                               .arg(s.map->width)
-                               .arg(s.map->height)
-                               .arg(s.map->resolution * 100.0, 0, 'g', 3)
-                               .arg(s.map->known_cells)
-                               .arg(s.map->known_cells * s.map->resolution * s.map->resolution,
-                                    0, 'f', 1));
+    map_label_->setToolTip(
+        tr("Map grid: %1 \u00d7 %2 cells of %3 cm, %4 known (%5 m\u00b2)")
+            .arg(s.map->width)
+            .arg(s.map->height)
+            .arg(s.map->resolution * 100.0, 0, 'g', 3)
+            .arg(s.map->known_cells)
+            .arg(s.map->known_cells * s.map->resolution * s.map->resolution, 0, 'f', 1));
   } else {
     setTextIfChanged(map_label_, tr("no map"));
   }
   const slam::HectorStats& m = s.mapper_stats;
   QString mapper = tr("%1 updates").arg(m.map_updates);
   if (m.poor_matches > 0) {
-    mapper += tr(" \u00b7 %1 poor (%2 recovered)").arg(m.poor_matches).arg(m.recoveries);
+    mapper += tr(" \u00b7 %1 poor, %2 recovered").arg(m.poor_matches).arg(m.recoveries);
   } else {
-    mapper += tr(" \u00b7 no poor matches");
+    mapper += tr(" \u00b7 0 poor");
   }
   setTextIfChanged(mapper_label_, mapper);
   mapper_label_->setToolTip(
@@ -676,17 +687,21 @@ void MainWindow::updateMapping(const session::Snapshot& s) {
   // The replay's progress.
   const session::ReplayStatus& r = s.replay;
   if (r.active && !connecting_) {
-    progress_bar_->setVisible(true);
+    progress_action_->setVisible(true);
     const double f = r.size > 0 ? static_cast<double>(r.index) / static_cast<double>(r.size) : 0.0;
     progress_bar_->setValue(static_cast<int>(std::lround(f * 1000.0)));
-    progress_bar_->setFormat(
-        QStringLiteral("%1 / %2 \u00b7 %3").arg(seconds(r.position), seconds(r.duration), speedText(r.speed)));
+    progress_bar_->setFormat(QStringLiteral("%1 / %2").arg(replayTime(r.position, r.duration),
+                                                           replayTime(r.duration, r.duration)));
   } else if (!connecting_) {
-    progress_bar_->setVisible(false);
+    progress_action_->setVisible(false);
   }
 }
 
 void MainWindow::updateMapBanner() {
+  // Saving and resetting need a map (the slots themselves answer either way).
+  const bool have_map = map_view_->map() != nullptr;
+  save_map_action_->setEnabled(have_map);
+  reset_map_action_->setEnabled(have_map || map_view_->hasPose());
   if (!map_view_->map() || source_open_ || connecting_) {
     map_view_->setBanner(QString());
   } else if (replay_finished_) {
@@ -703,9 +718,8 @@ void MainWindow::updateStatus(const session::Snapshot& s) {
   state_label_->setToolTip(QString::fromStdString(st.message));
   setStyleIfChanged(source_label_, QStringLiteral("color: #9aa5b4;"));
   if (!connecting_) {
-    source_label_->setFullText(QString::fromStdString(st.message.empty()
-                                                                ? s.source
-                                                                : s.source + " \u2014 " + st.message));
+    source_label_->setFullText(
+        QString::fromStdString(st.message.empty() ? s.source : s.source + " \u2014 " + st.message));
   }
   setTextIfChanged(rate_label_, tr("%1 scans/s").arg(s.scans_per_second, 0, 'f', 1));
   setTextIfChanged(dropped_label_, tr("dropped %1").arg(s.dropped));
@@ -721,6 +735,7 @@ void MainWindow::onSourceStarted(const QString& description) {
   connecting_ = false;
   source_open_ = true;
   replay_finished_ = false;
+  source_clock_.start();
   setWindowTitle(QStringLiteral("%1 \u2014 %2").arg(QString::fromLatin1(kAppName), description));
   scan_view_->setPlaceholderText(tr("Waiting for the first scan from %1\u2026").arg(description));
   // A new source makes a new map.
@@ -743,16 +758,17 @@ void MainWindow::onSourceFailed(const QString& message) {
   source_label_->setFullText(message);
   setStyleIfChanged(source_label_, QStringLiteral("color: #e05d5d;"));
   scan_view_->setPlaceholderText(tr("Could not connect: %1").arg(message));
-  if (!map_view_->map()) map_view_->setPlaceholderText(tr("Could not open the source: %1").arg(message));
-  progress_bar_->setVisible(false);
+  if (!map_view_->map())
+    map_view_->setPlaceholderText(tr("Could not open the source: %1").arg(message));
+  progress_action_->setVisible(false);
   updateConnectionUi();
   updateMapBanner();
 }
 
 void MainWindow::onSourceStopped() {
   if (connecting_) return;  // a newer request is under way; its answer decides
-  replay_finished_ = source_open_ && snapshot_ && snapshot_->replay.active &&
-                     snapshot_->source_status.finished;
+  replay_finished_ =
+      source_open_ && snapshot_ && snapshot_->replay.active && snapshot_->source_status.finished;
   source_open_ = false;
   setWindowTitle(QString::fromLatin1(kAppName));
   scan_view_->setPlaceholderText(tr("Disconnected \u2014 connect a source"));
@@ -763,9 +779,13 @@ void MainWindow::onSourceStopped() {
                                                 : tr("Disconnected \u2014 showing the last scan"));
   }
   if (replay_finished_) {
-    statusBar()->showMessage(tr("Replay finished: %1 scans mapped")
-                                 .arg(snapshot_ ? snapshot_->total_scans : 0),
-                             10000);
+    const double took = source_clock_.isValid() ? source_clock_.elapsed() / 1000.0 : 0.0;
+    const uint64_t scans = snapshot_ ? snapshot_->total_scans : 0;
+    statusBar()->showMessage(tr("Replay finished: %1 scans mapped in %2 s (%3 scans/s)")
+                                 .arg(scans)
+                                 .arg(took, 0, 'f', 1)
+                                 .arg(took > 0 ? scans / took : 0.0, 0, 'f', 0),
+                             15000);
   }
   updateConnectionUi();
   updateMapBanner();

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QElapsedTimer>
 #include <QMainWindow>
 #include <QString>
 #include <QThread>
@@ -134,7 +135,8 @@ class MainWindow : public QMainWindow {
   QComboBox* speed_box_ = nullptr;
   QLabel* state_label_ = nullptr;
   ElidedLabel* source_label_ = nullptr;
-  QProgressBar* progress_bar_ = nullptr;  // reading or replaying a recording
+  QProgressBar* progress_bar_ = nullptr;  // reading or replaying a recording (in the toolbar)
+  QAction* progress_action_ = nullptr;    // shows and hides it
   QLabel* pose_label_ = nullptr;
   QLabel* map_label_ = nullptr;
   QLabel* mapper_label_ = nullptr;
@@ -166,12 +168,13 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<const LaserScan> shown_scan_;  // the scan the view shows (compared by identity)
   std::shared_ptr<const session::MapImage> shown_map_;
   std::shared_ptr<const std::vector<Pose2D>> shown_trajectory_;
-  bool source_open_ = false;  // between sourceStarted and sourceStopped/sourceFailed
-  bool connecting_ = false;   // a connect was requested and not yet answered
+  bool source_open_ = false;      // between sourceStarted and sourceStopped/sourceFailed
+  bool connecting_ = false;       // a connect was requested and not yet answered
   bool replay_finished_ = false;  // the last source was a recording that played to its end
-  QString state_text_;        // plain text of the state label
+  QString state_text_;            // plain text of the state label
   QString last_save_message_;
-  QString last_map_dir_;      // where the last map was saved (the dialog starts there)
+  QString last_map_dir_;        // where the last map was saved (the dialog starts there)
+  QElapsedTimer source_clock_;  // since the source opened
 };
 
 }  // namespace lidarmap::app

@@ -25,8 +25,12 @@ constexpr int kCoarsestSide = 256;    // the pyramid ends at a level this small
 constexpr double kMinFitExtent = 6.0;
 
 // The map's colours: map_server's image grey levels (254 free, 0 occupied, 205 unknown) toned
-// so that they sit well in the dark window.
+// so that they sit well in the dark window. Occupancy below 50 % (free-leaning) is shaded from
+// kFree to kFreeish, above 50 % from kOccupiedish to kOccupied: a cell seen free once already
+// reads lighter than unknown space, a cell seen occupied once darker.
 const QColor kFree(0xf2, 0xf3, 0xf0);
+const QColor kFreeish(0xc2, 0xc6, 0xc9);
+const QColor kOccupiedish(0x6a, 0x70, 0x77);
 const QColor kOccupied(0x1c, 0x20, 0x26);
 const QColor kUnknown(0x8a, 0x90, 0x98);
 
@@ -61,7 +65,8 @@ QString metres(double m) {
 // A coordinate with a real minus sign (U+2212).
 QString coordinate(double v, int decimals) {
   const QString s = QString::number(std::abs(v), 'f', decimals);
-  return (v < 0 && s != QString::number(0.0, 'f', decimals) ? QStringLiteral("\u2212") : QString()) +
+  return (v < 0 && s != QString::number(0.0, 'f', decimals) ? QStringLiteral("\u2212")
+                                                            : QString()) +
          s;
 }
 
@@ -76,12 +81,13 @@ const std::array<QRgb, 256>& colourTable() {
   static const std::array<QRgb, 256> table = [] {
     std::array<QRgb, 256> t{};
     t.fill(kUnknown.rgb());
+    const auto mix = [](const QColor& a, const QColor& b, double f) {
+      const auto c = [f](int x, int y) { return static_cast<int>(std::lround(x + (y - x) * f)); };
+      return qRgb(c(a.red(), b.red()), c(a.green(), b.green()), c(a.blue(), b.blue()));
+    };
     for (int v = 0; v <= 100; ++v) {
-      const double f = v / 100.0;
-      const auto mix = [f](int a, int b) { return static_cast<int>(std::lround(a + (b - a) * f)); };
-      t[static_cast<std::size_t>(v)] = qRgb(mix(kFree.red(), kOccupied.red()),
-                                            mix(kFree.green(), kOccupied.green()),
-                                            mix(kFree.blue(), kOccupied.blue()));
+      t[static_cast<std::size_t>(v)] =
+          v <= 50 ? mix(kFree, kFreeish, v / 50.0) : mix(kOccupiedish, kOccupied, (v - 50) / 50.0);
     }
     return t;
   }();
@@ -173,7 +179,7 @@ void MapView::clear() {
   setMap(nullptr);
   has_pose_ = false;
   trajectory_.reset();
-  path_.clear();
+  rebuildPath();
   auto_fit_ = true;
   fitted_ = false;
   update();
@@ -219,31 +225,60 @@ QRectF MapView::visibleWorld() const {
 // ---- content and fitting ----
 
 void MapView::rebuildPath() {
-  path_.clear();
-  if (!trajectory_ || trajectory_->empty()) return;
-  // Poses closer than 1 cm to the last kept one add nothing at any sensible zoom.
-  constexpr double kMinStep = 0.01;
-  path_.reserve(static_cast<int>(std::min<std::size_t>(trajectory_->size(), 1u << 20)));
-  QPointF last(trajectory_->front().x, trajectory_->front().y);
-  path_.push_back(last);
-  for (const Pose2D& p : *trajectory_) {
-    const QPointF q(p.x, p.y);
-    if (std::abs(q.x() - last.x()) + std::abs(q.y() - last.y()) < kMinStep) continue;
-    path_.push_back(q);
-    last = q;
+  const std::size_t n = trajectory_ ? trajectory_->size() : 0;
+  // A trajectory that extends the one the path was built from (the usual case: the mapper only
+  // appends) is simplified from where the last one ended; anything else from the start.
+  const bool extends = path_from_ > 0 && n >= path_from_ &&
+                       (*trajectory_)[path_from_ - 1].x == path_last_.x() &&
+                       (*trajectory_)[path_from_ - 1].y == path_last_.y();
+  if (!extends) {
+    path_.clear();
+    path_run_.clear();
+    path_from_ = 0;
   }
-  const Pose2D& end = trajectory_->back();
-  if (path_.back() != QPointF(end.x, end.y)) path_.push_back(QPointF(end.x, end.y));
+  for (std::size_t i = path_from_; i < n; ++i)
+    addPathPoint(QPointF((*trajectory_)[i].x, (*trajectory_)[i].y));
+  path_from_ = n;
+  if (n > 0) path_last_ = QPointF(trajectory_->back().x, trajectory_->back().y);
+}
+
+void MapView::addPathPoint(const QPointF& q) {
+  // Streaming simplification: the points after the last kept one (the run) are dropped as long
+  // as they all lie within kPathTolerance of the straight line from it to the newest point; a
+  // run is at most kMaxRun points long, so each point costs at most kMaxRun distance tests.
+  constexpr double kPathTolerance = 0.01;  // m
+  constexpr std::size_t kMaxRun = 64;
+  if (path_.isEmpty()) {
+    path_.push_back(q);
+    return;
+  }
+  if (!path_run_.empty()) {
+    const QPointF a = path_.back();
+    const QPointF d = q - a;
+    const double len = std::hypot(d.x(), d.y());
+    bool straight = path_run_.size() < kMaxRun;
+    for (std::size_t k = 0; straight && k < path_run_.size(); ++k) {
+      const QPointF e = path_run_[k] - a;
+      const double off =
+          len > 1e-9 ? std::abs(d.x() * e.y() - d.y() * e.x()) / len : std::hypot(e.x(), e.y());
+      straight = off <= kPathTolerance;
+    }
+    if (!straight) {
+      path_.push_back(path_run_.back());  // the run's end becomes the next kept point
+      path_run_.clear();
+    }
+  }
+  path_run_.push_back(q);
 }
 
 QRectF MapView::contentBox() const {
   QRectF box;
   if (map_ && !map_->known.empty()) {
     const double r = map_->resolution;
-    box = QRectF(QPointF(map_->origin_x + map_->known.min_x * r,
-                         map_->origin_y + map_->known.min_y * r),
-                 QPointF(map_->origin_x + (map_->known.max_x + 1) * r,
-                         map_->origin_y + (map_->known.max_y + 1) * r));
+    box = QRectF(
+        QPointF(map_->origin_x + map_->known.min_x * r, map_->origin_y + map_->known.min_y * r),
+        QPointF(map_->origin_x + (map_->known.max_x + 1) * r,
+                map_->origin_y + (map_->known.max_y + 1) * r));
   }
   if (has_pose_) {
     const QRectF robot(pose_.x - 0.5, pose_.y - 0.5, 1.0, 1.0);
@@ -279,9 +314,9 @@ void MapView::applyFit() {
   }
   const double w = std::max(box.width() * kFitMargin, kMinFitExtent);
   const double h = std::max(box.height() * kFitMargin, kMinFitExtent);
-  scale_ = std::clamp(std::min(std::max(40.0, width() - 16.0) / w,
-                               std::max(40.0, height() - 16.0) / h),
-                      kMinScale, kMaxScale);
+  scale_ =
+      std::clamp(std::min(std::max(40.0, width() - 16.0) / w, std::max(40.0, height() - 16.0) / h),
+                 kMinScale, kMaxScale);
   centre_ = box.center();
   fitted_ = true;
 }
@@ -504,8 +539,8 @@ void MapView::paintGrid(QPainter& p) const {
   for (double y = gy0; y <= view.bottom(); y += step) {
     const QPointF w = toWidget(0, y);
     if (w.y() < 24 || w.y() > height() - 24) continue;
-    label(QPointF(3, w.y() - fm.height() / 2), coordinate(std::abs(y) < step * 1e-6 ? 0.0 : y, decimals),
-          false);
+    label(QPointF(3, w.y() - fm.height() / 2),
+          coordinate(std::abs(y) < step * 1e-6 ? 0.0 : y, decimals), false);
   }
 }
 
@@ -532,31 +567,50 @@ void MapView::paintOriginAxes(QPainter& p) const {
 }
 
 void MapView::paintPath(QPainter& p) const {
-  if (path_.size() < 2) {
-    return;
-  }
-  // Screen-space simplification: points closer than 1.5 px to the last drawn one are skipped.
-  QPolygonF screen;
-  screen.reserve(std::min(path_.size(), 20000));
-  QPointF last = toWidget(path_.front().x(), path_.front().y());
-  screen.push_back(last);
-  for (int i = 1; i < path_.size(); ++i) {
-    const QPointF w = toWidget(path_[i].x(), path_[i].y());
-    if (i + 1 < path_.size() && std::abs(w.x() - last.x()) + std::abs(w.y() - last.y()) < 1.5)
-      continue;
-    screen.push_back(w);
+  // The kept points and the newest one.
+  const int count = path_.size() + (path_run_.empty() ? 0 : 1);
+  if (count < 2) return;
+  const auto point = [this](int i) {
+    const QPointF& q = i < path_.size() ? path_[i] : path_run_.back();
+    return toWidget(q.x(), q.y());
+  };
+  // Screen-space simplification and clipping, so that the cost follows what is visible, not the
+  // length of the path: points closer than 1.5 px to the last drawn one are skipped, and the
+  // path is cut into runs of segments that touch the view.
+  const QRectF clip = QRectF(rect()).adjusted(-8, -8, 8, 8);
+  std::vector<QPolygonF> runs;
+  QPolygonF run;
+  QPointF last = point(0);
+  for (int i = 1; i < count; ++i) {
+    const QPointF w = point(i);
+    const bool end = i + 1 == count;
+    if (!end && std::abs(w.x() - last.x()) + std::abs(w.y() - last.y()) < 1.5) continue;
+    const QRectF box = QRectF(last, w).normalized().adjusted(-0.5, -0.5, 0.5, 0.5);
+    if (box.intersects(clip)) {
+      if (run.isEmpty()) run.push_back(last);
+      run.push_back(w);
+    } else if (!run.isEmpty()) {
+      runs.push_back(std::move(run));
+      run = QPolygonF();
+    }
     last = w;
   }
-  QPen halo(QColor(255, 255, 255, 110), 4.5, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin);
-  p.setPen(halo);
+  if (!run.isEmpty()) runs.push_back(std::move(run));
+
+  const QPen halo(QColor(255, 255, 255, 110), 4.5, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin);
+  const QPen line(kPath, 2.2, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin);
   p.setBrush(Qt::NoBrush);
-  p.drawPolyline(screen);
-  p.setPen(QPen(kPath, 2.2, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
-  p.drawPolyline(screen);
+  for (const QPen& pen : {halo, line}) {
+    p.setPen(pen);
+    for (const QPolygonF& r : runs) p.drawPolyline(r);
+  }
   // Where the path began.
-  p.setPen(QPen(Qt::white, 1.5));
-  p.setBrush(kPathStart);
-  p.drawEllipse(screen.front(), 4.5, 4.5);
+  const QPointF start = toWidget(path_.front().x(), path_.front().y());
+  if (clip.contains(start)) {
+    p.setPen(QPen(Qt::white, 1.5));
+    p.setBrush(kPathStart);
+    p.drawEllipse(start, 4.5, 4.5);
+  }
 }
 
 void MapView::paintRobot(QPainter& p) const {
@@ -607,7 +661,7 @@ void MapView::paintOverlay(QPainter& p) const {
   if (has_pose_) {
     lines << tr("pose x %1 m \u00b7 y %2 m \u00b7 \u03b8 %3\u00b0")
                  .arg(coordinate(pose_.x, 2), coordinate(pose_.y, 2),
-                      coordinate(radToDeg(pose_.theta), 1));
+                      coordinate(radToDeg(normalizeAngle(pose_.theta)), 1));
   }
   double w = QFontMetricsF(bold).horizontalAdvance(title);
   for (const QString& s : lines) w = std::max(w, fm.horizontalAdvance(s));
@@ -681,10 +735,8 @@ void MapView::paintOverlay(QPainter& p) const {
       const int cy = static_cast<int>(std::floor((wpos.y() - map_->origin_y) / map_->resolution));
       if (cx >= 0 && cy >= 0 && cx < map_->width && cy < map_->height) {
         const int v = map_->at(cx, cy);
-        text += tr("   cell %1, %2: %3")
-                    .arg(cx)
-                    .arg(cy)
-                    .arg(v < 0 ? tr("unknown") : tr("%1 %").arg(v));
+        text +=
+            tr("   cell %1, %2: %3").arg(cx).arg(cy).arg(v < 0 ? tr("unknown") : tr("%1 %").arg(v));
       }
     }
     const double tw = fm.horizontalAdvance(text);

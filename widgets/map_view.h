@@ -27,8 +27,9 @@ namespace lidarmap::widgets {
 // Drawing cost does not grow with the map: each map revision is converted once (at the first
 // paint after it arrived) into a QImage and a pyramid of halved images whose pixels keep the
 // highest occupancy of the cells they cover (so walls stay visible when zoomed out); a paint
-// draws the visible part of the level that matches the zoom. The path is simplified once per
-// trajectory and again in screen space per paint. It never opens a socket or a file.
+// draws the visible part of the level that matches the zoom. The path is simplified as poses
+// arrive (1 cm tolerance; a longer trajectory only adds its new poses) and clipped and thinned
+// to the screen per paint. It never opens a socket or a file.
 class MapView : public QWidget {
   Q_OBJECT
 
@@ -104,8 +105,9 @@ class MapView : public QWidget {
     int cells = 1;
   };
 
-  void rebuildImages();   // the pyramid of map_, when it is not that of imaged_
-  void rebuildPath();     // path_ from trajectory_
+  void rebuildImages();  // the pyramid of map_, when it is not that of imaged_
+  void rebuildPath();    // path_ from trajectory_ (incrementally when it grew)
+  void addPathPoint(const QPointF& q);
   QRectF contentBox() const;  // world box to fit: known map cells and the robot (empty: none)
   void autoFitIfNeeded();
   void applyFit();
@@ -129,7 +131,10 @@ class MapView : public QWidget {
   bool has_pose_ = false;
   Pose2D pose_;
   std::shared_ptr<const std::vector<Pose2D>> trajectory_;
-  QPolygonF path_;  // world metres, simplified
+  QPolygonF path_;                 // kept points of the simplified path, world metres
+  std::vector<QPointF> path_run_;  // points after the last kept one (the newest is drawn)
+  std::size_t path_from_ = 0;      // poses of trajectory_ the path has taken in
+  QPointF path_last_;              // the last of them, to tell an extended trajectory
 
   QString placeholder_;
   QString banner_;

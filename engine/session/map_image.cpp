@@ -56,10 +56,12 @@ io::OccupancyMap cropToKnown(const MapImage& image, int margin) {
   out.origin_y = image.origin_y + y0 * image.resolution;
   out.data.resize(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height));
   for (int y = 0; y < out.height; ++y) {
-    const auto from = image.cells.begin() +
-                      static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y + y0) * image.width + x0);
-    std::copy(from, from + out.width,
-              out.data.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y) * out.width));
+    const auto from =
+        image.cells.begin() +
+        static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y + y0) * image.width + x0);
+    std::copy(
+        from, from + out.width,
+        out.data.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y) * out.width));
   }
   return out;
 }

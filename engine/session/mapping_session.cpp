@@ -114,7 +114,7 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
   }
   next->dropped = status.dropped;
   next->source_status = std::move(status);
-  next->scans_per_second = rate;
+  next->scans_per_second = finished_ ? 0.0 : rate;  // nothing more comes
   next->total_scans = total_scans_;
   next->running = running_ && !finished_;
   next->replay = replayStatus();
@@ -130,10 +130,10 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
 
 bool MappingSession::mappingDue(Clock::time_point now) const {
   if (!mapper_) return false;
-  const bool map_due = mapper_->stats().map_updates != imaged_map_updates_ &&
-                       now - last_map_image_ >= map_interval_;
-  const bool path_due = trajectory_.size() != published_poses_ &&
-                        now - last_trajectory_ >= options_.publish_interval;
+  const bool map_due =
+      mapper_->stats().map_updates != imaged_map_updates_ && now - last_map_image_ >= map_interval_;
+  const bool path_due =
+      trajectory_.size() != published_poses_ && now - last_trajectory_ >= options_.publish_interval;
   return map_due || path_due;
 }
 
@@ -143,9 +143,14 @@ void MappingSession::refreshMapping(Snapshot& next, Clock::time_point now, bool 
   if (updates != imaged_map_updates_ &&
       (force || imaged_map_updates_ == 0 || now - last_map_image_ >= map_interval_)) {
     const Clock::time_point t0 = Clock::now();
-    next.map = std::make_shared<const MapImage>(MapImage::fromGrid(mapper_->map(0), ++map_revision_));
+    next.map =
+        std::make_shared<const MapImage>(MapImage::fromGrid(mapper_->map(0), ++map_revision_));
     const Clock::duration took = Clock::now() - t0;
-    map_interval_ = std::max<Clock::duration>(options_.publish_interval, 5 * took);
+    // A zero interval means "every change" (tests, offline runs): no adaptive stretch, which would
+    // make what is published depend on the machine's load.
+    map_interval_ = options_.publish_interval == Clock::duration::zero()
+                        ? Clock::duration::zero()
+                        : std::max<Clock::duration>(options_.publish_interval, 5 * took);
     imaged_map_updates_ = updates;
     last_map_image_ = now;
     map_rebuilt = true;

@@ -24,7 +24,7 @@ inline constexpr int kSavedMapMargin = 5;
 
 struct SessionOptions {
   std::chrono::milliseconds rate_window{1000};  // scans per second are counted over this window
-  bool mapping = true;         // run the mapper on every scan
+  bool mapping = true;                          // run the mapper on every scan
   slam::HectorOptions hector;  // the mapper's options (use_odometry: a recording's odometry)
   // The snapshot's map image and trajectory are rebuilt at most this often (wall time), since
   // building them copies the grid. The interval stretches to 5x the time the last image took to

@@ -21,10 +21,10 @@ inline std::shared_ptr<const std::vector<Pose2D>> emptyTrajectory() {
 
 // Where a recording being replayed is (seconds from its first scan).
 struct ReplayStatus {
-  bool active = false;  // the source is a recording player
-  double position = 0;  // s, stamp of the next scan to play
-  double duration = 0;  // s
-  double speed = 1.0;   // 1 = real time; 0 = as fast as possible
+  bool active = false;    // the source is a recording player
+  double position = 0;    // s, stamp of the next scan to play
+  double duration = 0;    // s
+  double speed = 1.0;     // 1 = real time; 0 = as fast as possible
   std::size_t index = 0;  // next scan
   std::size_t size = 0;   // scans in the recording
   bool paused = false;

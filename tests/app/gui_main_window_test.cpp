@@ -3,10 +3,10 @@
 
 #include <QApplication>
 #include <QComboBox>
+#include <QDockWidget>
 #include <QFileInfo>
 #include <QImage>
 #include <QLabel>
-#include <QDockWidget>
 #include <QtTest>
 #include <cmath>
 

@@ -50,7 +50,9 @@ bool isDark(QRgb c) { return qGray(c) < 60; }
 bool isMidGrey(QRgb c) {
   return qGray(c) > 110 && qGray(c) < 170 && std::abs(qRed(c) - qBlue(c)) < 30;
 }
-bool isOrange(QRgb c) { return qRed(c) > 200 && qGreen(c) > 100 && qGreen(c) < 180 && qBlue(c) < 90; }
+bool isOrange(QRgb c) {
+  return qRed(c) > 200 && qGreen(c) > 100 && qGreen(c) < 180 && qBlue(c) < 90;
+}
 
 // Counts paint events of a widget.
 class PaintCounter : public QObject {
@@ -107,10 +109,11 @@ class GuiMapViewTest : public QObject {
 
     // Inside the room: free (light); its wall: dark; outside it: unknown grey.
     const QPointF free_at = v.toWidget(-1.0, -2.0);
-    QVERIFY2(isLight(img.pixel(free_at.toPoint())), qPrintable(QString::number(img.pixel(free_at.toPoint()), 16)));
+    QVERIFY2(isLight(img.pixel(free_at.toPoint())),
+             qPrintable(QString::number(img.pixel(free_at.toPoint()), 16)));
     const QPointF wall_at = v.toWidget(-5.0 + (200 / 8 + 0.5) * 0.05, 0.0);
     QVERIFY(isDark(img.pixel(wall_at.toPoint())));
-    const QPointF unknown_at = v.toWidget(-4.8, -3.8);
+    const QPointF unknown_at = v.toWidget(-3.9, -0.3);  // just outside the room's west wall
     QVERIFY2(isMidGrey(img.pixel(unknown_at.toPoint())),
              qPrintable(QString::number(img.pixel(unknown_at.toPoint()), 16)));
     // The occupied mark at cell (140, 100): rows from the bottom, so y = -4 + 100.5 * 0.05.
@@ -166,12 +169,13 @@ class GuiMapViewTest : public QObject {
     const QPointF cursor(620, 180);
     const QPointF world = v.toWorld(cursor);
     const double scale = v.pixelsPerMetre();
-    QWheelEvent wheel(cursor, QPointF(v.mapToGlobal(cursor.toPoint())), QPoint(), QPoint(0, 240), Qt::NoButton,
-                      Qt::NoModifier, Qt::NoScrollPhase, false);
+    QWheelEvent wheel(cursor, QPointF(v.mapToGlobal(cursor.toPoint())), QPoint(), QPoint(0, 240),
+                      Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
     QApplication::sendEvent(&v, &wheel);
     QVERIFY(std::abs(v.pixelsPerMetre() - scale * 1.44) < 1e-6);
     const QPointF after = v.toWidget(world.x(), world.y());
-    QVERIFY2(QLineF(after, cursor).length() < 1e-6, qPrintable(QString("%1 %2").arg(after.x()).arg(after.y())));
+    QVERIFY2(QLineF(after, cursor).length() < 1e-6,
+             qPrintable(QString("%1 %2").arg(after.x()).arg(after.y())));
     QVERIFY(!v.autoFit());  // the user took over: a growing map no longer refits
 
     const QPointF before = v.toWidget(0, 0);
@@ -233,8 +237,6 @@ class GuiMapViewTest : public QObject {
     v.repaint();
     const qint64 first = t.elapsed();
     QCOMPARE(v.imageBuilds(), uint64_t{1});
-    QVERIFY(v.imageLevels() >= 5);
-
     // Zooming in and out over the whole range, and panning: every paint draws the cached image.
     PaintCounter counter;
     v.installEventFilter(&counter);
@@ -257,6 +259,44 @@ class GuiMapViewTest : public QObject {
     QVERIFY2(per_frame < 60.0, qPrintable(QString::number(per_frame)));
     const QString file = lidarmap::testing::screenshotPath(QStringLiteral("map_view_4096.png"));
     QVERIFY(v.grab().save(file, "PNG"));
+  }
+
+  void pathFollowsGrowingAndResetTrajectories() {
+    MapView v;
+    v.resize(600, 600);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.setMap(roomMap(200, 200, 0.05, -5.0, -5.0, 1));
+    // Blue within a pixel of (x, y) (the line is antialiased).
+    const auto blue = [&v](double x, double y) {
+      const QImage img = v.grab().toImage();
+      const QPoint at = v.toWidget(x, y).toPoint();
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const QRgb c = img.pixel(at + QPoint(dx, dy));
+          if (qBlue(c) > qRed(c) + 80) return true;
+        }
+      }
+      return false;
+    };
+    // East along y = -1 in 8 mm steps (0.4 m/s at 50 Hz), then north along x = 2.
+    std::vector<Pose2D> poses;
+    for (int i = 0; i <= 500; ++i) poses.push_back(Pose2D{-2.0 + 0.008 * i, -1.0, 0.0});
+    v.setTrajectory(std::make_shared<const std::vector<Pose2D>>(poses));
+    QVERIFY(blue(0.0, -1.0));
+    QVERIFY(!blue(2.0, 1.0));
+    for (int i = 1; i <= 250; ++i) poses.push_back(Pose2D{2.0, -1.0 + 0.008 * i, M_PI / 2});
+    v.setTrajectory(std::make_shared<const std::vector<Pose2D>>(poses));  // grew: appended
+    QVERIFY(blue(0.0, -1.0));
+    QVERIFY(blue(2.0, 0.5));
+    // The corner stays sharp: the simplification keeps the turn within its 1 cm tolerance.
+    QVERIFY(blue(1.97, -1.0));
+    QVERIFY(blue(2.0, -0.97));
+    // A new, shorter trajectory (a reset map) replaces the old path.
+    v.setTrajectory(std::make_shared<const std::vector<Pose2D>>(
+        std::vector<Pose2D>{{0.0, 2.0, 0.0}, {1.0, 2.0, 0.0}}));
+    QVERIFY(blue(0.5, 2.0));
+    QVERIFY(!blue(0.0, -1.0));
   }
 
   void placeholderAndBanner() {

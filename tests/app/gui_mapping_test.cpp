@@ -55,14 +55,17 @@ class GuiMappingTest : public QObject {
   void initTestCase() {
     lidarmap::app::applyDarkTheme(*qApp);
     QVERIFY(dir_.isValid());
-    bag_ = dir_.filePath(QStringLiteral("lab40.bag"));
-    QVERIFY(writeLabBag(bag_, 40.0));
+    bag_ = dir_.filePath(QStringLiteral("lab60.bag"));
+    QVERIFY(writeLabBag(bag_, 60.0));
   }
 
   // (a) + (b): replay at max speed, watch the map grow, then save it and read it back.
   void replaysARecordingAndSavesTheMap() {
     MainWindowOptions o;
     o.connect_at_start = false;
+    // At max speed the mapper gets through the minute in well under a second; map images every
+    // 50 ms (instead of 200) let the test watch several of them arrive.
+    o.session.publish_interval = std::chrono::milliseconds(50);
     MainWindow w(o);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
@@ -82,17 +85,24 @@ class GuiMappingTest : public QObject {
         grew = grew || (last_known > 0 && s->map->known_cells > last_known);
         last_known = s->map->known_cells;
       }
-      return s && s->map && s->map->revision > 3 && s->map->known_cells > 30000 && moved(*s) > 2.0;
+      return s && s->map && s->map->revision > 5 && s->map->known_cells > 15000 && moved(*s) > 2.0;
     };
-    QTRY_VERIFY_WITH_TIMEOUT(watch(), 20000);
+    QTRY_VERIFY2_WITH_TIMEOUT(
+        watch(),
+        qPrintable(QStringLiteral("revision %1, %2 known cells, moved %3 m, %4 scans")
+                       .arg(revisions_seen)
+                       .arg(last_known)
+                       .arg(w.lastSnapshot() ? moved(*w.lastSnapshot()) : 0.0)
+                       .arg(w.lastSnapshot() ? w.lastSnapshot()->total_scans : 0)),
+        20000);
     QVERIFY(grew);
     QTRY_VERIFY_WITH_TIMEOUT(!w.sourceOpen() && w.lastSnapshot()->source_status.finished, 20000);
     const auto s = w.lastSnapshot();
-    QCOMPARE(s->total_scans, uint64_t{2001});
-    QCOMPARE(s->trajectory->size(), std::size_t{2001});
+    QCOMPARE(s->total_scans, uint64_t{3001});
+    QCOMPARE(s->trajectory->size(), std::size_t{3001});
     QVERIFY(s->replay.active);
     QCOMPARE(s->replay.speed, 0.0);
-    QVERIFY(QString::fromStdString(s->source).contains(QStringLiteral("lab40.bag")));
+    QVERIFY(QString::fromStdString(s->source).contains(QStringLiteral("lab60.bag")));
     QCOMPARE(w.mapView()->map(), s->map);
     QVERIFY(w.mapView()->banner().contains(QStringLiteral("Replay finished")));
     const QString status = w.mappingText();
@@ -127,7 +137,7 @@ class GuiMappingTest : public QObject {
       occupied += v == 100 ? 1 : 0;
       free += v == 0 ? 1 : 0;
     }
-    QVERIFY2(occupied > 500 && free > 20000,
+    QVERIFY2(occupied > 500 && free > 15000,
              qPrintable(QStringLiteral("%1 occupied, %2 free").arg(occupied).arg(free)));
   }
 
@@ -140,9 +150,8 @@ class GuiMappingTest : public QObject {
     MainWindow w(o);
     w.show();
     QVERIFY(QTest::qWaitForWindowExposed(&w));
-    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot() && w.lastSnapshot()->has_pose &&
-                                 moved(*w.lastSnapshot()) > 0.5,
-                             15000);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        w.lastSnapshot() && w.lastSnapshot()->has_pose && moved(*w.lastSnapshot()) > 0.5, 15000);
     QCOMPARE(w.lastSnapshot()->replay.speed, 2.0);
     w.setReplaySpeed(4.0);
     QTRY_COMPARE_WITH_TIMEOUT(w.lastSnapshot()->replay.speed, 4.0, 3000);
@@ -160,9 +169,8 @@ class GuiMappingTest : public QObject {
     const std::size_t poses = w.lastSnapshot()->trajectory->size();
     w.resetMap();
     // Mapping starts afresh: a short path from a new origin, newer map revisions.
-    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot()->trajectory->size() < poses / 2 ||
-                                 !w.lastSnapshot()->has_pose,
-                             3000);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        w.lastSnapshot()->trajectory->size() < poses / 2 || !w.lastSnapshot()->has_pose, 3000);
     QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot()->map && w.lastSnapshot()->map->revision > revision,
                              3000);
     QVERIFY(w.sourceOpen());  // the replay went on

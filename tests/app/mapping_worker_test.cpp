@@ -5,6 +5,7 @@
 
 #include <QElapsedTimer>
 #include <QSignalSpy>
+#include <QTemporaryDir>
 #include <QThread>
 #include <QtTest>
 #include <atomic>
@@ -12,6 +13,7 @@
 #include <memory>
 #include <thread>
 
+#include "io/map_file.h"
 #include "session/mapping_session.h"
 #include "session/source_spec.h"
 #include "test_support.h"
@@ -266,6 +268,96 @@ class MappingWorkerTest : public QObject {
     w.connectTo(SourceSpec{});
     QTRY_COMPARE(failed.count(), 1);
     QCOMPARE(failed.first().at(0).toString(), QStringLiteral("cannot make it"));
+  }
+
+  // The worker maps what it steps: circle scans make a round room in the map.
+  void mapsScansAndSavesTheMapOnRequest() {
+    FakeSourceOptions o;
+    o.period = std::chrono::microseconds(2000);
+    WorkerOnThread w([o](const SourceSpec&) { return std::make_unique<FakeSource>(o); });
+    QSignalSpy snaps(w.worker, &MappingWorker::snapshotReady);
+    QSignalSpy saved(w.worker, &MappingWorker::mapSaved);
+    w.connectTo(SourceSpec{});
+    QTRY_VERIFY(lastOf(snaps) && lastOf(snaps)->map && lastOf(snaps)->has_pose);
+    const SnapshotPtr s = lastOf(snaps);
+    QVERIFY(s->mapping);
+    QVERIFY(s->map->known_cells > 1000);  // a 3 m circle: ~28 m^2 at 5 cm
+    QVERIFY(std::abs(s->pose.x) < 0.05 && std::abs(s->pose.y) < 0.05);  // it does not move
+
+    QTemporaryDir dir;
+    const QString yaml = dir.filePath(QStringLiteral("circle.yaml"));
+    MappingWorker* worker = w.worker;
+    QMetaObject::invokeMethod(
+        worker, [worker, yaml] { worker->saveMap(yaml); }, Qt::QueuedConnection);
+    QTRY_COMPARE(saved.count(), 1);
+    QVERIFY2(saved.first().at(1).toBool(), qPrintable(saved.first().at(2).toString()));
+    const QSize cells = saved.first().at(3).toSize();
+    // The circle's 270 degrees seen (5.1 m x 6 m) and a margin of 5 cells each side, at 5 cm.
+    QVERIFY2(cells.width() >= 105 && cells.width() <= 125 && cells.height() >= 120 &&
+                 cells.height() <= 140,
+             qPrintable(QStringLiteral("%1 x %2").arg(cells.width()).arg(cells.height())));
+    QCOMPARE(saved.first().at(4).toDouble(), 0.05);
+    const auto loaded = lidarmap::io::loadMap(yaml.toStdString());
+    QVERIFY2(loaded.ok(), loaded.error().c_str());
+    QCOMPARE(loaded->map.width, cells.width());
+    QCOMPARE(loaded->map.height, cells.height());
+
+    // After a disconnect the last map can still be saved; a reset forgets it.
+    w.disconnect();
+    QTRY_VERIFY(!lastOf(snaps)->running);
+    const QString after = dir.filePath(QStringLiteral("after.yaml"));
+    QMetaObject::invokeMethod(
+        worker, [worker, after] { worker->saveMap(after); }, Qt::QueuedConnection);
+    QTRY_COMPARE(saved.count(), 2);
+    QVERIFY2(saved.at(1).at(1).toBool(), qPrintable(saved.at(1).at(2).toString()));
+    QCOMPARE(saved.at(1).at(3).toSize(), cells);
+    QMetaObject::invokeMethod(
+        worker, [worker] { worker->resetMap(); }, Qt::QueuedConnection);
+    QTRY_VERIFY(!lastOf(snaps)->map);
+    QVERIFY(lastOf(snaps)->trajectory->empty());
+    const QString none = dir.filePath(QStringLiteral("none.yaml"));
+    QMetaObject::invokeMethod(
+        worker, [worker, none] { worker->saveMap(none); }, Qt::QueuedConnection);
+    QTRY_COMPARE(saved.count(), 3);
+    QVERIFY(!saved.at(2).at(1).toBool());
+    QVERIFY(saved.at(2).at(2).toString().contains(QStringLiteral("no map")));
+  }
+
+  void mappingCanBeSwitchedOff() {
+    FakeSourceOptions o;
+    o.finish_after = 50;
+    WorkerOnThread w([o](const SourceSpec&) { return std::make_unique<FakeSource>(o); });
+    lidarmap::session::SessionOptions so;
+    so.mapping = false;
+    w.worker->setSessionOptions(so);  // before the first request reaches the thread
+    QSignalSpy snaps(w.worker, &MappingWorker::snapshotReady);
+    QSignalSpy stopped(w.worker, &MappingWorker::sourceStopped);
+    w.connectTo(SourceSpec{});
+    QTRY_COMPARE(stopped.count(), 1);
+    QVERIFY(!lastOf(snaps)->mapping);
+    QVERIFY(!lastOf(snaps)->map);
+    QCOMPARE(lastOf(snaps)->total_scans, uint64_t{50});
+  }
+
+  // A newer request makes an older one that was not served yet drop out.
+  void staleRequestsAreSkipped() {
+    std::atomic<int> made{0};
+    WorkerOnThread w([&](const SourceSpec&) {
+      ++made;
+      return std::make_unique<FakeSource>(FakeSourceOptions{});
+    });
+    QSignalSpy started(w.worker, &MappingWorker::sourceStarted);
+    MappingWorker* worker = w.worker;
+    for (int i = 0; i < 5; ++i) {
+      const uint64_t id = worker->newRequest();
+      QMetaObject::invokeMethod(
+          worker, [worker, id] { worker->connectToSource(SourceSpec{}, id); },
+          Qt::QueuedConnection);
+    }
+    QTRY_COMPARE(started.count(), 1);
+    QTest::qWait(100);
+    QCOMPARE(started.count(), 1);
+    QCOMPARE(made.load(), 1);
   }
 
   // The parser behind the connection bar and --connect. (Engine code; kept here until

@@ -92,7 +92,8 @@ TEST(MappingSession, MapsAReplayedLabRecordingOntoTheGroundTruth) {
   EXPECT_EQ(knownCells(*saved), snap->map->known_cells);
   EXPECT_LE(saved->width, snap->map->width);
   EXPECT_LE(saved->height, snap->map->height);
-  EXPECT_EQ(saved->width, std::min(snap->map->width, snap->map->known.width() + 2 * kSavedMapMargin));
+  EXPECT_EQ(saved->width,
+            std::min(snap->map->width, snap->map->known.width() + 2 * kSavedMapMargin));
   EXPECT_DOUBLE_EQ(saved->resolution, 0.05);
 }
 

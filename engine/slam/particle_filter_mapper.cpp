@@ -1,0 +1,237 @@
+#include "slam/particle_filter_mapper.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "slam/rbpf_resampling.h"
+
+namespace lidarmap::slam {
+namespace {
+
+uint64_t splitmix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+GridUpdateOptions gridOptions(const RbpfOptions& o) {
+  GridUpdateOptions g;
+  g.update_factor_free = o.update_factor_free;
+  g.update_factor_occupied = o.update_factor_occupied;
+  g.endpoint_connect_distance = 0.0;
+  return g;
+}
+
+}  // namespace
+
+std::mt19937_64 ParticleFilterMapper::makeRng(uint64_t seed, uint64_t a, uint64_t b) {
+  return std::mt19937_64(splitmix64(splitmix64(splitmix64(seed) ^ a) ^ (b * 0x632BE59BD9B4E019ull)));
+}
+
+ParticleFilterMapper::ParticleFilterMapper(RbpfOptions options)
+    : options_(options), motion_(options_), matcher_(options_) {}
+
+template <typename Fn>
+void ParticleFilterMapper::forEachParticle(const Fn& fn) {
+  const int n = static_cast<int>(particles_.size());
+  const int t = std::min(options_.threads, n);
+  if (t <= 1) {
+    for (int i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  std::vector<std::thread> workers;
+  workers.reserve(t - 1);
+  for (int w = 1; w < t; ++w) {
+    workers.emplace_back([&, w] {
+      for (int i = w; i < n; i += t) fn(i);
+    });
+  }
+  for (int i = 0; i < n; i += t) fn(i);
+  for (auto& th : workers) th.join();
+}
+
+RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start,
+                                           const Pose2D& from, const Pose2D& delta) const {
+  RbpfProposal p;
+  p.matched = matcher_.optimize(map, beams, start, &p.score);
+  // Sample a grid of poses around the mode (in the map frame's x, y).
+  const int nl = static_cast<int>(std::floor(options_.llsamplerange / options_.llsamplestep + 1e-9));
+  const int na = static_cast<int>(std::floor(options_.lasamplerange / options_.lasamplestep + 1e-9));
+  std::vector<Eigen::Vector3d> offsets;
+  std::vector<double> logs;
+  offsets.reserve(static_cast<std::size_t>(2 * nl + 1) * (2 * nl + 1) * (2 * na + 1));
+  for (int a = -na; a <= na; ++a) {
+    for (int iy = -nl; iy <= nl; ++iy) {
+      for (int ix = -nl; ix <= nl; ++ix) {
+        const Eigen::Vector3d off(ix * options_.llsamplestep, iy * options_.llsamplestep, a * options_.lasamplestep);
+        const Pose2D x{p.matched.x + off.x(), p.matched.y + off.y(), normalizeAngle(p.matched.theta + off.z())};
+        const double l = matcher_.logLikelihood(map, beams, x) + motion_.logDensity(from, delta, x);
+        offsets.push_back(off);
+        logs.push_back(l);
+      }
+    }
+  }
+  const double lmax = *std::max_element(logs.begin(), logs.end());
+  double sum = 0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < logs.size(); ++k) {
+    const double w = std::exp(logs[k] - lmax);
+    sum += w;
+    mean += w * offsets[k];
+  }
+  mean /= sum;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < logs.size(); ++k) {
+    const Eigen::Vector3d d = offsets[k] - mean;
+    cov += std::exp(logs[k] - lmax) / sum * d * d.transpose();
+  }
+  p.mean = {p.matched.x + mean.x(), p.matched.y + mean.y(), normalizeAngle(p.matched.theta + mean.z())};
+  p.covariance = cov;
+  p.log_normaliser = lmax + std::log(sum);
+  return p;
+}
+
+Pose2D ParticleFilterMapper::process(const LaserScan& scan, const Pose2D& odometry) {
+  const double max_range = options_.maxRange > 0 ? options_.maxRange : scan.range_max - 0.01;
+  const double max_urange = options_.maxUrange > 0 ? std::min(options_.maxUrange, max_range) : max_range;
+  last_was_update_ = false;
+  odometry_log_.push_back(odometry);
+  ++stats_.scans;
+  if (!started_) {
+    // All particles start at the first odometry pose with one map, shared by all.
+    started_ = true;
+    RbpfParticle first{odometry, 0.0, 1.0 / options_.particles, TiledGrid(options_.delta, gridOptions(options_)),
+                       nullptr};
+    first.map.update(scan, odometry, scan.range_min, max_urange);
+    first.node = std::make_shared<const RbpfTrajectoryNode>(RbpfTrajectoryNode{odometry, odometry, 0, nullptr});
+    particles_.assign(options_.particles, first);
+    best_ = 0;
+    last_update_odometry_ = last_odometry_ = odometry;
+    last_update_stamp_ = scan.stamp;
+    travelled_ = turned_ = 0.0;
+    last_was_update_ = true;
+    ++stats_.updates;
+    return odometry;
+  }
+  const Pose2D step = last_odometry_.inverse().compose(odometry);
+  travelled_ += std::hypot(step.x, step.y);
+  turned_ += std::abs(step.theta);
+  last_odometry_ = odometry;
+  const bool due = travelled_ >= options_.linearUpdate || turned_ >= options_.angularUpdate ||
+                   (options_.temporalUpdate >= 0 && scan.stamp - last_update_stamp_ >= options_.temporalUpdate);
+  if (due) {
+    filterUpdate(scan, odometry, max_urange, max_range);
+  } else {
+    // Just motion: every particle follows the odometry from its last update.
+    const Pose2D delta = last_update_odometry_.inverse().compose(odometry);
+    for (auto& p : particles_) p.pose = p.node->pose.compose(delta);
+  }
+  return particles_[best_].pose;
+}
+
+void ParticleFilterMapper::filterUpdate(const LaserScan& scan, const Pose2D& odometry, double max_urange,
+                                        double max_range) {
+  (void)max_range;
+  const auto t0 = std::chrono::steady_clock::now();
+  const uint64_t update = stats_.updates;
+  const uint64_t scan_index = stats_.scans - 1;
+  const Pose2D delta = last_update_odometry_.inverse().compose(odometry);
+  const RbpfBeams beams = matcher_.prepare(scan, max_urange);
+  const double min_score = options_.minimumScore * static_cast<double>(beams.size());
+  std::vector<uint8_t> failed(particles_.size(), 0);
+  // Proposal and weight of every particle.
+  forEachParticle([&](int i) {
+    RbpfParticle& p = particles_[i];
+    std::mt19937_64 rng = makeRng(options_.seed, static_cast<uint64_t>(i), update);
+    const Pose2D from = p.node->pose;
+    const Pose2D sampled = motion_.sample(from, delta, rng);
+    if (beams.size() == 0) {
+      p.pose = sampled;
+      return;
+    }
+    const RbpfProposal prop = propose(p.map, beams, sampled, from, delta);
+    if (prop.score < min_score) {
+      failed[i] = 1;
+      p.pose = sampled;
+      p.log_weight += (matcher_.logLikelihood(p.map, beams, sampled) + motion_.logDensity(from, delta, sampled)) /
+                      options_.ogain;
+      return;
+    }
+    // Draw from N(mean, covariance); a tiny floor keeps the Cholesky factor defined.
+    Eigen::Matrix3d cov = prop.covariance;
+    cov.diagonal() += Eigen::Vector3d(1e-8, 1e-8, 1e-8);
+    const Eigen::Matrix3d L = cov.llt().matrixL();
+    std::normal_distribution<double> n01(0.0, 1.0);
+    Eigen::Vector3d z;
+    for (int k = 0; k < 3; ++k) z[k] = n01(rng);
+    const Eigen::Vector3d d = L * z;
+    p.pose = {prop.mean.x + d.x(), prop.mean.y + d.y(), normalizeAngle(prop.mean.theta + d.z())};
+    p.log_weight += prop.log_normaliser / options_.ogain;
+  });
+  for (uint8_t f : failed) stats_.failed_matches += f;
+  // Normalise, pick the best, resample when N_eff is low.
+  std::vector<double> lw(particles_.size());
+  for (std::size_t i = 0; i < lw.size(); ++i) lw[i] = particles_[i].log_weight;
+  const std::vector<double> w = normalizeLogWeights(lw);
+  for (std::size_t i = 0; i < w.size(); ++i) particles_[i].weight = w[i];
+  best_ = static_cast<int>(std::max_element(w.begin(), w.end()) - w.begin());
+  stats_.neff = effectiveSampleSize(w);
+  if (stats_.neff < options_.resampleThreshold * static_cast<double>(particles_.size())) {
+    std::mt19937_64 rng = makeRng(options_.seed, 0xFFFFFFFFull, update);
+    const double u0 = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+    const std::vector<int> idx = systematicResample(w, u0, static_cast<int>(particles_.size()));
+    std::vector<RbpfParticle> next;
+    next.reserve(idx.size());
+    int new_best = -1;
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      next.push_back(particles_[idx[k]]);  // copies share the map's tiles and the history
+      next.back().log_weight = 0.0;
+      next.back().weight = 1.0 / static_cast<double>(idx.size());
+      if (idx[k] == best_ && new_best < 0) new_best = static_cast<int>(k);
+    }
+    particles_.swap(next);
+    best_ = std::max(new_best, 0);
+    ++stats_.resamplings;
+  }
+  // Map update and history of every particle.
+  forEachParticle([&](int i) {
+    RbpfParticle& p = particles_[i];
+    p.map.update(scan, p.pose, scan.range_min, max_urange);
+    p.node = std::make_shared<const RbpfTrajectoryNode>(RbpfTrajectoryNode{p.pose, odometry, scan_index, p.node});
+  });
+  last_update_odometry_ = odometry;
+  last_update_stamp_ = scan.stamp;
+  travelled_ = turned_ = 0.0;
+  last_was_update_ = true;
+  ++stats_.updates;
+  stats_.last_update_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::vector<Pose2D> ParticleFilterMapper::trajectory() const {
+  std::vector<Pose2D> out;
+  if (particles_.empty()) return out;
+  std::vector<const RbpfTrajectoryNode*> nodes;
+  for (const RbpfTrajectoryNode* n = particles_[best_].node.get(); n; n = n->parent.get()) nodes.push_back(n);
+  std::reverse(nodes.begin(), nodes.end());
+  out.reserve(odometry_log_.size());
+  std::size_t k = 0;
+  for (std::size_t s = 0; s < odometry_log_.size(); ++s) {
+    while (k + 1 < nodes.size() && nodes[k + 1]->scan <= s) ++k;
+    const RbpfTrajectoryNode* n = nodes[k];
+    out.push_back(n->pose.compose(n->odometry.inverse().compose(odometry_log_[s])));
+  }
+  return out;
+}
+
+std::size_t ParticleFilterMapper::memoryBytes() const {
+  std::vector<const TiledGrid*> grids;
+  grids.reserve(particles_.size());
+  for (const auto& p : particles_) grids.push_back(&p.map);
+  return TiledGrid::uniqueMemoryBytes(grids);
+}
+
+}  // namespace lidarmap::slam

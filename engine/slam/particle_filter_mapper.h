@@ -1,0 +1,118 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "geometry/pose2d.h"
+#include "scan/laser_scan.h"
+#include "slam/rbpf_motion_model.h"
+#include "slam/rbpf_options.h"
+#include "slam/rbpf_scan_matcher.h"
+#include "slam/tiled_grid.h"
+
+namespace lidarmap::slam {
+
+// One filter update in a particle's history. Resampled particles share their ancestors' nodes.
+struct RbpfTrajectoryNode {
+  Pose2D pose;        // the particle's laser pose at the update, map frame
+  Pose2D odometry;    // the odometry pose of that scan
+  uint64_t scan = 0;  // index of that scan among the processed ones (0-based)
+  std::shared_ptr<const RbpfTrajectoryNode> parent;  // the previous update, null at the first scan
+};
+
+struct RbpfParticle {
+  Pose2D pose;              // current laser pose, map frame
+  double log_weight = 0.0;  // accumulated since the last resampling
+  double weight = 1.0;      // normalised
+  TiledGrid map;            // tiles shared with relatives until written
+  std::shared_ptr<const RbpfTrajectoryNode> node;  // the last filter update
+};
+
+struct RbpfStats {
+  uint64_t scans = 0;
+  uint64_t updates = 0;          // filter updates (match, weight, resample?, map update)
+  uint64_t resamplings = 0;
+  uint64_t failed_matches = 0;   // particle matches below minimumScore (motion sample kept)
+  double neff = 0.0;             // N_eff after the last update's weighting
+  double last_update_ms = 0.0;   // wall time of the last filter update
+};
+
+// The improved proposal of one particle (Grisetti et al. 2007, eqs. 9-12).
+struct RbpfProposal {
+  Pose2D matched;               // the scan matcher's mode
+  double score = 0.0;           // its matching score
+  Pose2D mean;                  // mean of the Gaussian fitted to the sampled poses
+  Eigen::Matrix3d covariance;   // (x, y, theta) covariance, m^2 / rad^2
+  double log_normaliser = 0.0;  // log sum over the samples of likelihood x motion prior
+};
+
+// A gmapping-style Rao-Blackwellized particle filter mapper (Grisetti, Stachniss, Burgard,
+// "Improved techniques for grid mapping with Rao-Blackwellized particle filters", T-RO 2007):
+// each particle carries a pose, a weight, its own map and its history. Per filter update and per
+// particle: draw from the motion model, hill-climb the scan onto the particle's map from there,
+// sample poses around the mode, weight each by the observation likelihood and the motion prior,
+// fit a Gaussian and draw the new pose from it; the particle's weight grows by the normaliser.
+// The weights are normalised and the particles resampled (systematic) only when
+// N_eff < resampleThreshold * N; then every particle's map integrates the scan. Updates happen
+// only after linearUpdate / angularUpdate (or temporalUpdate); between them particles follow the
+// odometry. Per-particle work runs on options.threads threads; the result depends only on the
+// seed (each particle's random stream is seeded from (seed, particle, update)).
+class ParticleFilterMapper {
+ public:
+  explicit ParticleFilterMapper(RbpfOptions options = {});
+
+  // Processes one scan with the laser's odometry pose at that scan (any fixed odometry frame).
+  // Returns the best particle's laser pose in the map frame, whose origin is the first scan's
+  // odometry pose (so the map frame is the odometry frame where odometry has not drifted).
+  Pose2D process(const LaserScan& scan, const Pose2D& odometry);
+
+  // Whether the last process() call ran a filter update.
+  bool lastWasUpdate() const { return last_was_update_; }
+  const std::vector<RbpfParticle>& particles() const { return particles_; }
+  // The particle of largest weight (gmapping's best particle).
+  int bestIndex() const { return best_; }
+  const RbpfParticle& best() const { return particles_[best_]; }
+  const TiledGrid& map() const { return particles_[best_].map; }
+  // The best particle's laser pose at every processed scan (map frame): its update poses, and
+  // between updates those moved by the odometry.
+  std::vector<Pose2D> trajectory() const;
+  // Memory the particles' maps hold, shared tiles counted once.
+  std::size_t memoryBytes() const;
+  const RbpfStats& stats() const { return stats_; }
+  const RbpfOptions& options() const { return options_; }
+
+  // The improved proposal on `map` for the beams of a scan, matching from `start`, with the
+  // motion prior of the increment `delta` applied at `from`. Exposed for tests.
+  RbpfProposal propose(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start, const Pose2D& from,
+                       const Pose2D& delta) const;
+  const RbpfScanMatcher& matcher() const { return matcher_; }
+  const RbpfMotionModel& motionModel() const { return motion_; }
+
+  // A random stream that depends only on (seed, a, b).
+  static std::mt19937_64 makeRng(uint64_t seed, uint64_t a, uint64_t b);
+
+ private:
+  void filterUpdate(const LaserScan& scan, const Pose2D& odometry, double max_urange, double max_range);
+  // Runs fn(i) for every particle index, spread over the worker threads.
+  template <typename Fn>
+  void forEachParticle(const Fn& fn);
+
+  const RbpfOptions options_;
+  RbpfMotionModel motion_;
+  RbpfScanMatcher matcher_;
+  std::vector<RbpfParticle> particles_;
+  int best_ = 0;
+  bool started_ = false;
+  bool last_was_update_ = false;
+  Pose2D last_update_odometry_;
+  Pose2D last_odometry_;
+  double last_update_stamp_ = 0.0;
+  double travelled_ = 0.0, turned_ = 0.0;  // since the last update
+  std::vector<Pose2D> odometry_log_;       // every processed scan's odometry pose
+  RbpfStats stats_;
+};
+
+}  // namespace lidarmap::slam

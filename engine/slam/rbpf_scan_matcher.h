@@ -1,0 +1,54 @@
+#pragma once
+
+#include <vector>
+
+#include "geometry/pose2d.h"
+#include "scan/laser_scan.h"
+#include "slam/rbpf_options.h"
+#include "slam/tiled_grid.h"
+
+namespace lidarmap::slam {
+
+// The beams of one scan that the particle filter matches with, in the laser frame (m): each
+// endpoint and its "free point", the endpoint moved back along the beam by one cell.
+struct RbpfBeams {
+  std::vector<double> x, y, fx, fy;
+  std::size_t size() const { return x.size(); }
+};
+
+// gmapping's scan matcher over a particle's TiledGrid: each endpoint is paired with the nearest
+// occupied cell within kernelSize cells whose counterpart near the free point is free (so a beam
+// never pairs with the far side of a wall). The score, for hill climbing, sums
+// exp(-d^2 / (2 sigma^2)); the log-likelihood, for the proposal and the weights, sums
+// -d^2 / (2 lsigma^2), a beam without a pairing counting as (kernelSize + 1) cells away.
+// Stateless apart from the options; safe to use from several threads.
+class RbpfScanMatcher {
+ public:
+  explicit RbpfScanMatcher(const RbpfOptions& options);
+
+  // Beams with a valid range in [scan.range_min, max_urange], every (lskip + 1)-th.
+  RbpfBeams prepare(const LaserScan& scan, double max_urange) const;
+  // Score and log-likelihood of the beams at `pose` in one pass (either pointer may be null).
+  void evaluate(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& pose, double* score,
+                double* log_likelihood) const;
+  double score(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& pose) const {
+    double s;
+    evaluate(map, beams, pose, &s, nullptr);
+    return s;
+  }
+  double logLikelihood(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& pose) const {
+    double l;
+    evaluate(map, beams, pose, nullptr, &l);
+    return l;
+  }
+  // Hill climbing from `start` (gmapping's optimize): moves of lstep / astep forward, back, left,
+  // right and both turns while one improves the score, then the steps halve, `iterations` times.
+  // Returns the best pose; `best_score` receives its score.
+  Pose2D optimize(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start, double* best_score = nullptr) const;
+
+ private:
+  const RbpfOptions options_;
+  double score_factor_, likelihood_factor_, miss_log_likelihood_;
+};
+
+}  // namespace lidarmap::slam

@@ -1,0 +1,145 @@
+#include "slam/particle_filter_mapper.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "sim/simulated_scanner.h"
+
+namespace lidarmap::slam {
+namespace {
+
+double translationError(const Pose2D& a, const Pose2D& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+TEST(ParticleFilterMapper, ProposalConcentratesOnTheTruePose) {
+  sim::SimulatedScanner sc(sim::World::builtin("lab"), sim::RobotPath::builtinFor("lab"));
+  const sim::BeamGeometry g;
+  const auto s0 = sc.scan(0, g);
+  const RbpfOptions o;
+  ParticleFilterMapper pf(o);
+  TiledGrid map(o.delta);
+  map.update(s0.scan, s0.truth, s0.scan.range_min, s0.scan.range_max - 0.01);
+  const auto s1 = sc.scan(1, g);  // another noisy scan at (nearly) the same pose
+  const RbpfBeams beams = pf.matcher().prepare(s1.scan, s1.scan.range_max - 0.01);
+  ASSERT_GT(beams.size(), 300u);
+  // Start 8 cm and 3 degrees off the truth; the motion prior is centred on the start.
+  const Pose2D start{s1.truth.x + 0.06, s1.truth.y - 0.05, s1.truth.theta + degToRad(3.0)};
+  const RbpfProposal p = pf.propose(map, beams, start, start, Pose2D{0.5, 0.0, 0.0});
+  EXPECT_LT(translationError(p.mean, s1.truth), 0.03);
+  EXPECT_LT(std::abs(normalizeAngle(p.mean.theta - s1.truth.theta)), degToRad(0.5));
+  EXPECT_LT(translationError(p.matched, s1.truth), 0.03);
+  EXPECT_LT(std::sqrt(p.covariance(0, 0)), 0.02);
+  EXPECT_LT(std::sqrt(p.covariance(1, 1)), 0.02);
+  EXPECT_LT(std::sqrt(p.covariance(2, 2)), 0.01);
+  // The normaliser is larger at the truth than from a start the matcher cannot recover from.
+  const Pose2D far{s1.truth.x + 1.5, s1.truth.y + 1.0, s1.truth.theta + 0.8};
+  const RbpfProposal q = pf.propose(map, beams, far, far, Pose2D{0.5, 0.0, 0.0});
+  EXPECT_GT(p.log_normaliser, q.log_normaliser);
+}
+
+struct RunResult {
+  double filter_mean = 0, filter_max = 0, odom_mean = 0, odom_max = 0;
+  std::vector<Pose2D> trajectory;
+  std::vector<int8_t> map;
+  RbpfStats stats;
+  std::size_t memory = 0;
+};
+
+// A run through the lab with wheel odometry that drifts (slip raised over the defaults);
+// translational errors of the best particle's trajectory and of the raw odometry against truth.
+RunResult runLab(const RbpfOptions& o, uint64_t scans, int stride) {
+  sim::SimOptions so;
+  so.odometry.translation_slip = 0.05;
+  so.odometry.rotation_slip = 0.05;
+  so.odometry.rotation_per_meter = 0.05;
+  so.seed = 3;
+  sim::SimulatedScanner sc(sim::World::builtin("lab"), sim::RobotPath::builtinFor("lab"), so);
+  const sim::BeamGeometry g;
+  ParticleFilterMapper pf(o);
+  std::vector<sim::SimulatedScan> run;
+  for (uint64_t k = 0; k < scans; k += stride) {
+    auto s = sc.scan(k, g);
+    pf.process(s.scan, s.odometry);
+    run.push_back(std::move(s));
+  }
+  RunResult r;
+  r.trajectory = pf.trajectory();
+  for (std::size_t k = 0; k < run.size(); ++k) {
+    const double ef = translationError(r.trajectory[k], run[k].truth);
+    const double eo = translationError(run[k].odometry, run[k].truth);
+    r.filter_mean += ef / run.size(), r.odom_mean += eo / run.size();
+    r.filter_max = std::max(r.filter_max, ef), r.odom_max = std::max(r.odom_max, eo);
+  }
+  r.map = pf.map().toOccupancyGrid().toPercent();
+  r.stats = pf.stats();
+  r.memory = pf.memoryBytes();
+  return r;
+}
+
+TEST(ParticleFilterMapper, BeatsDriftingOdometryOnASimulatedLabRun) {
+  RbpfOptions o;
+  o.particles = 30;
+  o.linearUpdate = 0.5;
+  o.angularUpdate = 0.25;
+  const RunResult r = runLab(o, 6000, 5);  // 120 s, every 5th scan (10 Hz)
+  std::printf("rbpf lab: filter mean %.3f max %.3f m, odometry mean %.3f max %.3f m; updates %llu "
+              "resamplings %llu failed %llu, memory %.1f MB\n",
+              r.filter_mean, r.filter_max, r.odom_mean, r.odom_max,
+              static_cast<unsigned long long>(r.stats.updates), static_cast<unsigned long long>(r.stats.resamplings),
+              static_cast<unsigned long long>(r.stats.failed_matches), r.memory / 1e6);
+  EXPECT_GT(r.odom_max, 0.3);  // the odometry really drifts
+  EXPECT_LT(r.filter_mean, 0.5 * r.odom_mean);
+  EXPECT_LT(r.filter_max, r.odom_max);
+  EXPECT_GT(r.stats.resamplings, 0u);
+}
+
+TEST(ParticleFilterMapper, SameSeedGivesTheSameMapAndTrajectoryOnAnyThreadCount) {
+  RbpfOptions o;
+  o.particles = 10;
+  o.linearUpdate = 0.3;
+  o.angularUpdate = 0.2;
+  o.seed = 7;
+  o.threads = 2;
+  const RunResult a = runLab(o, 1500, 5);
+  o.threads = 1;
+  const RunResult b = runLab(o, 1500, 5);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k) {
+    ASSERT_EQ(a.trajectory[k].x, b.trajectory[k].x) << k;
+    ASSERT_EQ(a.trajectory[k].y, b.trajectory[k].y) << k;
+    ASSERT_EQ(a.trajectory[k].theta, b.trajectory[k].theta) << k;
+  }
+  EXPECT_EQ(a.map, b.map);
+  EXPECT_EQ(a.stats.resamplings, b.stats.resamplings);
+  EXPECT_GT(a.stats.updates, 10u);
+  // Another seed draws other samples.
+  o.seed = 8;
+  const RunResult c = runLab(o, 1500, 5);
+  EXPECT_NE(c.trajectory.back().x, a.trajectory.back().x);
+}
+
+TEST(ParticleFilterMapper, FollowsOdometryBetweenUpdatesAndSharesMapsAfterResampling) {
+  sim::SimulatedScanner sc(sim::World::builtin("lab"), sim::RobotPath::builtinFor("lab"));
+  const sim::BeamGeometry g;
+  RbpfOptions o;
+  o.particles = 8;
+  ParticleFilterMapper pf(o);
+  const auto s0 = sc.scan(0, g);
+  pf.process(s0.scan, s0.odometry);
+  EXPECT_TRUE(pf.lastWasUpdate());
+  // All particles start with one shared map: the tiles of one.
+  EXPECT_EQ(pf.memoryBytes() - pf.map().memoryBytes(),
+            (pf.particles().size() - 1) * (pf.map().memoryBytes() - pf.map().tileCount() * sizeof(TiledGrid::Tile)));
+  const auto s1 = sc.scan(10, g);  // 0.08 m later: below linearUpdate, just motion
+  const Pose2D p1 = pf.process(s1.scan, s1.odometry);
+  EXPECT_FALSE(pf.lastWasUpdate());
+  const Pose2D expect = s0.odometry.compose(s0.odometry.inverse().compose(s1.odometry));
+  EXPECT_NEAR(p1.x, expect.x, 1e-12);
+  EXPECT_NEAR(p1.y, expect.y, 1e-12);
+  EXPECT_EQ(pf.stats().updates, 1u);
+  EXPECT_EQ(pf.trajectory().size(), 2u);
+}
+
+}  // namespace
+}  // namespace lidarmap::slam
