@@ -8,10 +8,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "cli_args.h"
 #include "commands.h"
+#include "costmap/costmap_file.h"
+#include "costmap/costmap_params.h"
+#include "costmap/obstacle_layer.h"
+#include "costmap/static_layer.h"
 #include "io/map_file.h"
 #include "io/recording_io.h"
 #include "slam/hector_mapper.h"
@@ -81,19 +86,23 @@ io::OccupancyMap toMap(const slam::OccupancyGrid& g) {
 }  // namespace
 
 int runMap(const std::vector<std::string>& argv) {
-  Args a(argv, {"input", "mapper", "options", "resolution", "map", "trajectory", "topic", "mode", "image-format"},
+  Args a(argv, {"input", "mapper", "options", "resolution", "map", "trajectory", "topic", "mode", "image-format",
+                "costmap", "costmap-options"},
          {"use-odometry"});
   if (a.help() || !a.has("input")) {
     std::printf(
         "usage: lidarmap-cli map --input REC [--mapper hector|odometry] [--options FILE.yaml] [--resolution R]\n"
         "                        [--map OUT.yaml] [--trajectory OUT.txt] [--use-odometry] [--topic T]\n"
         "                        [--mode trinary|scale|raw] [--image-format pgm|png]\n"
+        "                        [--costmap DIR [--costmap-options COSTMAP_PARAMS.yaml]]\n"
         "Maps a recording (ROS 1 bag or CARMEN log) and writes a map_server map (pgm + yaml) and the\n"
         "trajectory, one line per scan: 'timestamp x y theta' (s, m, rad; timestamps as in the input).\n"
         "Options files use hector_mapping's parameter names (map_resolution, map_multi_res_levels,\n"
         "update_factor_free, update_factor_occupied, map_update_distance_thresh, ...); with\n"
         "--mapper odometry (laser odometry alone, for comparison) laser_scan_matcher's (kf_dist_linear,\n"
         "kf_dist_angular, max_iterations, ...).\n"
+        "--costmap DIR also writes the layered costmap of the final map (static layer), the last scan\n"
+        "(obstacle layer) and the inflation, as raw-cost PGM + YAML and PNG (lab robot by default).\n"
         "Ends with a line 'RESULT scans=... seconds=... scans_per_s=... map_cells=WxH resolution=...\n"
         "peak_rss_mb=... poor_matches=... recoveries=...' for scripts.\n");
     if (!a.help()) throw UsageError("--input is required");
@@ -199,6 +208,36 @@ int runMap(const std::vector<std::string>& argv) {
   if (a.has("map")) {
     if (auto st = io::saveMap(map, a.get("map"), save); !st) {
       std::fprintf(stderr, "lidarmap-cli map: %s\n", st.error().c_str());
+      return 1;
+    }
+  }
+  if (a.has("costmap")) {
+    costmap::CostmapParams cp = costmap::labRobotCostmapParams();
+    if (a.has("costmap-options")) {
+      auto p = costmap::loadCostmapParams(a.get("costmap-options"));
+      if (!p) {
+        std::fprintf(stderr, "lidarmap-cli map: %s\n", p.error().c_str());
+        return 1;
+      }
+      cp = p->params;
+    }
+    cp.costmap.rolling_window = false;
+    auto layered = costmap::buildLayeredCostmap(cp);
+    if (auto* st = dynamic_cast<costmap::StaticLayer*>(layered->layer("static"))) {
+      if (auto s = st->setMap(map); !s) {
+        std::fprintf(stderr, "lidarmap-cli map: costmap: %s\n", s.error().c_str());
+        return 1;
+      }
+    }
+    const Pose2D last_pose = hector ? hector->pose() : odo->pose();
+    if (auto* obs = dynamic_cast<costmap::ObstacleLayer*>(layered->layer("obstacle")); obs && !rec->scans.empty()) {
+      obs->addScan(rec->scans[done > 0 ? done - 1 : 0].scan, last_pose);
+    }
+    layered->updateMap(last_pose.x, last_pose.y, last_pose.theta);
+    std::error_code ec;
+    std::filesystem::create_directories(a.get("costmap"), ec);
+    if (auto s = costmap::exportCostmapLayers(*layered, a.get("costmap")); !s) {
+      std::fprintf(stderr, "lidarmap-cli map: costmap: %s\n", s.error().c_str());
       return 1;
     }
   }
