@@ -1,3 +1,4 @@
+#include "common/pending_file.h"
 #include "costmap/costmap_file.h"
 
 #include <fcntl.h>
@@ -23,7 +24,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string errnoText(int err) { return std::error_code(err, std::generic_category()).message(); }
 
 // Shortest text that reads back as the same double, whatever the locale.
 std::string formatNumber(double v) {
@@ -31,69 +31,6 @@ std::string formatNumber(double v) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
-}
-
-// A file written under a temporary name next to its final path; removed unless committed.
-class PendingFile {
- public:
-  PendingFile() = default;
-  PendingFile(const PendingFile&) = delete;
-  PendingFile& operator=(const PendingFile&) = delete;
-  ~PendingFile() {
-    if (!temp_.empty()) ::unlink(temp_.c_str());
-  }
-
-  Status write(const std::string& final_path, const std::string& bytes) {
-    final_ = final_path;
-    const fs::path p(final_path);
-    const std::string name = "." + p.filename().string() + ".tmp-XXXXXX";
-    std::string tmpl = p.has_parent_path() ? (p.parent_path() / name).string() : name;
-    const int fd = ::mkstemp(tmpl.data());
-    if (fd < 0) {
-      return Status::failure("cannot create a temporary file next to " + final_path + ": " +
-                             errnoText(errno));
-    }
-    temp_ = tmpl;
-    ::fchmod(fd, 0644);
-    std::size_t done = 0;
-    while (done < bytes.size()) {
-      const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        const int err = errno;
-        ::close(fd);
-        return Status::failure("cannot write " + temp_ + ": " + errnoText(err));
-      }
-      done += static_cast<std::size_t>(n);
-    }
-    if (::fsync(fd) != 0) {
-      const int err = errno;
-      ::close(fd);
-      return Status::failure("cannot sync " + temp_ + ": " + errnoText(err));
-    }
-    if (::close(fd) != 0) return Status::failure("cannot close " + temp_ + ": " + errnoText(errno));
-    return Status::success();
-  }
-
-  Status commit() {
-    if (::rename(temp_.c_str(), final_.c_str()) != 0) {
-      return Status::failure("cannot rename " + temp_ + " to " + final_ + ": " + errnoText(errno));
-    }
-    temp_.clear();
-    return Status::success();
-  }
-
- private:
-  std::string final_;
-  std::string temp_;
-};
-
-void syncDirectory(const fs::path& dir) {
-  const std::string d = dir.empty() ? "." : dir.string();
-  const int fd = ::open(d.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
 }
 
 std::string encodePgm(const Costmap2D& c) {

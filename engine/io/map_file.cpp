@@ -1,6 +1,7 @@
 // map_server / Nav2 map files: the YAML, the image codecs (our own PGM reader and writer, OpenCV
 // for PNG and the rest), the pixel rules and the crash-safe save.
 
+#include "common/pending_file.h"
 #include "io/map_file.h"
 
 #include <fcntl.h>
@@ -41,7 +42,6 @@ constexpr long long kMaxCells = 1LL << 28;
 const char* const kYamlKeys[] = {"image",           "resolution",  "origin", "negate",
                                  "occupied_thresh", "free_thresh", "mode"};
 
-std::string errnoText(int err) { return std::error_code(err, std::generic_category()).message(); }
 
 // Shortest text that reads back as the same double; locale-independent (a Qt application may
 // have set LC_NUMERIC to a decimal comma).
@@ -61,72 +61,6 @@ std::string formatFixed3(double v) {
 bool isKnown(int8_t v) { return v >= 0 && v <= 100; }
 
 // ---- crash-safe writing ----
-
-// A file written under a temporary name next to its final path, removed unless committed.
-class TempFile {
- public:
-  TempFile() = default;
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-  ~TempFile() {
-    if (!temp_.empty()) ::unlink(temp_.c_str());
-  }
-
-  // Creates the temporary file, writes `bytes` and syncs them to disk.
-  Status write(const std::string& final_path, const std::string& bytes) {
-    final_ = final_path;
-    const fs::path p(final_path);
-    std::string name = "." + p.filename().string() + ".tmp-XXXXXX";
-    std::string tmpl = p.has_parent_path() ? (p.parent_path() / name).string() : name;
-    const int fd = ::mkstemp(tmpl.data());
-    if (fd < 0) {
-      return Status::failure("cannot create a temporary file next to " + final_path + ": " +
-                             errnoText(errno));
-    }
-    temp_ = tmpl;
-    ::fchmod(fd, 0644);  // mkstemp makes 0600; a map is meant to be shared
-    std::size_t done = 0;
-    while (done < bytes.size()) {
-      const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        const int err = errno;
-        ::close(fd);
-        return Status::failure("cannot write " + temp_ + ": " + errnoText(err));
-      }
-      done += static_cast<std::size_t>(n);
-    }
-    if (::fsync(fd) != 0) {
-      const int err = errno;
-      ::close(fd);
-      return Status::failure("cannot sync " + temp_ + ": " + errnoText(err));
-    }
-    if (::close(fd) != 0) return Status::failure("cannot close " + temp_ + ": " + errnoText(errno));
-    return Status::success();
-  }
-
-  // Renames the temporary file onto the final path (atomic on POSIX file systems).
-  Status commit() {
-    if (::rename(temp_.c_str(), final_.c_str()) != 0) {
-      return Status::failure("cannot rename " + temp_ + " to " + final_ + ": " + errnoText(errno));
-    }
-    temp_.clear();
-    return Status::success();
-  }
-
- private:
-  std::string final_;
-  std::string temp_;
-};
-
-// Makes the renames durable; failures are ignored (the files themselves are already synced).
-void syncDirectory(const fs::path& dir) {
-  const std::string d = dir.empty() ? "." : dir.string();
-  const int fd = ::open(d.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
-}
 
 // ---- images ----
 
@@ -735,7 +669,7 @@ Status saveMap(const OccupancyMap& map, const std::string& yaml_path,
   if (!encoded)
     return Status::failure("cannot save map image " + image.string() + ": " + encoded.error());
 
-  TempFile image_file, yaml_file;
+  PendingFile image_file, yaml_file;
   if (Status s = image_file.write(image.string(), *encoded); !s) return s;
   if (Status s = yaml_file.write(yaml_path, yamlText(map, o, image.filename().string())); !s) {
     return s;
