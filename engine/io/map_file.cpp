@@ -60,8 +60,6 @@ std::string formatFixed3(double v) {
 
 bool isKnown(int8_t v) { return v >= 0 && v <= 100; }
 
-// ---- crash-safe writing ----
-
 // ---- images ----
 
 // A decoded image as grey levels; row 0 is the top.
