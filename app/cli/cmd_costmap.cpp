@@ -98,13 +98,13 @@ int runCostmap(const std::vector<std::string>& argv) {
   }
   const auto& m = layered->costmap();
   std::size_t lethal = 0, inscribed = 0, unknown = 0;
-  for (unsigned j = 0; j < m.sizeY(); ++j) {
-    for (unsigned i = 0; i < m.sizeX(); ++i) {
+  for (int j = 0; j < m.sizeY(); ++j) {
+    for (int i = 0; i < m.sizeX(); ++i) {
       const uint8_t c = m.getCost(i, j);
       lethal += c == 254, inscribed += c == 253, unknown += c == 255;
     }
   }
-  std::printf("costmap %ux%u at %g m: %zu lethal, %zu inscribed, %zu unknown cells; %zu scans; written to %s\n",
+  std::printf("costmap %dx%d at %g m: %zu lethal, %zu inscribed, %zu unknown cells; %zu scans; written to %s\n",
               m.sizeX(), m.sizeY(), m.resolution(), lethal, inscribed, unknown, scans, a.get("out").c_str());
   for (const auto& w : layered->warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
   return 0;

@@ -21,6 +21,8 @@
 #include "io/recording_io.h"
 #include "slam/hector_mapper.h"
 #include "slam/occupancy_grid.h"
+#include "slam/particle_filter_mapper.h"
+#include "slam/rbpf_options.h"
 #include "slam/scan_matcher_odometry.h"
 
 namespace lidarmap::cli {
@@ -87,11 +89,12 @@ io::OccupancyMap toMap(const slam::OccupancyGrid& g) {
 
 int runMap(const std::vector<std::string>& argv) {
   Args a(argv, {"input", "mapper", "options", "resolution", "map", "trajectory", "topic", "mode", "image-format",
-                "costmap", "costmap-options"},
+                "costmap", "costmap-options", "particles", "odometry-source"},
          {"use-odometry"});
   if (a.help() || !a.has("input")) {
     std::printf(
-        "usage: lidarmap-cli map --input REC [--mapper hector|odometry] [--options FILE.yaml] [--resolution R]\n"
+        "usage: lidarmap-cli map --input REC [--mapper hector|rbpf|odometry] [--options FILE.yaml] [--resolution R]\n"
+        "                        [--particles N] [--odometry-source wheel|laser|laser+wheel]\n"
         "                        [--map OUT.yaml] [--trajectory OUT.txt] [--use-odometry] [--topic T]\n"
         "                        [--mode trinary|scale|raw] [--image-format pgm|png]\n"
         "                        [--costmap DIR [--costmap-options COSTMAP_PARAMS.yaml]]\n"
@@ -100,7 +103,8 @@ int runMap(const std::vector<std::string>& argv) {
         "Options files use hector_mapping's parameter names (map_resolution, map_multi_res_levels,\n"
         "update_factor_free, update_factor_occupied, map_update_distance_thresh, ...); with\n"
         "--mapper odometry (laser odometry alone, for comparison) laser_scan_matcher's (kf_dist_linear,\n"
-        "kf_dist_angular, max_iterations, ...).\n"
+        "kf_dist_angular, max_iterations, ...); with --mapper rbpf (the gmapping-style particle filter)\n"
+        "gmapping's (particles, delta, sigma, srr, srt, str, stt, linearUpdate, resampleThreshold, ...).\n"
         "--costmap DIR also writes the layered costmap of the final map (static layer), the last scan\n"
         "(obstacle layer) and the inflation, as raw-cost PGM + YAML and PNG (lab robot by default).\n"
         "Ends with a line 'RESULT scans=... seconds=... scans_per_s=... map_cells=WxH resolution=...\n"
@@ -109,12 +113,20 @@ int runMap(const std::vector<std::string>& argv) {
     return 0;
   }
   const std::string mapper = a.get("mapper", "hector");
-  if (mapper != "hector" && mapper != "odometry") {
-    throw UsageError("--mapper must be hector or odometry (the particle filter is not built yet)");
+  if (mapper != "hector" && mapper != "odometry" && mapper != "rbpf") {
+    throw UsageError("--mapper must be hector, rbpf or odometry");
   }
   slam::HectorOptions opts;
   slam::ScanMatcherOdometryOptions odo_opts;
-  if (a.has("options") && mapper == "odometry") {
+  slam::RbpfOptions pf_opts;
+  if (a.has("options") && mapper == "rbpf") {
+    auto o = slam::loadRbpfOptions(a.get("options"));
+    if (!o) {
+      std::fprintf(stderr, "lidarmap-cli map: %s\n", o.error().c_str());
+      return 1;
+    }
+    pf_opts = *o;
+  } else if (a.has("options") && mapper == "odometry") {
     auto o = slam::loadScanMatcherOdometryOptions(a.get("options"));
     if (!o) {
       std::fprintf(stderr, "lidarmap-cli map: %s\n", o.error().c_str());
@@ -130,6 +142,14 @@ int runMap(const std::vector<std::string>& argv) {
     opts = *o;
   }
   if (a.has("resolution")) opts.map_resolution = a.getDouble("resolution", 0.05, 0.02, 0.2);
+  if (a.has("resolution")) pf_opts.delta = opts.map_resolution;
+  if (a.has("particles")) pf_opts.particles = static_cast<int>(a.getInt("particles", 30, 1, 1000));
+  // rbpf's odometry: wheel (the recording's), laser (scan matcher), or laser+wheel (the scan
+  // matcher with the wheel increment as its prior). Default: wheel when present, else laser.
+  std::string odo_source = a.get("odometry-source", "auto");
+  if (odo_source != "auto" && odo_source != "wheel" && odo_source != "laser" && odo_source != "laser+wheel") {
+    throw UsageError("--odometry-source must be wheel, laser or laser+wheel");
+  }
   if (a.has("use-odometry")) opts.use_odometry = true;
   if (auto v = slam::validate(opts); !v) throw UsageError(v.error());
   io::MapSaveOptions save;
@@ -167,7 +187,17 @@ int runMap(const std::vector<std::string>& argv) {
   std::unique_ptr<slam::HectorMapper> hector;
   std::unique_ptr<slam::ScanMatcherOdometry> odo;
   std::unique_ptr<slam::OccupancyGrid> odo_grid;
-  if (mapper == "hector") {
+  std::unique_ptr<slam::ParticleFilterMapper> pf;
+  if (mapper == "rbpf") {
+    const bool has_wheel = std::any_of(rec->scans.begin(), rec->scans.end(), [](auto& s) { return s.odometry.has_value(); });
+    if (odo_source == "auto") odo_source = has_wheel ? "wheel" : "laser";
+    if (odo_source != "laser" && !has_wheel) {
+      std::fprintf(stderr, "lidarmap-cli map: the recording has no wheel odometry; use --odometry-source laser\n");
+      return 1;
+    }
+    pf = std::make_unique<slam::ParticleFilterMapper>(pf_opts);
+    if (odo_source != "wheel") odo = std::make_unique<slam::ScanMatcherOdometry>(odo_opts);
+  } else if (mapper == "hector") {
     hector = std::make_unique<slam::HectorMapper>(opts);
   } else {
     odo = std::make_unique<slam::ScanMatcherOdometry>(odo_opts);
@@ -183,7 +213,17 @@ int runMap(const std::vector<std::string>& argv) {
   for (const auto& s : rec->scans) {
     if (interrupted()) break;
     Pose2D p;
-    if (hector) {
+    if (pf) {
+      Pose2D odom_pose;
+      if (odo) {
+        std::optional<Pose2D> prior;
+        if (odo_source == "laser+wheel" && s.odometry && last_odom) prior = last_odom->inverse().compose(*s.odometry);
+        odom_pose = odo->process(s.scan, prior);
+      } else {
+        odom_pose = s.odometry.value_or(last_odom.value_or(Pose2D{}));
+      }
+      p = pf->process(s.scan, odom_pose);
+    } else if (hector) {
       p = hector->process(s.scan, s.odometry);
     } else {
       std::optional<Pose2D> prior;
@@ -196,15 +236,25 @@ int runMap(const std::vector<std::string>& argv) {
       }
     }
     if (s.odometry) last_odom = s.odometry;
-    if (traj) {
+    if (traj && !pf) {
       writeStamp(traj, *rec, s.scan.stamp);
       std::fprintf(traj, " %.6f %.6f %.6f\n", p.x, p.y, p.theta);
     }
     if (++done % 50 == 0 || done == total) progress(done, total);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (traj && pf) {
+    // The best particle's history: its poses at every scan, as corrected by later updates.
+    const std::vector<Pose2D> t = pf->trajectory();
+    for (std::size_t i = 0; i < t.size() && i < rec->scans.size(); ++i) {
+      writeStamp(traj, *rec, rec->scans[i].scan.stamp);
+      std::fprintf(traj, " %.6f %.6f %.6f\n", t[i].x, t[i].y, t[i].theta);
+    }
+  }
   if (traj) std::fclose(traj);
-  const io::OccupancyMap map = toMap(hector ? hector->map(0) : *odo_grid);
+  std::unique_ptr<slam::OccupancyGrid> pf_grid;
+  if (pf) pf_grid = std::make_unique<slam::OccupancyGrid>(pf->map().toOccupancyGrid());
+  const io::OccupancyMap map = toMap(pf ? *pf_grid : hector ? hector->map(0) : *odo_grid);
   if (a.has("map")) {
     if (auto st = io::saveMap(map, a.get("map"), save); !st) {
       std::fprintf(stderr, "lidarmap-cli map: %s\n", st.error().c_str());
@@ -229,7 +279,8 @@ int runMap(const std::vector<std::string>& argv) {
         return 1;
       }
     }
-    const Pose2D last_pose = hector ? hector->pose() : odo->pose();
+    const std::vector<Pose2D> pf_traj = pf ? pf->trajectory() : std::vector<Pose2D>{};
+    const Pose2D last_pose = pf ? (pf_traj.empty() ? Pose2D{} : pf_traj.back()) : hector ? hector->pose() : odo->pose();
     if (auto* obs = dynamic_cast<costmap::ObstacleLayer*>(layered->layer("obstacle")); obs && !rec->scans.empty()) {
       obs->addScan(rec->scans[done > 0 ? done - 1 : 0].scan, last_pose);
     }
@@ -244,7 +295,12 @@ int runMap(const std::vector<std::string>& argv) {
   std::printf("RESULT mapper=%s scans=%zu seconds=%.3f scans_per_s=%.0f map_cells=%dx%d resolution=%g peak_rss_mb=%.0f",
               mapper.c_str(), done, seconds, seconds > 0 ? done / seconds : 0.0, map.width, map.height,
               opts.map_resolution, peakRssMb());
-  if (hector) {
+  if (pf) {
+    const auto& st = pf->stats();
+    std::printf(" particles=%d resamplings=%llu updates=%llu odometry=%s map_memory_mb=%.1f", pf_opts.particles,
+                static_cast<unsigned long long>(st.resamplings), static_cast<unsigned long long>(st.updates),
+                odo_source.c_str(), pf->memoryBytes() / 1048576.0);
+  } else if (hector) {
     const auto& st = hector->stats();
     std::printf(" map_updates=%llu poor_matches=%llu recoveries=%llu degenerate=%llu unobservable=%llu",
                 static_cast<unsigned long long>(st.map_updates), static_cast<unsigned long long>(st.poor_matches),

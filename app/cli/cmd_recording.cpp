@@ -99,16 +99,19 @@ int runRecord(const std::vector<std::string>& argv) {
 }
 
 int runSimulate(const std::vector<std::string>& argv) {
-  Args a(argv, {"world", "out", "duration", "freq", "res", "seed", "people", "systematic", "sigma"}, {"no-telegrams"});
+  Args a(argv, {"world", "out", "duration", "freq", "res", "seed", "people", "systematic", "sigma", "odom-slip"},
+         {"no-telegrams"});
   if (a.help() || !a.has("out")) {
     std::printf(
         "usage: lidarmap-cli simulate --out FILE.bag [--world NAME|MAP.yaml] [--duration S]\n"
         "                             [--freq 50|25] [--res 0.5|0.25] [--seed N] [--people N]\n"
-        "                             [--systematic MM] [--sigma MM] [--no-telegrams]\n"
+        "                             [--systematic MM] [--sigma MM] [--odom-slip X] [--no-telegrams]\n"
         "Writes a simulated LMS100 recording: scans along the world's robot path (stationary in\n"
         "'wall') with the datasheet noise (sigma 12 mm, a systematic error within +-30 mm drawn from\n"
         "the seed, or --systematic), ground truth on /ground_truth and wheel odometry with slip on\n"
-        "/odom. Scans are quantised to mm as the device sends them, with raw telegrams.\n");
+        "/odom (--odom-slip X sets the relative slip of each translation and rotation increment and X rad\n"
+        "of heading error per metre; default 0.02). Scans are quantised to mm as the device sends\n"
+        "them, with raw telegrams.\n");
     if (!a.help()) throw UsageError("--out is required");
     return 0;
   }
@@ -123,6 +126,12 @@ int runSimulate(const std::vector<std::string>& argv) {
     so.noise.systematic = a.getDouble("systematic", 0, -100, 100) / 1000.0;
   }
   so.noise.sigma = a.getDouble("sigma", 12, 0, 200) / 1000.0;
+  if (a.has("odom-slip")) {
+    const double slip = a.getDouble("odom-slip", 0.02, 0.0, 1.0);
+    so.odometry.translation_slip = slip;
+    so.odometry.rotation_slip = slip;
+    so.odometry.rotation_per_meter = slip;
+  }
   const double freq = a.getDouble("freq", 50, 25, 50);
   const double res = a.getDouble("res", 0.5, 0.25, 0.5);
   sensor::DeviceScanConfig cfg{static_cast<uint32_t>(std::lround(freq * 100)), static_cast<uint32_t>(std::lround(res * 10000)), -450000, 2250000};

@@ -29,7 +29,8 @@ GridUpdateOptions gridOptions(const RbpfOptions& o) {
 }  // namespace
 
 std::mt19937_64 ParticleFilterMapper::makeRng(uint64_t seed, uint64_t a, uint64_t b) {
-  return std::mt19937_64(splitmix64(splitmix64(splitmix64(seed) ^ a) ^ (b * 0x632BE59BD9B4E019ull)));
+  return std::mt19937_64(
+      splitmix64(splitmix64(splitmix64(seed) ^ a) ^ (b * 0x632BE59BD9B4E019ull)));
 }
 
 ParticleFilterMapper::ParticleFilterMapper(RbpfOptions options)
@@ -54,21 +55,26 @@ void ParticleFilterMapper::forEachParticle(const Fn& fn) {
   for (auto& th : workers) th.join();
 }
 
-RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start,
-                                           const Pose2D& from, const Pose2D& delta) const {
+RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams& beams,
+                                           const Pose2D& start, const Pose2D& from,
+                                           const Pose2D& delta) const {
   RbpfProposal p;
   p.matched = matcher_.optimize(map, beams, start, &p.score);
   // Sample a grid of poses around the mode (in the map frame's x, y).
-  const int nl = static_cast<int>(std::floor(options_.llsamplerange / options_.llsamplestep + 1e-9));
-  const int na = static_cast<int>(std::floor(options_.lasamplerange / options_.lasamplestep + 1e-9));
+  const int nl =
+      static_cast<int>(std::floor(options_.llsamplerange / options_.llsamplestep + 1e-9));
+  const int na =
+      static_cast<int>(std::floor(options_.lasamplerange / options_.lasamplestep + 1e-9));
   std::vector<Eigen::Vector3d> offsets;
   std::vector<double> logs;
   offsets.reserve(static_cast<std::size_t>(2 * nl + 1) * (2 * nl + 1) * (2 * na + 1));
   for (int a = -na; a <= na; ++a) {
     for (int iy = -nl; iy <= nl; ++iy) {
       for (int ix = -nl; ix <= nl; ++ix) {
-        const Eigen::Vector3d off(ix * options_.llsamplestep, iy * options_.llsamplestep, a * options_.lasamplestep);
-        const Pose2D x{p.matched.x + off.x(), p.matched.y + off.y(), normalizeAngle(p.matched.theta + off.z())};
+        const Eigen::Vector3d off(ix * options_.llsamplestep, iy * options_.llsamplestep,
+                                  a * options_.lasamplestep);
+        const Pose2D x{p.matched.x + off.x(), p.matched.y + off.y(),
+                       normalizeAngle(p.matched.theta + off.z())};
         const double l = matcher_.logLikelihood(map, beams, x) + motion_.logDensity(from, delta, x);
         offsets.push_back(off);
         logs.push_back(l);
@@ -89,7 +95,8 @@ RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams
     const Eigen::Vector3d d = offsets[k] - mean;
     cov += std::exp(logs[k] - lmax) / sum * d * d.transpose();
   }
-  p.mean = {p.matched.x + mean.x(), p.matched.y + mean.y(), normalizeAngle(p.matched.theta + mean.z())};
+  p.mean = {p.matched.x + mean.x(), p.matched.y + mean.y(),
+            normalizeAngle(p.matched.theta + mean.z())};
   p.covariance = cov;
   p.log_normaliser = lmax + std::log(sum);
   return p;
@@ -97,17 +104,19 @@ RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams
 
 Pose2D ParticleFilterMapper::process(const LaserScan& scan, const Pose2D& odometry) {
   const double max_range = options_.maxRange > 0 ? options_.maxRange : scan.range_max - 0.01;
-  const double max_urange = options_.maxUrange > 0 ? std::min(options_.maxUrange, max_range) : max_range;
+  const double max_urange =
+      options_.maxUrange > 0 ? std::min(options_.maxUrange, max_range) : max_range;
   last_was_update_ = false;
   odometry_log_.push_back(odometry);
   ++stats_.scans;
   if (!started_) {
     // All particles start at the first odometry pose with one map, shared by all.
     started_ = true;
-    RbpfParticle first{odometry, 0.0, 1.0 / options_.particles, TiledGrid(options_.delta, gridOptions(options_)),
-                       nullptr};
+    RbpfParticle first{odometry, 0.0, 1.0 / options_.particles,
+                       TiledGrid(options_.delta, gridOptions(options_)), nullptr};
     first.map.update(scan, odometry, scan.range_min, max_urange);
-    first.node = std::make_shared<const RbpfTrajectoryNode>(RbpfTrajectoryNode{odometry, odometry, 0, nullptr});
+    first.node = std::make_shared<const RbpfTrajectoryNode>(
+        RbpfTrajectoryNode{odometry, odometry, 0, nullptr});
     particles_.assign(options_.particles, first);
     best_ = 0;
     last_update_odometry_ = last_odometry_ = odometry;
@@ -121,10 +130,11 @@ Pose2D ParticleFilterMapper::process(const LaserScan& scan, const Pose2D& odomet
   travelled_ += std::hypot(step.x, step.y);
   turned_ += std::abs(step.theta);
   last_odometry_ = odometry;
-  const bool due = travelled_ >= options_.linearUpdate || turned_ >= options_.angularUpdate ||
-                   (options_.temporalUpdate >= 0 && scan.stamp - last_update_stamp_ >= options_.temporalUpdate);
+  const bool due =
+      travelled_ >= options_.linearUpdate || turned_ >= options_.angularUpdate ||
+      (options_.temporalUpdate >= 0 && scan.stamp - last_update_stamp_ >= options_.temporalUpdate);
   if (due) {
-    filterUpdate(scan, odometry, max_urange, max_range);
+    filterUpdate(scan, odometry, max_urange);
   } else {
     // Just motion: every particle follows the odometry from its last update.
     const Pose2D delta = last_update_odometry_.inverse().compose(odometry);
@@ -133,9 +143,8 @@ Pose2D ParticleFilterMapper::process(const LaserScan& scan, const Pose2D& odomet
   return particles_[best_].pose;
 }
 
-void ParticleFilterMapper::filterUpdate(const LaserScan& scan, const Pose2D& odometry, double max_urange,
-                                        double max_range) {
-  (void)max_range;
+void ParticleFilterMapper::filterUpdate(const LaserScan& scan, const Pose2D& odometry,
+                                        double max_urange) {
   const auto t0 = std::chrono::steady_clock::now();
   const uint64_t update = stats_.updates;
   const uint64_t scan_index = stats_.scans - 1;
@@ -153,11 +162,18 @@ void ParticleFilterMapper::filterUpdate(const LaserScan& scan, const Pose2D& odo
       p.pose = sampled;
       return;
     }
-    const RbpfProposal prop = propose(p.map, beams, sampled, from, delta);
+    // Climb from the motion sample or from the odometry prediction, whichever scores better: the
+    // sample keeps the particles diverse, the prediction saves a particle whose sample fell
+    // outside the matcher's basin (a turn's noise is ~6 degrees with gmapping's stt).
+    const Pose2D predicted = from.compose(delta);
+    const bool from_sample =
+        matcher_.score(p.map, beams, sampled) >= matcher_.score(p.map, beams, predicted);
+    const RbpfProposal prop = propose(p.map, beams, from_sample ? sampled : predicted, from, delta);
     if (prop.score < min_score) {
       failed[i] = 1;
       p.pose = sampled;
-      p.log_weight += (matcher_.logLikelihood(p.map, beams, sampled) + motion_.logDensity(from, delta, sampled)) /
+      p.log_weight += (matcher_.logLikelihood(p.map, beams, sampled) +
+                       motion_.logDensity(from, delta, sampled)) /
                       options_.ogain;
       return;
     }
@@ -201,21 +217,24 @@ void ParticleFilterMapper::filterUpdate(const LaserScan& scan, const Pose2D& odo
   forEachParticle([&](int i) {
     RbpfParticle& p = particles_[i];
     p.map.update(scan, p.pose, scan.range_min, max_urange);
-    p.node = std::make_shared<const RbpfTrajectoryNode>(RbpfTrajectoryNode{p.pose, odometry, scan_index, p.node});
+    p.node = std::make_shared<const RbpfTrajectoryNode>(
+        RbpfTrajectoryNode{p.pose, odometry, scan_index, p.node});
   });
   last_update_odometry_ = odometry;
   last_update_stamp_ = scan.stamp;
   travelled_ = turned_ = 0.0;
   last_was_update_ = true;
   ++stats_.updates;
-  stats_.last_update_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  stats_.last_update_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 std::vector<Pose2D> ParticleFilterMapper::trajectory() const {
   std::vector<Pose2D> out;
   if (particles_.empty()) return out;
   std::vector<const RbpfTrajectoryNode*> nodes;
-  for (const RbpfTrajectoryNode* n = particles_[best_].node.get(); n; n = n->parent.get()) nodes.push_back(n);
+  for (const RbpfTrajectoryNode* n = particles_[best_].node.get(); n; n = n->parent.get())
+    nodes.push_back(n);
   std::reverse(nodes.begin(), nodes.end());
   out.reserve(odometry_log_.size());
   std::size_t k = 0;

@@ -24,20 +24,20 @@ struct RbpfTrajectoryNode {
 };
 
 struct RbpfParticle {
-  Pose2D pose;              // current laser pose, map frame
-  double log_weight = 0.0;  // accumulated since the last resampling
-  double weight = 1.0;      // normalised
-  TiledGrid map;            // tiles shared with relatives until written
+  Pose2D pose;                                     // current laser pose, map frame
+  double log_weight = 0.0;                         // accumulated since the last resampling
+  double weight = 1.0;                             // normalised
+  TiledGrid map;                                   // tiles shared with relatives until written
   std::shared_ptr<const RbpfTrajectoryNode> node;  // the last filter update
 };
 
 struct RbpfStats {
   uint64_t scans = 0;
-  uint64_t updates = 0;          // filter updates (match, weight, resample?, map update)
+  uint64_t updates = 0;  // filter updates (match, weight, resample?, map update)
   uint64_t resamplings = 0;
-  uint64_t failed_matches = 0;   // particle matches below minimumScore (motion sample kept)
-  double neff = 0.0;             // N_eff after the last update's weighting
-  double last_update_ms = 0.0;   // wall time of the last filter update
+  uint64_t failed_matches = 0;  // particle matches below minimumScore (motion sample kept)
+  double neff = 0.0;            // N_eff after the last update's weighting
+  double last_update_ms = 0.0;  // wall time of the last filter update
 };
 
 // The improved proposal of one particle (Grisetti et al. 2007, eqs. 9-12).
@@ -52,8 +52,9 @@ struct RbpfProposal {
 // A gmapping-style Rao-Blackwellized particle filter mapper (Grisetti, Stachniss, Burgard,
 // "Improved techniques for grid mapping with Rao-Blackwellized particle filters", T-RO 2007):
 // each particle carries a pose, a weight, its own map and its history. Per filter update and per
-// particle: draw from the motion model, hill-climb the scan onto the particle's map from there,
-// sample poses around the mode, weight each by the observation likelihood and the motion prior,
+// particle: draw from the motion model, hill-climb the scan onto the particle's map from that
+// sample or from the odometry prediction, whichever scores better (the prediction rescues a
+// sample drawn outside the matcher's basin; Grisetti's paper matches from it), sample poses around the mode, weight each by the observation likelihood and the motion prior,
 // fit a Gaussian and draw the new pose from it; the particle's weight grows by the normaliser.
 // The weights are normalised and the particles resampled (systematic) only when
 // N_eff < resampleThreshold * N; then every particle's map integrates the scan. Updates happen
@@ -86,8 +87,8 @@ class ParticleFilterMapper {
 
   // The improved proposal on `map` for the beams of a scan, matching from `start`, with the
   // motion prior of the increment `delta` applied at `from`. Exposed for tests.
-  RbpfProposal propose(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start, const Pose2D& from,
-                       const Pose2D& delta) const;
+  RbpfProposal propose(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start,
+                       const Pose2D& from, const Pose2D& delta) const;
   const RbpfScanMatcher& matcher() const { return matcher_; }
   const RbpfMotionModel& motionModel() const { return motion_; }
 
@@ -95,7 +96,7 @@ class ParticleFilterMapper {
   static std::mt19937_64 makeRng(uint64_t seed, uint64_t a, uint64_t b);
 
  private:
-  void filterUpdate(const LaserScan& scan, const Pose2D& odometry, double max_urange, double max_range);
+  void filterUpdate(const LaserScan& scan, const Pose2D& odometry, double max_urange);
   // Runs fn(i) for every particle index, spread over the worker threads.
   template <typename Fn>
   void forEachParticle(const Fn& fn);

@@ -19,7 +19,8 @@ Pose2D RbpfMotionModel::sampleIncrement(const Pose2D& delta, std::mt19937_64& rn
   return {delta.x + sxy * ex, delta.y + sxy * ey, normalizeAngle(delta.theta + sth * et)};
 }
 
-double RbpfMotionModel::logDensity(const Pose2D& from, const Pose2D& delta, const Pose2D& to) const {
+double RbpfMotionModel::logDensity(const Pose2D& from, const Pose2D& delta,
+                                   const Pose2D& to) const {
   double sxy, sth;
   sigmas(delta, sxy, sth);
   sxy = std::max(sxy, 1e-3);
@@ -27,7 +28,8 @@ double RbpfMotionModel::logDensity(const Pose2D& from, const Pose2D& delta, cons
   const Pose2D moved = from.inverse().compose(to);  // the increment that leads to `to`
   const double ex = moved.x - delta.x, ey = moved.y - delta.y;
   const double et = normalizeAngle(moved.theta - delta.theta);
-  return -0.5 * ((ex * ex + ey * ey) / (sxy * sxy) + et * et / (sth * sth)) - 2.0 * std::log(sxy) - std::log(sth);
+  return -0.5 * ((ex * ex + ey * ey) / (sxy * sxy) + et * et / (sth * sth)) - 2.0 * std::log(sxy) -
+         std::log(sth);
 }
 
 }  // namespace lidarmap::slam

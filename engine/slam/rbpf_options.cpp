@@ -11,7 +11,9 @@
 namespace lidarmap::slam {
 
 Status validate(const RbpfOptions& o) {
-  auto bad = [](const char* key, const std::string& why) { return Status::failure(std::string(key) + ": " + why); };
+  auto bad = [](const char* key, const std::string& why) {
+    return Status::failure(std::string(key) + ": " + why);
+  };
   if (o.particles < 1 || o.particles > 1000) return bad("particles", "must be 1..1000");
   if (!(o.delta >= 0.01 && o.delta <= 0.5)) return bad("delta", "must be 0.01..0.5 m");
   if (!(o.maxUrange >= 0)) return bad("maxUrange", "must be >= 0 (0: the scan's range_max)");
@@ -32,15 +34,20 @@ Status validate(const RbpfOptions& o) {
   if (!(o.stt >= 0)) return bad("stt", "must be >= 0");
   if (!(o.linearUpdate >= 0)) return bad("linearUpdate", "must be >= 0");
   if (!(o.angularUpdate >= 0)) return bad("angularUpdate", "must be >= 0");
-  if (!(o.resampleThreshold >= 0 && o.resampleThreshold <= 1)) return bad("resampleThreshold", "must be 0..1");
+  if (!(o.resampleThreshold >= 0 && o.resampleThreshold <= 1))
+    return bad("resampleThreshold", "must be 0..1");
   if (!(o.llsamplerange >= 0)) return bad("llsamplerange", "must be >= 0");
   if (!(o.llsamplestep > 0)) return bad("llsamplestep", "must be > 0");
   if (!(o.lasamplerange >= 0)) return bad("lasamplerange", "must be >= 0");
   if (!(o.lasamplestep > 0)) return bad("lasamplestep", "must be > 0");
-  if (o.llsamplerange / o.llsamplestep > 20) return bad("llsamplestep", "too small for llsamplerange (> 41 samples per axis)");
-  if (o.lasamplerange / o.lasamplestep > 20) return bad("lasamplestep", "too small for lasamplerange (> 41 samples)");
-  if (!(o.update_factor_free > 0 && o.update_factor_free < 0.5)) return bad("update_factor_free", "must be in (0, 0.5)");
-  if (!(o.update_factor_occupied > 0.5 && o.update_factor_occupied < 1)) return bad("update_factor_occupied", "must be in (0.5, 1)");
+  if (o.llsamplerange / o.llsamplestep > 20)
+    return bad("llsamplestep", "too small for llsamplerange (> 41 samples per axis)");
+  if (o.lasamplerange / o.lasamplestep > 20)
+    return bad("lasamplestep", "too small for lasamplerange (> 41 samples)");
+  if (!(o.update_factor_free > 0 && o.update_factor_free < 0.5))
+    return bad("update_factor_free", "must be in (0, 0.5)");
+  if (!(o.update_factor_occupied > 0.5 && o.update_factor_occupied < 1))
+    return bad("update_factor_occupied", "must be in (0.5, 1)");
   if (o.threads < 1 || o.threads > 64) return bad("threads", "must be 1..64");
   return Status::success();
 }
@@ -90,9 +97,18 @@ Result<RbpfOptions> parseRbpfOptions(const std::string& text) {
       {"threads", i(o.threads)},
   };
   // slam_gmapping ROS-wrapper keys without meaning here: accepted (scalars only) and ignored.
-  static const std::set<std::string> kIgnoredGmappingKeys = {
-      "base_frame", "odom_frame", "map_frame", "map_update_interval", "transform_publish_period",
-      "throttle_scans", "occ_thresh", "xmin", "ymin", "xmax", "ymax", "tf_delay"};
+  static const std::set<std::string> kIgnoredGmappingKeys = {"base_frame",
+                                                             "odom_frame",
+                                                             "map_frame",
+                                                             "map_update_interval",
+                                                             "transform_publish_period",
+                                                             "throttle_scans",
+                                                             "occ_thresh",
+                                                             "xmin",
+                                                             "ymin",
+                                                             "xmax",
+                                                             "ymax",
+                                                             "tf_delay"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (kIgnoredGmappingKeys.count(key)) {
@@ -101,7 +117,8 @@ Result<RbpfOptions> parseRbpfOptions(const std::string& text) {
     }
     auto it = setters.find(key);
     if (it == setters.end()) {
-      return R::failure("unknown option '" + key + "' (rbpf options are gmapping's: particles, delta, "
+      return R::failure("unknown option '" + key +
+                        "' (rbpf options are gmapping's: particles, delta, "
                         "maxUrange, sigma, srr, linearUpdate, ...)");
     }
     try {

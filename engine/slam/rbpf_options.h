@@ -11,28 +11,29 @@ namespace lidarmap::slam {
 // (slam_gmapping's defaults; see ../shared/reference/parameter-defaults.md). Defaults live here
 // and only here. Where our meaning differs from gmapping's, the comment says so.
 struct RbpfOptions {
-  int particles = 30;       // number of particles (1..1000)
-  double delta = 0.05;      // m/cell of every particle's map (0.01..0.5)
-  // Beams are used for matching and mapping up to maxUrange; beams up to maxRange count as
-  // returns at all. 0 = the scan's own range_max - 0.01 (slam_gmapping does the same).
-  double maxUrange = 0.0;   // m
-  double maxRange = 0.0;    // m
+  int particles = 30;   // number of particles (1..1000)
+  double delta = 0.05;  // m/cell of every particle's map (0.01..0.5)
+  // Beams longer than maxRange are no returns; beams up to maxUrange are used for matching and
+  // mapping. 0 = the scan's own range_max - 0.01 (as slam_gmapping does), maxUrange at most
+  // maxRange. Unlike gmapping, beams between maxUrange and maxRange clear no cells.
+  double maxUrange = 0.0;  // m
+  double maxRange = 0.0;   // m
   // Scan matching (hill climbing on the endpoint score).
   // sigma: std of the endpoint-to-nearest-occupied-cell distance in the matching score (m).
   // gmapping writes exp(-d^2/sigma); we use exp(-d^2 / (2 sigma^2)) so that the score keeps a
   // slope below a cell and the match is sub-cell.
   double sigma = 0.05;
-  int kernelSize = 1;       // cells searched around each endpoint for an occupied cell (0..5)
-  double lstep = 0.05;      // m, initial translational step of the hill climbing
-  double astep = 0.05;      // rad, initial angular step
-  int iterations = 5;       // step halvings of the hill climbing (1..20)
+  int kernelSize = 1;   // cells searched around each endpoint for an occupied cell (0..5)
+  double lstep = 0.05;  // m, initial translational step of the hill climbing
+  double astep = 0.05;  // rad, initial angular step
+  int iterations = 5;   // step halvings of the hill climbing (1..20)
   // Observation likelihood (proposal and weights): std of the endpoint distance (m); a beam with
   // no occupied cell in the kernel counts as one (kernelSize + 1) cells away.
   double lsigma = 0.075;
   // Likelihood gain: a particle's log-weight grows by log(normaliser) / ogain, which flattens
   // the weights against the overconfidence of independent beams ("smoothing the resampling").
   double ogain = 3.0;
-  int lskip = 0;            // beams skipped between two used ones in matching (0 = all beams)
+  int lskip = 0;              // beams skipped between two used ones in matching (0 = all beams)
   double minimumScore = 0.0;  // a match scoring below this (mean per used beam, 0..1) is rejected
   // Motion model (odometry increment of translation t (m) and rotation r (rad) since the last
   // filter update): translation noise sigma = srr*t + srt*|r| (m, on x and on y of the
@@ -61,8 +62,8 @@ struct RbpfOptions {
   // Log-odds update rule of the particles' maps (as OccupancyGrid / hector_mapping).
   double update_factor_free = 0.4;
   double update_factor_occupied = 0.9;
-  uint64_t seed = 1;   // the filter is deterministic for a given seed (and any thread count)
-  int threads = 2;     // worker threads for the per-particle work (1..64)
+  uint64_t seed = 1;  // the filter is deterministic for a given seed (and any thread count)
+  int threads = 2;    // worker threads for the per-particle work (1..64)
 };
 
 // Checks ranges; the message names the option.

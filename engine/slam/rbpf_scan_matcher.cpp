@@ -1,5 +1,6 @@
 #include "slam/rbpf_scan_matcher.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace lidarmap::slam {
@@ -9,6 +10,22 @@ RbpfScanMatcher::RbpfScanMatcher(const RbpfOptions& options) : options_(options)
   likelihood_factor_ = -1.0 / (2.0 * options.lsigma * options.lsigma);
   const double miss = (options.kernelSize + 1) * options.delta;
   miss_log_likelihood_ = likelihood_factor_ * miss * miss;
+  // exp(score_factor * d^2) tabulated over the d^2 a kernel pairing can have: the endpoint lies in
+  // its cell, the paired centre at most kernelSize cells away on each axis.
+  const double reach = (options.kernelSize + 1.0) * options.delta;
+  d2_max_ = 2.0 * reach * reach;
+  score_table_.resize(kScoreTableSize + 2);
+  for (int k = 0; k < kScoreTableSize + 2; ++k) {
+    score_table_[k] = std::exp(score_factor_ * d2_max_ * k / kScoreTableSize);
+  }
+  table_scale_ = kScoreTableSize / d2_max_;
+}
+
+double RbpfScanMatcher::scoreTerm(double d2) const {
+  const double u = std::min(d2 * table_scale_, static_cast<double>(kScoreTableSize));
+  const int k = static_cast<int>(u);
+  const double f = u - k;
+  return score_table_[k] + f * (score_table_[k + 1] - score_table_[k]);
 }
 
 RbpfBeams RbpfScanMatcher::prepare(const LaserScan& scan, double max_urange) const {
@@ -27,8 +44,8 @@ RbpfBeams RbpfScanMatcher::prepare(const LaserScan& scan, double max_urange) con
   return b;
 }
 
-void RbpfScanMatcher::evaluate(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& pose, double* score,
-                               double* log_likelihood) const {
+void RbpfScanMatcher::evaluate(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& pose,
+                               double* score, double* log_likelihood) const {
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   double sc = 0, ll = 0;
   const int kernel = options_.kernelSize;
@@ -41,7 +58,7 @@ void RbpfScanMatcher::evaluate(const TiledGrid& map, const RbpfBeams& beams, con
     if (d2 < 0) {
       ll += miss_log_likelihood_;
     } else {
-      if (score) sc += std::exp(score_factor_ * d2);
+      if (score) sc += scoreTerm(d2);
       ll += likelihood_factor_ * d2;
     }
   }
@@ -55,6 +72,8 @@ Pose2D RbpfScanMatcher::optimize(const TiledGrid& map, const RbpfBeams& beams, c
   double best = score(map, beams, pose);
   double ls = options_.lstep, as = options_.astep;
   int refinements = 0;
+  int skip = -1;  // the move back to where the last improving move came from (known to be worse)
+  static constexpr int kOpposite[6] = {1, 0, 3, 2, 5, 4};
   // Bounds the walk: a start far from any structure must not climb for ever.
   for (int round = 0; round < 200 && refinements < options_.iterations; ++round) {
     const double c = std::cos(pose.theta), s = std::sin(pose.theta);
@@ -69,13 +88,16 @@ Pose2D RbpfScanMatcher::optimize(const TiledGrid& map, const RbpfBeams& beams, c
     int best_move = -1;
     double best_move_score = best;
     for (int m = 0; m < 6; ++m) {
+      if (m == skip) continue;
       const double sc = score(map, beams, moves[m]);
       if (sc > best_move_score) best_move_score = sc, best_move = m;
     }
     if (best_move >= 0) {
       pose = moves[best_move];
       best = best_move_score;
+      skip = kOpposite[best_move];
     } else {
+      skip = -1;
       ls *= 0.5;
       as *= 0.5;
       ++refinements;

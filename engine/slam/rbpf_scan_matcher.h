@@ -44,11 +44,18 @@ class RbpfScanMatcher {
   // Hill climbing from `start` (gmapping's optimize): moves of lstep / astep forward, back, left,
   // right and both turns while one improves the score, then the steps halve, `iterations` times.
   // Returns the best pose; `best_score` receives its score.
-  Pose2D optimize(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start, double* best_score = nullptr) const;
+  Pose2D optimize(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start,
+                  double* best_score = nullptr) const;
 
  private:
+  // exp(score_factor_ * d2), linearly interpolated in a table (exp was a tenth of the time).
+  double scoreTerm(double d2) const;
+  static constexpr int kScoreTableSize = 1024;
+
   const RbpfOptions options_;
   double score_factor_, likelihood_factor_, miss_log_likelihood_;
+  double d2_max_, table_scale_;
+  std::vector<double> score_table_;
 };
 
 }  // namespace lidarmap::slam

@@ -1,6 +1,7 @@
 #include "slam/tiled_grid.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <unordered_set>
 
@@ -8,6 +9,8 @@ namespace lidarmap::slam {
 namespace {
 
 float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
+
+int8_t signOf(float v) { return static_cast<int8_t>(v > 0.0f ? 1 : (v < 0.0f ? -1 : 0)); }
 
 // Per-thread scratch of one update pass: what each cell of the scan's bounding box received.
 struct UpdateScratch {
@@ -59,6 +62,10 @@ TiledGrid::Tile* TiledGrid::writableTile(int tx, int ty) {
     // Shared with another grid: clone before writing. (A use count that drops concurrently
     // only costs an unneeded copy; it can never rise, since only this grid copies its slots.)
     slot = std::make_shared<Tile>(*slot);
+  } else {
+    // Sole owner. If another grid (on another thread) released the tile just now, its release
+    // happens-before our writes.
+    std::atomic_thread_fence(std::memory_order_acquire);
   }
   // Every tile is created as a non-const Tile (make_shared<Tile>), and it is ours alone now.
   return const_cast<Tile*>(slot.get());
@@ -67,10 +74,14 @@ TiledGrid::Tile* TiledGrid::writableTile(int tx, int ty) {
 void TiledGrid::setLogOdds(int i, int j, float v) {
   const int tx = i >> kTileBits, ty = j >> kTileBits;
   ensureTiles(tx, ty, tx, ty);
-  writableTile(tx, ty)->log_odds[(j & (kTileSize - 1)) * kTileSize + (i & (kTileSize - 1))] = v;
+  Tile* t = writableTile(tx, ty);
+  const int k = (j & (kTileSize - 1)) * kTileSize + (i & (kTileSize - 1));
+  t->log_odds[k] = v;
+  t->state[k] = signOf(v);
 }
 
-void TiledGrid::update(const LaserScan& scan, const Pose2D& pose, double min_range, double max_range) {
+void TiledGrid::update(const LaserScan& scan, const Pose2D& pose, double min_range,
+                       double max_range) {
   // Bounding box of the beams, in cells.
   const double sxw = pose.x, syw = pose.y;
   double x0 = sxw, x1 = sxw, y0 = syw, y1 = syw;
@@ -91,7 +102,8 @@ void TiledGrid::update(const LaserScan& scan, const Pose2D& pose, double min_ran
   ensureTiles(bi0 >> kTileBits, bj0 >> kTileBits, bi1 >> kTileBits, bj1 >> kTileBits);
   const int bw = bi1 - bi0 + 1, bh = bj1 - bj0 + 1;
   thread_local UpdateScratch scratch;
-  if (scratch.mark.size() < static_cast<std::size_t>(bw) * bh) scratch.mark.assign(static_cast<std::size_t>(bw) * bh, 0);
+  if (scratch.mark.size() < static_cast<std::size_t>(bw) * bh)
+    scratch.mark.assign(static_cast<std::size_t>(bw) * bh, 0);
   scratch.touched.clear();
   auto mark = [&](int i, int j, uint8_t what) {
     const uint32_t k = static_cast<uint32_t>((j - bj0) * bw + (i - bi0));
@@ -126,16 +138,44 @@ void TiledGrid::update(const LaserScan& scan, const Pose2D& pose, double min_ran
       t = writableTile(tx, ty);
       last_tx = tx, last_ty = ty;
     }
-    float& c = t->log_odds[(j & (kTileSize - 1)) * kTileSize + (i & (kTileSize - 1))];
+    const int cell = (j & (kTileSize - 1)) * kTileSize + (i & (kTileSize - 1));
+    float& c = t->log_odds[cell];
     c = std::clamp(c + (scratch.mark[k] == 2 ? occ_delta_ : free_delta_), -lim, lim);
+    t->state[cell] = signOf(c);
     scratch.mark[k] = 0;
   }
 }
 
-double TiledGrid::nearestOccupiedDistanceSq(double ex, double ey, double fx, double fy, int kernel) const {
+double TiledGrid::nearestOccupiedDistanceSq(double ex, double ey, double fx, double fy,
+                                            int kernel) const {
   const int ei = cellX(ex), ej = cellY(ey);
   const int fi = cellX(fx), fj = cellY(fy);
   double best = -1.0;
+  constexpr int kMask = kTileSize - 1;
+  const int eti = (ei - kernel) >> kTileBits, etj = (ej - kernel) >> kTileBits;
+  const int fti = (fi - kernel) >> kTileBits, ftj = (fj - kernel) >> kTileBits;
+  if (eti == (ei + kernel) >> kTileBits && etj == (ej + kernel) >> kTileBits &&
+      fti == (fi + kernel) >> kTileBits && ftj == (fj + kernel) >> kTileBits) {
+    // Fast path (most beams): both windows inside one tile each.
+    const Tile* te = tile(eti, etj);
+    if (!te) return -1.0;  // nothing occupied
+    const Tile* tf = tile(fti, ftj);
+    if (!tf) return -1.0;  // nothing free
+    const int8_t* e = te->state.data();
+    const int8_t* f = tf->state.data();
+    for (int dj = -kernel; dj <= kernel; ++dj) {
+      const int er = ((ej + dj) & kMask) * kTileSize, fr = ((fj + dj) & kMask) * kTileSize;
+      for (int di = -kernel; di <= kernel; ++di) {
+        if (!(e[er + ((ei + di) & kMask)] > 0.0f) || !(f[fr + ((fi + di) & kMask)] < 0.0f))
+          continue;
+        const double cx = (ei + di + 0.5) * resolution_ - ex,
+                     cy = (ej + dj + 0.5) * resolution_ - ey;
+        const double d2 = cx * cx + cy * cy;
+        if (best < 0 || d2 < best) best = d2;
+      }
+    }
+    return best;
+  }
   for (int dj = -kernel; dj <= kernel; ++dj) {
     for (int di = -kernel; di <= kernel; ++di) {
       if (!(logOdds(ei + di, ej + dj) > 0.0f)) continue;
@@ -196,7 +236,8 @@ OccupancyGrid TiledGrid::toOccupancyGrid() const {
       for (int y = 0; y < kTileSize; ++y) {
         for (int x = 0; x < kTileSize; ++x) {
           const float v = t->log_odds[y * kTileSize + x];
-          if (v != 0.0f) out.setLogOdds((tx0_ + a) * kTileSize + x - oi, (ty0_ + b) * kTileSize + y - oj, v);
+          if (v != 0.0f)
+            out.setLogOdds((tx0_ + a) * kTileSize + x - oi, (ty0_ + b) * kTileSize + y - oj, v);
         }
       }
     }

@@ -28,6 +28,9 @@ class TiledGrid {
   static constexpr int kTileCells = kTileSize * kTileSize;
   struct Tile {
     std::array<float, kTileCells> log_odds{};  // row-major, (i, j) at j * kTileSize + i
+    // The sign of each log-odds (1 occupied, -1 free, 0 unknown), kept with it: the matching
+    // query reads only these, a quarter of the bytes.
+    std::array<int8_t, kTileCells> state{};
   };
 
   // resolution in m/cell. Only the update factors and log_odds_limit of `options` are used.

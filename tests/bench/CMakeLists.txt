@@ -22,3 +22,6 @@ target_link_libraries(bench_odometry PRIVATE lidarmap_engine benchmark::benchmar
 # Costmap updates: full 2048^2 inflation, one-scan obstacle layer, 10 m rolling window.
 add_executable(bench_costmap bench_costmap.cpp)
 target_link_libraries(bench_costmap PRIVATE lidarmap_engine benchmark::benchmark)
+
+add_executable(bench_rbpf bench_rbpf.cpp)
+target_link_libraries(bench_rbpf PRIVATE lidarmap_engine benchmark::benchmark)

@@ -41,7 +41,8 @@ void BM_RbpfFilterUpdate(benchmark::State& state) {
     if (next == scans.size()) {
       state.PauseTiming();
       pf = std::make_unique<slam::ParticleFilterMapper>(o);
-      for (next = 0; next < 20; ++next) pf->process(scans[next].scan, scans[next].odometry);  // a map to match on
+      for (next = 0; next < 20; ++next)
+        pf->process(scans[next].scan, scans[next].odometry);  // a map to match on
       state.ResumeTiming();
     }
     benchmark::DoNotOptimize(pf->process(scans[next].scan, scans[next].odometry));
@@ -89,5 +90,10 @@ void BM_RbpfRun(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_RbpfFilterUpdate)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond)->MinTime(3.0);
-BENCHMARK(BM_RbpfRun)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
+BENCHMARK(BM_RbpfRun)
+    ->Arg(10)
+    ->Arg(30)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->Iterations(1);
 BENCHMARK_MAIN();

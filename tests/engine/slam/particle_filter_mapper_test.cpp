@@ -10,7 +10,9 @@
 namespace lidarmap::slam {
 namespace {
 
-double translationError(const Pose2D& a, const Pose2D& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+double translationError(const Pose2D& a, const Pose2D& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
 
 TEST(ParticleFilterMapper, ProposalConcentratesOnTheTruePose) {
   sim::SimulatedScanner sc(sim::World::builtin("lab"), sim::RobotPath::builtinFor("lab"));
@@ -83,11 +85,13 @@ TEST(ParticleFilterMapper, BeatsDriftingOdometryOnASimulatedLabRun) {
   o.linearUpdate = 0.5;
   o.angularUpdate = 0.25;
   const RunResult r = runLab(o, 6000, 5);  // 120 s, every 5th scan (10 Hz)
-  std::printf("rbpf lab: filter mean %.3f max %.3f m, odometry mean %.3f max %.3f m; updates %llu "
-              "resamplings %llu failed %llu, memory %.1f MB\n",
-              r.filter_mean, r.filter_max, r.odom_mean, r.odom_max,
-              static_cast<unsigned long long>(r.stats.updates), static_cast<unsigned long long>(r.stats.resamplings),
-              static_cast<unsigned long long>(r.stats.failed_matches), r.memory / 1e6);
+  std::printf(
+      "rbpf lab: filter mean %.3f max %.3f m, odometry mean %.3f max %.3f m; updates %llu "
+      "resamplings %llu failed %llu, memory %.1f MB\n",
+      r.filter_mean, r.filter_max, r.odom_mean, r.odom_max,
+      static_cast<unsigned long long>(r.stats.updates),
+      static_cast<unsigned long long>(r.stats.resamplings),
+      static_cast<unsigned long long>(r.stats.failed_matches), r.memory / 1e6);
   EXPECT_GT(r.odom_max, 0.3);  // the odometry really drifts
   EXPECT_LT(r.filter_mean, 0.5 * r.odom_mean);
   EXPECT_LT(r.filter_max, r.odom_max);
@@ -130,7 +134,8 @@ TEST(ParticleFilterMapper, FollowsOdometryBetweenUpdatesAndSharesMapsAfterResamp
   EXPECT_TRUE(pf.lastWasUpdate());
   // All particles start with one shared map: the tiles of one.
   EXPECT_EQ(pf.memoryBytes() - pf.map().memoryBytes(),
-            (pf.particles().size() - 1) * (pf.map().memoryBytes() - pf.map().tileCount() * sizeof(TiledGrid::Tile)));
+            (pf.particles().size() - 1) *
+                (pf.map().memoryBytes() - pf.map().tileCount() * sizeof(TiledGrid::Tile)));
   const auto s1 = sc.scan(10, g);  // 0.08 m later: below linearUpdate, just motion
   const Pose2D p1 = pf.process(s1.scan, s1.odometry);
   EXPECT_FALSE(pf.lastWasUpdate());

@@ -16,7 +16,8 @@ Spread sampleSpread(const RbpfMotionModel& m, const Pose2D& delta, int n) {
   Spread s;
   std::vector<Pose2D> v(n);
   for (auto& p : v) p = m.sampleIncrement(delta, rng);
-  for (const auto& p : v) s.mx += p.x / n, s.my += p.y / n, s.mt += normalizeAngle(p.theta - delta.theta) / n;
+  for (const auto& p : v)
+    s.mx += p.x / n, s.my += p.y / n, s.mt += normalizeAngle(p.theta - delta.theta) / n;
   for (const auto& p : v) {
     s.sx += (p.x - s.mx) * (p.x - s.mx) / (n - 1);
     s.sy += (p.y - s.my) * (p.y - s.my) / (n - 1);
@@ -36,8 +37,8 @@ TEST(RbpfMotionModel, SpreadMatchesTheNoiseTerms) {
     double sxy, sth;
   };
   const Case cases[] = {
-      {{1.0, 0.0, 0.0}, 0.1 * 1.0, 0.1 * 1.0},               // straight: srr*t, str*t
-      {{0.0, 0.0, 0.5}, 0.2 * 0.5, 0.2 * 0.5},               // turn in place: srt*r, stt*r
+      {{1.0, 0.0, 0.0}, 0.1 * 1.0, 0.1 * 1.0},  // straight: srr*t, str*t
+      {{0.0, 0.0, 0.5}, 0.2 * 0.5, 0.2 * 0.5},  // turn in place: srt*r, stt*r
       {{0.6, 0.8, -0.3}, 0.1 * 1.0 + 0.2 * 0.3, 0.2 * 0.3 + 0.1 * 1.0},  // both
   };
   for (const auto& c : cases) {

@@ -33,7 +33,8 @@ TEST(RbpfResampling, NormalisesLogWeightsOfAnyMagnitude) {
 TEST(RbpfResampling, SystematicResamplingCounts) {
   // Equal weights: each particle once, whatever the offset.
   for (double u0 : {0.05, 0.3, 0.999}) {
-    EXPECT_EQ(counts(systematicResample(std::vector<double>(10, 0.1), u0, 10), 10), std::vector<int>(10, 1));
+    EXPECT_EQ(counts(systematicResample(std::vector<double>(10, 0.1), u0, 10), 10),
+              std::vector<int>(10, 1));
   }
   // One dominant particle takes all.
   std::vector<double> w(10, 0.0);

@@ -58,7 +58,9 @@ TEST(TiledGrid, CopiesShareTilesUntilWritten) {
   ASSERT_GT(tiles, 10u);
   TiledGrid b = a;  // cheap: the pointer table only
   EXPECT_EQ(TiledGrid::uniqueTileCount({&a, &b}), tiles);
-  EXPECT_EQ(TiledGrid::uniqueMemoryBytes({&a, &b}), tiles * sizeof(TiledGrid::Tile) + 2 * (a.memoryBytes() - tiles * sizeof(TiledGrid::Tile)));
+  EXPECT_EQ(
+      TiledGrid::uniqueMemoryBytes({&a, &b}),
+      tiles * sizeof(TiledGrid::Tile) + 2 * (a.memoryBytes() - tiles * sizeof(TiledGrid::Tile)));
 
   // Writing one cell of the copy clones that one tile; the original is untouched.
   const float before = a.logOdds(3, 4);
@@ -94,11 +96,40 @@ TEST(TiledGrid, ExportsToAnOccupancyGrid) {
   const OccupancyGrid o = g.toOccupancyGrid();
   auto at = [&](int i, int j) {
     const double wx = (i + 0.5) * 0.05, wy = (j + 0.5) * 0.05;
-    return o.logOdds(static_cast<int>(std::floor(o.toMapX(wx))), static_cast<int>(std::floor(o.toMapY(wy))));
+    return o.logOdds(static_cast<int>(std::floor(o.toMapX(wx))),
+                     static_cast<int>(std::floor(o.toMapY(wy))));
   };
   EXPECT_EQ(at(-70, 20), 2.0f);
   EXPECT_EQ(at(100, -3), -1.0f);
   EXPECT_EQ(at(0, 0), 0.0f);
+}
+
+TEST(TiledGrid, ThirtyParticlesOnAHundredMetreBuildingFitWellUnderAGigabyte) {
+  // A 100 m x 100 m building at 0.05 m, every tile written; 30 particles descended from it, each
+  // having rewritten what one scan reaches (a 40 m x 40 m square).
+  TiledGrid base(0.05);
+  for (int j = 0; j < 2000; j += 16) {
+    for (int i = 0; i < 2000; i += 16) base.setLogOdds(i, j, -1.0f);
+  }
+  const std::size_t tiles = base.tileCount();
+  EXPECT_EQ(tiles, 32u * 32u);
+  std::vector<TiledGrid> particles(30, base);
+  for (std::size_t p = 0; p < particles.size(); ++p) {
+    const int i0 = static_cast<int>(p * 40), j0 = static_cast<int>(p * 20);
+    for (int j = j0; j < j0 + 800; j += 32) {
+      for (int i = i0; i < i0 + 800; i += 32) particles[p].setLogOdds(i, j, 1.0f);
+    }
+  }
+  std::vector<const TiledGrid*> all;
+  for (const auto& g : particles) all.push_back(&g);
+  const double shared_mb = TiledGrid::uniqueMemoryBytes(all) / 1e6;
+  // Without sharing: 30 x 1024 tiles x 20 KiB (log-odds and state) = 629 MB, all diverged.
+  const double unshared_mb = 30.0 * tiles * sizeof(TiledGrid::Tile) / 1e6;
+  EXPECT_LT(unshared_mb, 700.0);
+  // Shared: the base once (21 MB) and each particle's ~200 rewritten tiles (~4 MB).
+  EXPECT_LT(shared_mb, 0.25 * unshared_mb) << shared_mb;
+  EXPECT_EQ(base.tileCount(), tiles);
+  EXPECT_EQ(base.logOdds(0, 0), -1.0f);  // the ancestor is unchanged
 }
 
 }  // namespace
