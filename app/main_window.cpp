@@ -22,6 +22,7 @@
 #include <cmath>
 
 #include "app_info.h"
+#include "costmap_panel.h"
 #include "elided_label.h"
 #include "map_view.h"
 #include "scan_view.h"
@@ -101,6 +102,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   createMenus();
   createConnectionBar();
   createScanDock();
+  createCostmapDock();
   createStatusBar();
 
   worker_thread_.setObjectName(QStringLiteral("mapping worker"));
@@ -122,6 +124,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
                            : QRect(0, 0, 1600, 1000);
   resize(std::min(1440, screen.width() - 40), std::min(880, screen.height() - 60));
   resizeDocks({scan_dock_}, {400}, Qt::Horizontal);
+  resizeDocks({scan_dock_, costmap_dock_}, {420, 380}, Qt::Vertical);
   updateConnectionUi();
   updateMapBanner();
   if (!options_.open_recording.isEmpty()) {
@@ -352,6 +355,53 @@ void MainWindow::createScanDock() {
   if (QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"))) {
     view->addAction(show);
   }
+}
+
+void MainWindow::createCostmapDock() {
+  costmap_dock_ = new QDockWidget(tr("Costmap"), this);
+  costmap_dock_->setObjectName(QStringLiteral("costmapDock"));
+  costmap_dock_->setAllowedAreas(Qt::AllDockWidgetAreas);
+  costmap_dock_->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
+                             QDockWidget::DockWidgetClosable);
+  costmap_panel_ = new CostmapPanel(costmap_dock_);
+  costmap_panel_->setObjectName(QStringLiteral("costmapPanel"));
+  costmap_dock_->setWidget(costmap_panel_);
+  addDockWidget(Qt::RightDockWidgetArea, costmap_dock_);
+
+  // What the map shows at start: the inflation band and the live obstacles over the map.
+  const costmap::InflationOptions& inflation = options_.session.costmap_params.inflation_layer;
+  costmap_panel_->setInflation(inflation.inflation_radius, inflation.cost_scaling_factor);
+  for (session::CostLayer l : {session::CostLayer::kObstacle, session::CostLayer::kInflation}) {
+    map_view_->setCostLayerVisible(l, true);
+    costmap_panel_->setLayerChecked(l, true);
+  }
+  connect(costmap_panel_, &CostmapPanel::layerToggled, map_view_,
+          &widgets::MapView::setCostLayerVisible);
+  connect(costmap_panel_, &CostmapPanel::footprintToggled, map_view_,
+          &widgets::MapView::setShowFootprint);
+  connect(costmap_panel_, &CostmapPanel::objectsToggled, map_view_,
+          &widgets::MapView::setShowObjects);
+  connect(costmap_panel_, &CostmapPanel::inflationChanged, this, &MainWindow::setInflation);
+
+  QAction* show = costmap_dock_->toggleViewAction();
+  show->setText(tr("&Costmap Panel"));
+  show->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_M));
+  if (QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"))) {
+    view->addAction(show);
+  }
+}
+
+void MainWindow::setInflation(double inflation_radius, double cost_scaling_factor) {
+  costmap_panel_->setInflation(inflation_radius, cost_scaling_factor);
+  // The values as the controls took them (clamped to their ranges).
+  const double radius = costmap_panel_->inflationRadius();
+  const double scaling = costmap_panel_->costScalingFactor();
+  options_.session.costmap_params.inflation_layer.inflation_radius = radius;
+  options_.session.costmap_params.inflation_layer.cost_scaling_factor = scaling;
+  MappingWorker* worker = worker_;
+  QMetaObject::invokeMethod(
+      worker_, [worker, radius, scaling] { worker->setInflation(radius, scaling); },
+      Qt::QueuedConnection);
 }
 
 void MainWindow::createStatusBar() {
@@ -625,6 +675,13 @@ void MainWindow::onSnapshot(std::shared_ptr<const session::Snapshot> snapshot) {
     shown_trajectory_ = s.trajectory;
     map_view_->setTrajectory(s.trajectory);
   }
+  if (s.costmap != shown_costmap_) {
+    shown_costmap_ = s.costmap;
+    map_view_->setCostmap(s.costmap);
+  }
+  map_view_->setFootprint(s.footprint);
+  map_view_->setObjects(s.objects);
+  costmap_panel_->showSnapshot(s);
   if (s.has_pose) {
     const Pose2D& shown = map_view_->pose();
     if (!map_view_->hasPose() || shown.x != s.pose.x || shown.y != s.pose.y ||
@@ -742,6 +799,7 @@ void MainWindow::onSourceStarted(const QString& description) {
   map_view_->clear();
   shown_map_.reset();
   shown_trajectory_.reset();
+  shown_costmap_.reset();
   map_view_->setPlaceholderText(tr("Mapping \u2014 waiting for the first scan\u2026"));
   source_label_->setFullText(description);
   updateConnectionUi();

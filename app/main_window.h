@@ -25,6 +25,7 @@ class ScanView;
 
 namespace lidarmap::app {
 
+class CostmapPanel;
 class ElidedLabel;
 
 struct MainWindowOptions {
@@ -60,6 +61,8 @@ class MainWindow : public QMainWindow {
   widgets::ScanView* scanView() const { return scan_view_; }
   widgets::MapView* mapView() const { return map_view_; }
   QDockWidget* scanDock() const { return scan_dock_; }
+  QDockWidget* costmapDock() const { return costmap_dock_; }
+  CostmapPanel* costmapPanel() const { return costmap_panel_; }
   // The status bar's texts, as the user sees them.
   QString stateText() const;
   QString sourceText() const;  // the whole text, also where the status bar shows it shortened
@@ -89,6 +92,9 @@ class MainWindow : public QMainWindow {
   void saveMapTo(const QString& yaml_path);
   // Forgets the map and the trajectory; mapping starts afresh from the next scan.
   void resetMap();
+  // New inflation_radius (m) and cost_scaling_factor (1/m), queued to the worker; the costmap
+  // shows them at its next update. What the Costmap dock's controls call.
+  void setInflation(double inflation_radius, double cost_scaling_factor);
 
  signals:
   // The worker's answer to saveMapTo.
@@ -115,6 +121,7 @@ class MainWindow : public QMainWindow {
   void createMenus();
   void createConnectionBar();
   void createScanDock();
+  void createCostmapDock();
   void createStatusBar();
   void updateStatus(const session::Snapshot& s);
   void updateMapping(const session::Snapshot& s);
@@ -130,6 +137,8 @@ class MainWindow : public QMainWindow {
   widgets::MapView* map_view_ = nullptr;
   widgets::ScanView* scan_view_ = nullptr;
   QDockWidget* scan_dock_ = nullptr;
+  QDockWidget* costmap_dock_ = nullptr;
+  CostmapPanel* costmap_panel_ = nullptr;
   QComboBox* source_box_ = nullptr;
   QComboBox* world_box_ = nullptr;
   QComboBox* speed_box_ = nullptr;
@@ -168,6 +177,7 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<const LaserScan> shown_scan_;  // the scan the view shows (compared by identity)
   std::shared_ptr<const session::MapImage> shown_map_;
   std::shared_ptr<const std::vector<Pose2D>> shown_trajectory_;
+  std::shared_ptr<const session::CostmapImages> shown_costmap_;
   bool source_open_ = false;      // between sourceStarted and sourceStopped/sourceFailed
   bool connecting_ = false;       // a connect was requested and not yet answered
   bool replay_finished_ = false;  // the last source was a recording that played to its end

@@ -161,6 +161,15 @@ void MappingWorker::resetMap() {
   emit snapshotReady(std::move(cleared));
 }
 
+void MappingWorker::setInflation(double inflation_radius, double cost_scaling_factor) {
+  costmap::InflationOptions o = session_options_.costmap_params.inflation_layer;
+  o.inflation_radius = inflation_radius;
+  o.cost_scaling_factor = cost_scaling_factor;
+  if (!costmap::validate(o)) return;
+  session_options_.costmap_params.inflation_layer = o;
+  if (session_) session_->setInflation(inflation_radius, cost_scaling_factor);
+}
+
 void MappingWorker::pump() {
   if (!session_) {
     timer_->stop();

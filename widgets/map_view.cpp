@@ -126,6 +126,46 @@ std::vector<int8_t> halve(const std::vector<int8_t>& cells, int width, int heigh
   return out;
 }
 
+// RViz's "costmap" colour scheme, premultiplied for Format_ARGB32_Premultiplied: free and
+// unknown transparent (the map shows through), 1..252 from blue (far) to red (near), inscribed
+// cyan, lethal magenta.
+const std::array<QRgb, 256>& costTable() {
+  static const std::array<QRgb, 256> table = [] {
+    std::array<QRgb, 256> t{};
+    t.fill(qRgba(0, 0, 0, 0));
+    const auto pre = [](int r, int g, int b, int a) {
+      return qRgba(r * a / 255, g * a / 255, b * a / 255, a);
+    };
+    for (int c = 1; c <= 252; ++c) {
+      const double f = (c - 1) / 251.0;  // 0 far .. 1 next to the inscribed radius
+      const int r = static_cast<int>(std::lround(255.0 * f));
+      const int b = static_cast<int>(std::lround(255.0 * (1.0 - f)));
+      const int g = static_cast<int>(std::lround(90.0 * (1.0 - std::abs(2.0 * f - 1.0))));
+      t[static_cast<std::size_t>(c)] = pre(r, g, b, static_cast<int>(std::lround(90 + 100 * f)));
+    }
+    t[253] = pre(0x00, 0xe5, 0xff, 150);  // inscribed: cyan
+    t[254] = pre(0xff, 0x00, 0xff, 235);  // lethal: magenta
+    return t;
+  }();
+  return table;
+}
+
+QImage toCostImage(const session::CostImage& c) {
+  QImage image(c.width, c.height, QImage::Format_ARGB32_Premultiplied);
+  if (image.isNull()) return image;
+  const std::array<QRgb, 256>& table = costTable();
+  for (int y = 0; y < c.height; ++y) {
+    const uint8_t* src = c.costs.data() + static_cast<std::size_t>(c.height - 1 - y) * c.width;
+    auto* dst = reinterpret_cast<QRgb*>(image.scanLine(y));
+    for (int x = 0; x < c.width; ++x) dst[x] = table[src[x]];
+  }
+  return image;
+}
+
+const QColor kFootprint(0x3d, 0xf5, 0x8c);
+const QColor kObjectStatic(0x5c, 0xe1, 0xe6);
+const QColor kObjectMoving(0xff, 0xd2, 0x3f);
+
 }  // namespace
 
 MapView::MapView(QWidget* parent) : QWidget(parent) {
@@ -155,6 +195,47 @@ void MapView::setMap(std::shared_ptr<const session::MapImage> map) {
   update();
 }
 
+QRgb MapView::costColour(uint8_t cost) { return costTable()[cost]; }
+
+void MapView::setCostmap(std::shared_ptr<const session::CostmapImages> costmap) {
+  if (costmap == costmap_) return;
+  costmap_ = std::move(costmap);
+  update();
+}
+
+void MapView::setCostLayerVisible(session::CostLayer layer, bool on) {
+  CostOverlay& o = layers_[static_cast<std::size_t>(layer)];
+  if (o.visible == on) return;
+  o.visible = on;
+  if (!on) {  // a hidden layer keeps no image
+    o.imaged.reset();
+    o.image = QImage();
+  }
+  update();
+}
+
+void MapView::setFootprint(std::shared_ptr<const std::vector<costmap::Point2D>> footprint) {
+  if (footprint == footprint_) return;
+  footprint_ = std::move(footprint);
+  update();
+}
+
+void MapView::setShowFootprint(bool on) {
+  show_footprint_ = on;
+  update();
+}
+
+void MapView::setObjects(std::shared_ptr<const std::vector<session::SeenObject>> objects) {
+  if (objects == objects_) return;
+  objects_ = std::move(objects);
+  update();
+}
+
+void MapView::setShowObjects(bool on) {
+  show_objects_ = on;
+  update();
+}
+
 void MapView::setPose(const Pose2D& pose) {
   pose_ = pose;
   has_pose_ = true;
@@ -177,6 +258,13 @@ void MapView::setTrajectory(std::shared_ptr<const std::vector<Pose2D>> trajector
 
 void MapView::clear() {
   setMap(nullptr);
+  costmap_.reset();
+  for (CostOverlay& o : layers_) {
+    o.imaged.reset();
+    o.image = QImage();
+  }
+  footprint_.reset();
+  objects_.reset();
   has_pose_ = false;
   trajectory_.reset();
   rebuildPath();
@@ -449,9 +537,12 @@ void MapView::paintEvent(QPaintEvent*) {
   p.setRenderHint(QPainter::TextAntialiasing, true);
   paintBackground(p);
   paintMap(p);
+  paintCostLayers(p);
   if (show_grid_) paintGrid(p);
   paintOriginAxes(p);
   if (show_path_) paintPath(p);
+  if (show_objects_) paintObjects(p);
+  if (show_footprint_) paintFootprint(p);
   if (has_pose_) paintRobot(p);
   paintOverlay(p);
 }
@@ -497,6 +588,94 @@ void MapView::paintMap(QPainter& p) {
   p.setPen(QPen(kMapEdge, 1.0));
   p.setBrush(Qt::NoBrush);
   p.drawRect(QRectF(a, b));
+}
+
+void MapView::paintCostLayers(QPainter& p) {
+  const QRectF view = visibleWorld();
+  for (std::size_t k = 0; k < layers_.size(); ++k) {
+    CostOverlay& o = layers_[k];
+    o.drawn = false;
+    if (!o.visible || !costmap_) continue;
+    const std::shared_ptr<const session::CostImage>& c = costmap_->layers[k];
+    if (!c || c->width <= 0 || c->height <= 0 ||
+        c->costs.size() != static_cast<std::size_t>(c->width) * c->height)
+      continue;
+    if (c != o.imaged) {
+      o.imaged = c;
+      o.image = toCostImage(*c);
+      ++cost_image_builds_;
+    }
+    if (o.image.isNull()) continue;
+    const double r = c->resolution;
+    const double top = c->origin_y + c->height * r;
+    const int x0 = std::max(0, static_cast<int>(std::floor((view.left() - c->origin_x) / r)));
+    const int x1 =
+        std::min(c->width, static_cast<int>(std::ceil((view.right() - c->origin_x) / r)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((top - view.bottom()) / r)));
+    const int y1 = std::min(c->height, static_cast<int>(std::ceil((top - view.top()) / r)));
+    if (x1 <= x0 || y1 <= y0) continue;
+    const QPointF tl = toWidget(c->origin_x + x0 * r, top - y0 * r);
+    const QPointF br = toWidget(c->origin_x + x1 * r, top - y1 * r);
+    // Shrunk (zoomed out): filtered, so that thin lethal lines do not vanish between samples.
+    p.setRenderHint(QPainter::SmoothPixmapTransform, r * scale_ < 1.0);
+    p.drawImage(QRectF(tl, br), o.image, QRectF(x0, y0, x1 - x0, y1 - y0));
+    p.setRenderHint(QPainter::SmoothPixmapTransform, false);
+    o.drawn = true;
+  }
+}
+
+void MapView::paintFootprint(QPainter& p) const {
+  if (!footprint_ || footprint_->size() < 3) return;
+  QPolygonF poly;
+  for (const costmap::Point2D& q : *footprint_) poly << toWidget(q.x, q.y);
+  QColor fill = kFootprint;
+  fill.setAlpha(40);
+  p.setBrush(fill);
+  p.setPen(QPen(QColor(0, 0, 0, 150), 3.5, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+  p.drawPolygon(poly);
+  p.setBrush(Qt::NoBrush);
+  p.setPen(QPen(kFootprint, 1.8, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+  p.drawPolygon(poly);
+}
+
+void MapView::paintObjects(QPainter& p) const {
+  if (!objects_ || objects_->empty()) return;
+  QFont f = font();
+  f.setPixelSize(10);
+  p.setFont(f);
+  const QFontMetricsF fm(f);
+  const QRectF clip = QRectF(rect()).adjusted(-20, -20, 20, 20);
+  // Labels only when there is room for them (not for a cloud of legs seen from far away).
+  const bool labels = scale_ >= 40.0;
+  for (const session::SeenObject& o : *objects_) {
+    const QPointF c = toWidget(o.x, o.y);
+    if (!clip.contains(c)) continue;
+    // The object's true size, but never smaller than a few pixels.
+    const double radius = std::max(o.diameter / 2.0 * scale_, 4.0);
+    const QColor colour = o.moving ? kObjectMoving : kObjectStatic;
+    p.setPen(QPen(QColor(0, 0, 0, 160), o.moving ? 4.0 : 3.0));
+    p.setBrush(Qt::NoBrush);
+    p.drawEllipse(c, radius, radius);
+    QColor fill = colour;
+    fill.setAlpha(o.moving ? 110 : 40);
+    p.setPen(QPen(colour, o.moving ? 2.2 : 1.4));
+    p.setBrush(fill);
+    p.drawEllipse(c, radius, radius);
+    if (o.moving) {  // a halo that catches the eye
+      p.setPen(QPen(colour, 1.0, Qt::DashLine));
+      p.setBrush(Qt::NoBrush);
+      p.drawEllipse(c, radius + 5, radius + 5);
+    }
+    if (!labels && !o.moving) continue;
+    const QString text = QStringLiteral("%1 mm").arg(std::lround(o.diameter * 1000.0));
+    const double tw = fm.horizontalAdvance(text);
+    const QRectF box(c.x() + radius + 3, c.y() - fm.height() / 2 - 1, tw + 6, fm.height() + 2);
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(0x0b, 0x0d, 0x11, 190));
+    p.drawRoundedRect(box, 3, 3);
+    p.setPen(colour);
+    p.drawText(box, Qt::AlignCenter, text);
+  }
 }
 
 void MapView::paintGrid(QPainter& p) const {
@@ -684,10 +863,22 @@ void MapView::paintOverlay(QPainter& p) const {
       QString text;
       bool line;
     };
-    const Entry entries[] = {{kFree, tr("free"), false},
-                             {kOccupied, tr("occupied"), false},
-                             {kUnknown, tr("unknown"), false},
-                             {kPath, tr("path"), true}};
+    std::vector<Entry> entries = {{kFree, tr("free"), false},
+                                  {kOccupied, tr("occupied"), false},
+                                  {kUnknown, tr("unknown"), false},
+                                  {kPath, tr("path"), true}};
+    // The costmap's colours while a layer is shown.
+    if (costmap_ && std::any_of(layers_.begin(), layers_.end(),
+                                [](const CostOverlay& o) { return o.visible; })) {
+      const auto opaque = [](uint8_t cost) {
+        const QRgb c = costColour(cost);
+        const int a = std::max(1, qAlpha(c));
+        return QColor(qRed(c) * 255 / a, qGreen(c) * 255 / a, qBlue(c) * 255 / a);
+      };
+      entries.push_back({opaque(254), tr("lethal"), false});
+      entries.push_back({opaque(253), tr("inscribed"), false});
+      entries.push_back({opaque(200), tr("inflated"), false});
+    }
     double tw = 0;
     for (const Entry& e : entries) tw += 14 + 4 + fm.horizontalAdvance(e.text) + 12;
     const QRectF box(width() - pad - tw - pad, top_gap, tw + pad, line + pad / 2);

@@ -6,12 +6,16 @@
 #include <QRectF>
 #include <QString>
 #include <QWidget>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "costmap/point2d.h"
 #include "geometry/pose2d.h"
+#include "session/cost_image.h"
 #include "session/map_image.h"
+#include "session/seen_object.h"
 
 namespace lidarmap::widgets {
 
@@ -30,6 +34,13 @@ namespace lidarmap::widgets {
 // draws the visible part of the level that matches the zoom. The path is simplified as poses
 // arrive (1 cm tolerance; a longer trajectory only adds its new poses) and clipped and thinned
 // to the screen per paint. It never opens a socket or a file.
+//
+// Costmap overlays (each layer on its own toggle, drawn in the order static, obstacle,
+// inflation, master over the map) use RViz's costmap colours: lethal magenta, inscribed cyan,
+// inflated costs a gradient from blue (low) through to red (high), free and unknown transparent.
+// Each layer image is converted once per CostImage (at the first paint that shows it). The
+// robot's footprint is outlined at its pose; tracked objects are circled at their diameter and
+// labelled with it in mm, moving ones highlighted.
 class MapView : public QWidget {
   Q_OBJECT
 
@@ -46,6 +57,31 @@ class MapView : public QWidget {
   // The path, oldest pose first (nullptr: none).
   void setTrajectory(std::shared_ptr<const std::vector<Pose2D>> trajectory);
   std::shared_ptr<const std::vector<Pose2D>> trajectory() const { return trajectory_; }
+  // The costmap layers (nullptr: none). Layer images are rebuilt only for new CostImages.
+  void setCostmap(std::shared_ptr<const session::CostmapImages> costmap);
+  std::shared_ptr<const session::CostmapImages> costmap() const { return costmap_; }
+  void setCostLayerVisible(session::CostLayer layer, bool on);
+  bool costLayerVisible(session::CostLayer layer) const {
+    return layers_[static_cast<std::size_t>(layer)].visible;
+  }
+  // The footprint polygon in the world frame (nullptr: none).
+  void setFootprint(std::shared_ptr<const std::vector<costmap::Point2D>> footprint);
+  std::shared_ptr<const std::vector<costmap::Point2D>> footprint() const { return footprint_; }
+  void setShowFootprint(bool on);
+  bool showFootprint() const { return show_footprint_; }
+  // Tracked objects (nullptr: none).
+  void setObjects(std::shared_ptr<const std::vector<session::SeenObject>> objects);
+  std::shared_ptr<const std::vector<session::SeenObject>> objects() const { return objects_; }
+  void setShowObjects(bool on);
+  bool showObjects() const { return show_objects_; }
+  // How often cost layer images were built, and which layers the last paint drew (tests).
+  uint64_t costImageBuilds() const { return cost_image_builds_; }
+  bool costLayerDrawn(session::CostLayer layer) const {
+    return layers_[static_cast<std::size_t>(layer)].drawn;
+  }
+  // The colour (ARGB, premultiplied) a cost is drawn with; transparent for free and unknown.
+  static QRgb costColour(uint8_t cost);
+
   // Forgets map, pose and path, and fits again when the next map comes.
   void clear();
 
@@ -105,8 +141,19 @@ class MapView : public QWidget {
     int cells = 1;
   };
 
+  // A cost layer overlay: the CostImage its QImage shows (compared by identity).
+  struct CostOverlay {
+    bool visible = false;
+    bool drawn = false;  // at the last paint
+    std::shared_ptr<const session::CostImage> imaged;
+    QImage image;
+  };
+
   void rebuildImages();  // the pyramid of map_, when it is not that of imaged_
-  void rebuildPath();    // path_ from trajectory_ (incrementally when it grew)
+  void paintCostLayers(QPainter& p);
+  void paintFootprint(QPainter& p) const;
+  void paintObjects(QPainter& p) const;
+  void rebuildPath();  // path_ from trajectory_ (incrementally when it grew)
   void addPathPoint(const QPointF& q);
   QRectF contentBox() const;  // world box to fit: known map cells and the robot (empty: none)
   void autoFitIfNeeded();
@@ -127,6 +174,14 @@ class MapView : public QWidget {
   std::shared_ptr<const session::MapImage> imaged_;  // the map levels_ show
   std::vector<Level> levels_;
   uint64_t image_builds_ = 0;
+
+  std::shared_ptr<const session::CostmapImages> costmap_;
+  std::array<CostOverlay, session::kCostLayerCount> layers_;
+  uint64_t cost_image_builds_ = 0;
+  std::shared_ptr<const std::vector<costmap::Point2D>> footprint_;
+  std::shared_ptr<const std::vector<session::SeenObject>> objects_;
+  bool show_footprint_ = true;
+  bool show_objects_ = true;
 
   bool has_pose_ = false;
   Pose2D pose_;

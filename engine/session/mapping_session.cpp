@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "costmap/static_layer.h"
+#include "detect/min_detectable_size.h"
 #include "session/recording_player.h"
 
 namespace lidarmap::session {
@@ -23,6 +25,15 @@ MappingSession::MappingSession(std::unique_ptr<ScanSource> source, SessionOption
   player_ = dynamic_cast<RecordingPlayer*>(source_.get());
   map_interval_ = options_.publish_interval;
   if (options_.mapping) mapper_ = std::make_unique<slam::HectorMapper>(options_.hector);
+  inflation_ = options_.costmap_params.inflation_layer;
+  if (options_.mapping && options_.detect_objects &&
+      detect::ObjectDetector::validate(options_.detector).ok() &&
+      detect::ObjectTracker::validate(options_.tracker).ok()) {
+    detector_ = std::make_unique<detect::ObjectDetector>(options_.detector);
+    tracker_ = std::make_unique<detect::ObjectTracker>(options_.tracker);
+  }
+  if (options_.mapping && options_.costmap && costmap::validate(options_.costmap_params).ok())
+    makeCostmap();
   auto first = std::make_shared<Snapshot>();
   first->source = source_->describe();
   first->source_status = source_->status();
@@ -42,6 +53,24 @@ Status MappingSession::start() {
       next->source_status.message = "mapper options: " + valid.error();
       publish(std::move(next));
       return Status::failure("mapper options: " + valid.error());
+    }
+    std::string invalid;
+    if (options_.costmap) {
+      if (const Status v = costmap::validate(options_.costmap_params); !v)
+        invalid = "costmap options: " + v.error();
+    }
+    if (options_.detect_objects && invalid.empty()) {
+      if (const Status v = detect::ObjectDetector::validate(options_.detector); !v)
+        invalid = "detector options: " + v.error();
+      else if (const Status t = detect::ObjectTracker::validate(options_.tracker); !t)
+        invalid = "tracker options: " + t.error();
+    }
+    if (!invalid.empty()) {
+      auto next = std::make_shared<Snapshot>(*snapshot());
+      next->source_status.state = "error";
+      next->source_status.message = invalid;
+      publish(std::move(next));
+      return Status::failure(invalid);
     }
   }
   const Status s = source_->start();
@@ -72,7 +101,10 @@ void MappingSession::stop() {
   next->replay = replayStatus();
   next->scans_per_second = 0;
   next->running = false;
-  if (mapper_) refreshMapping(*next, Clock::now(), true);
+  if (mapper_) {
+    refreshMapping(*next, Clock::now(), true);
+    refreshCostmap(*next, Clock::now(), true);
+  }
   publish(std::move(next));
 }
 
@@ -103,12 +135,13 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
 
   const std::shared_ptr<const Snapshot> last = snapshot();
   const bool rate_changed = std::abs(rate - last->scans_per_second) >= 0.05;
-  if (!scan && !finished_ && !rate_changed && !mappingDue(now) &&
+  if (!scan && !finished_ && !rate_changed && !mappingDue(now) && !costmapDue(now) &&
       sameStatus(status, last->source_status))
     return false;
 
   auto next = std::make_shared<Snapshot>(*last);
   if (scan) {
+    if (mapper_) perceive(*scan, trajectory_.back().pose, *next);
     next->scan = std::make_shared<const LaserScan>(std::move(*scan));
     next->scan_index = total_scans_;
   }
@@ -123,6 +156,7 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
     next->has_pose = !trajectory_.empty();
     if (next->has_pose) next->pose = trajectory_.back().pose;
     refreshMapping(*next, now, finished_);
+    refreshCostmap(*next, now, finished_);
   }
   publish(std::move(next));
   return scan.has_value();
@@ -154,6 +188,7 @@ void MappingSession::refreshMapping(Snapshot& next, Clock::time_point now, bool 
     imaged_map_updates_ = updates;
     last_map_image_ = now;
     map_rebuilt = true;
+    static_map_pending_ = true;  // the static layer follows the same throttle
   }
   if (trajectory_.size() != published_poses_ &&
       (force || map_rebuilt || published_poses_ == 0 ||
@@ -181,7 +216,138 @@ void MappingSession::resetMap() {
   next->pose = Pose2D{};
   next->trajectory = emptyTrajectory();
   next->mapper_stats = slam::HectorStats{};
+  next->costmap = nullptr;
+  next->footprint = nullptr;
+  next->objects = nullptr;
+  if (costmap_) makeCostmap();
+  if (tracker_) tracker_->reset();
   publish(std::move(next));
+}
+
+void MappingSession::makeCostmap() {
+  costmap::CostmapParams params = options_.costmap_params;
+  params.inflation_layer = inflation_;
+  costmap_ = costmap::buildLayeredCostmap(params);
+  static_layer_ = dynamic_cast<costmap::StaticLayer*>(costmap_->layer("static"));
+  obstacle_layer_ = dynamic_cast<costmap::ObstacleLayer*>(costmap_->layer("obstacle"));
+  inflation_layer_ = dynamic_cast<costmap::InflationLayer*>(costmap_->layer("inflation"));
+  static_map_pending_ = false;
+  costmap_dirty_ = false;
+  costmap_force_ = false;
+  static_revision_ = 0;
+  imaged_static_version_ = 0;
+  last_costmap_ = Clock::time_point{};
+  if (tracker_) {
+    // A track on a lethal cell of the static map is static: the map already holds it.
+    const costmap::StaticLayer* layer = static_layer_;
+    tracker_->setStaticMap([layer](double x, double y) {
+      if (!layer || !layer->hasMap()) return false;
+      const costmap::Costmap2D& g = *layer->grid();
+      int mx = 0, my = 0;
+      return g.worldToMap(x, y, mx, my) && g.getCost(mx, my) == costmap::kLethalObstacle;
+    });
+  }
+}
+
+Status MappingSession::setInflation(double inflation_radius, double cost_scaling_factor) {
+  if (!inflation_layer_) return Status::failure("this session has no inflation layer");
+  costmap::InflationOptions o = inflation_;
+  o.inflation_radius = inflation_radius;
+  o.cost_scaling_factor = cost_scaling_factor;
+  if (const Status s = inflation_layer_->setOptions(o); !s) return s;
+  inflation_ = o;
+  costmap_dirty_ = true;
+  costmap_force_ = true;
+  return Status::success();
+}
+
+void MappingSession::perceive(const LaserScan& scan, const Pose2D& pose, Snapshot& next) {
+  // The laser's pose stands for the robot's: the mapper tracks the laser, and the lab robot's
+  // scanner sits on its centre line.
+  if (obstacle_layer_) {
+    obstacle_layer_->addScan(scan, pose);
+    costmap_dirty_ = true;
+  }
+  if (costmap_) {
+    next.footprint = std::make_shared<const std::vector<costmap::Point2D>>(
+        costmap_->footprint().transformed(pose));
+  }
+  if (detector_ && tracker_) {
+    tracker_->update(scan.stamp, pose, detector_->detect(scan));
+    auto objects = std::make_shared<std::vector<SeenObject>>();
+    for (const detect::Track& t : tracker_->tracks()) {
+      if (!t.confirmed) continue;
+      SeenObject o;
+      o.id = t.id;
+      o.x = t.position.x();
+      o.y = t.position.y();
+      o.diameter = t.diameter;
+      o.shape = t.shape;
+      o.moving = t.motion == detect::MotionState::kMoving;
+      o.confirmed = t.confirmed;
+      objects->push_back(o);
+    }
+    next.objects = std::move(objects);
+  }
+  next.angle_increment = scan.angle_increment;
+  for (std::size_t k = 0; k < kMinDetectableRanges.size(); ++k) {
+    next.min_detectable[k].range = kMinDetectableRanges[k];
+    next.min_detectable[k].size =
+        detect::minDetectableSizeAtRange(kMinDetectableRanges[k], scan.angle_increment);
+  }
+}
+
+bool MappingSession::costmapDue(Clock::time_point now) const {
+  if (!costmap_ || !costmap_dirty_ || trajectory_.empty()) return false;
+  if (static_layer_ && !static_layer_->hasMap() && !static_map_pending_) return false;
+  return costmap_force_ || now - last_costmap_ >= options_.costmap_interval;
+}
+
+void MappingSession::refreshCostmap(Snapshot& next, Clock::time_point now, bool force) {
+  if (!costmap_ || trajectory_.empty()) return;
+  if (static_map_pending_ && static_layer_) {
+    if (static_layer_->setMap(costmap::occupancyMapFromGrid(mapper_->map(0))).ok())
+      ++static_revision_;
+    costmap_dirty_ = true;
+  }
+  static_map_pending_ = false;
+  // Without a static map the costmap has no geometry that matches the map yet.
+  if (static_layer_ && !static_layer_->hasMap()) return;
+  if (!costmap_dirty_) return;
+  if (!force && !costmap_force_ && costmap_revision_ > 0 &&
+      now - last_costmap_ < options_.costmap_interval)
+    return;
+  const Pose2D& pose = trajectory_.back().pose;
+  const Clock::time_point t0 = Clock::now();
+  costmap_->updateMap(pose.x, pose.y, pose.theta);
+  const double took_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  costmap_dirty_ = false;
+  costmap_force_ = false;
+  last_costmap_ = now;
+
+  auto images = std::make_shared<CostmapImages>();
+  if (next.costmap) images->layers = next.costmap->layers;
+  const auto image = [this](const costmap::Costmap2D* grid) -> std::shared_ptr<const CostImage> {
+    if (!grid) return nullptr;
+    return std::make_shared<const CostImage>(CostImage::fromCostmap(*grid, ++layer_revision_));
+  };
+  auto& layers = images->layers;
+  if (static_layer_ && (static_revision_ != imaged_static_version_ ||
+                        !layers[static_cast<std::size_t>(CostLayer::kStatic)])) {
+    layers[static_cast<std::size_t>(CostLayer::kStatic)] = image(static_layer_->grid());
+    imaged_static_version_ = static_revision_;
+  }
+  if (obstacle_layer_)
+    layers[static_cast<std::size_t>(CostLayer::kObstacle)] = image(obstacle_layer_->grid());
+  if (inflation_layer_)
+    layers[static_cast<std::size_t>(CostLayer::kInflation)] = image(inflation_layer_->grid());
+  layers[static_cast<std::size_t>(CostLayer::kMaster)] = image(&costmap_->costmap());
+  images->revision = ++costmap_revision_;
+  images->inflation_radius = inflation_.inflation_radius;
+  images->cost_scaling_factor = inflation_.cost_scaling_factor;
+  images->inscribed_radius = costmap_->inscribedRadius();
+  images->update_ms = took_ms;
+  next.costmap = std::move(images);
 }
 
 Result<io::OccupancyMap> MappingSession::currentMap() const {

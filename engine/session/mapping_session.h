@@ -8,6 +8,10 @@
 #include <vector>
 
 #include "common/result.h"
+#include "costmap/costmap_params.h"
+#include "costmap/layered_costmap.h"
+#include "detect/object_detector.h"
+#include "detect/object_tracker.h"
 #include "geometry/pose2d.h"
 #include "io/map_file.h"
 #include "session/scan_source.h"
@@ -30,6 +34,19 @@ struct SessionOptions {
   // building them copies the grid. The interval stretches to 5x the time the last image took to
   // build, so that a huge map never takes more than a sixth of the mapping thread.
   std::chrono::milliseconds publish_interval{200};
+
+  // A layered costmap in the map frame (needs `mapping`): the static layer takes the live map
+  // whenever the map image is rebuilt, the obstacle layer every scan at the mapper's pose, then
+  // inflation. updateMap runs at most every costmap_interval (5 Hz: what a planner needs, and
+  // the full reinflation after each new static map stays a small part of the mapping thread).
+  bool costmap = true;
+  costmap::CostmapParams costmap_params = costmap::labRobotCostmapParams();
+  std::chrono::milliseconds costmap_interval{200};
+  // Object detection and tracking on every scan (detect/); tracks go to the map frame with the
+  // mapper's pose, so it needs `mapping`.
+  bool detect_objects = true;
+  detect::ObjectDetectorOptions detector;
+  detect::ObjectTrackerOptions tracker;
 };
 
 // A pose of the trajectory with the stamp of the scan it belongs to (s, the scan's clock).
@@ -40,14 +57,14 @@ struct StampedPose {
 
 // The pipeline, one scan at a time: pulls scans from a ScanSource, maps them with a
 // slam::HectorMapper and publishes what it has made of them as an immutable Snapshot (the latest
-// scan, the map image, the pose and trajectory, statistics). Costmaps and detection join it in
-// later issues. When the source is a RecordingPlayer, the recorded odometry goes to the mapper
-// with each scan (used when options.hector.use_odometry). Deterministic: the same scans and
+// scan, the map image, the pose and trajectory, statistics, the costmap layers, the footprint and
+// the tracked objects). When the source is a RecordingPlayer, the recorded odometry goes to the
+// mapper with each scan (used when options.hector.use_odometry). Deterministic: the same scans and
 // options give the same map and trajectory, whatever the timing.
 //
-// Threads: start(), stop(), step(), resetMap(), currentMap(), trajectory() and recordingPlayer()
-// belong to one thread (the mapping worker); snapshot() may be called from any thread and never
-// waits for a step.
+// Threads: start(), stop(), step(), resetMap(), setInflation(), currentMap(), trajectory() and
+// recordingPlayer() belong to one thread (the mapping worker); snapshot() may be called from any
+// thread and never waits for a step.
 class MappingSession {
  public:
   explicit MappingSession(std::unique_ptr<ScanSource> source, SessionOptions options = {});
@@ -84,6 +101,16 @@ class MappingSession {
   // The mapper (nullptr when mapping is off).
   const slam::HectorMapper* mapper() const { return mapper_.get(); }
 
+  // New inflation_radius (m) and cost_scaling_factor (1/m) for the inflation layer, applied at
+  // the next costmap update (which is then due at once; no restart, the layers keep their
+  // contents). Fails, changing nothing, for values the inflation layer rejects or without a
+  // costmap. Stays in force after resetMap().
+  Status setInflation(double inflation_radius, double cost_scaling_factor);
+  // The costmap (nullptr when off).
+  const costmap::LayeredCostmap* costmap() const { return costmap_.get(); }
+  // The tracker (nullptr when detection is off).
+  const detect::ObjectTracker* tracker() const { return tracker_.get(); }
+
  private:
   using Clock = std::chrono::steady_clock;
   double currentRate(Clock::time_point now);
@@ -93,6 +120,12 @@ class MappingSession {
   // Renews the map image and trajectory of `next` when they are due (or `force`d and changed).
   void refreshMapping(Snapshot& next, Clock::time_point now, bool force);
   ReplayStatus replayStatus() const;
+  void makeCostmap();
+  // Scan work besides the mapper: obstacle layer, detection and tracking, D_min.
+  void perceive(const LaserScan& scan, const Pose2D& pose, Snapshot& next);
+  bool costmapDue(Clock::time_point now) const;
+  // Runs updateMap and renews the snapshot's costmap images when due (or `force`d).
+  void refreshCostmap(Snapshot& next, Clock::time_point now, bool force);
 
   const SessionOptions options_;
   std::unique_ptr<ScanSource> source_;
@@ -112,6 +145,23 @@ class MappingSession {
   Clock::time_point last_map_image_{};
   Clock::time_point last_trajectory_{};
   Clock::duration map_interval_{};  // publish_interval, stretched by slow image builds
+
+  // Costmap and detection state (worker thread).
+  costmap::InflationOptions inflation_;  // in force (setInflation changes it)
+  std::unique_ptr<costmap::LayeredCostmap> costmap_;
+  costmap::ObstacleLayer* obstacle_layer_ = nullptr;  // owned by costmap_; null when absent
+  costmap::StaticLayer* static_layer_ = nullptr;
+  costmap::InflationLayer* inflation_layer_ = nullptr;
+  bool static_map_pending_ = false;     // the map image was rebuilt: refresh the static layer
+  bool costmap_dirty_ = false;          // scans or options wait for the next updateMap
+  bool costmap_force_ = false;          // setInflation: update at the next step, whatever the time
+  uint64_t costmap_revision_ = 0;       // CostmapImages handed out
+  uint64_t layer_revision_ = 0;         // CostImages handed out
+  uint64_t imaged_static_version_ = 0;  // static_revision_ when its image was made
+  uint64_t static_revision_ = 0;        // maps given to the static layer
+  Clock::time_point last_costmap_{};
+  std::unique_ptr<detect::ObjectDetector> detector_;
+  std::unique_ptr<detect::ObjectTracker> tracker_;
 
   mutable std::mutex snapshot_mutex_;  // guards snapshot_ (the pointer, not the value)
   std::shared_ptr<const Snapshot> snapshot_;

@@ -1,14 +1,18 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "costmap/point2d.h"
 #include "geometry/pose2d.h"
 #include "scan/laser_scan.h"
+#include "session/cost_image.h"
 #include "session/map_image.h"
 #include "session/scan_source.h"
+#include "session/seen_object.h"
 #include "slam/hector_mapper.h"
 
 namespace lidarmap::session {
@@ -33,8 +37,7 @@ struct ReplayStatus {
 // What the mapping session has produced so far, as one immutable value. Snapshots cross threads
 // as std::shared_ptr<const Snapshot>; a viewer compares `version` (and the identity of the shared
 // parts) to skip what has not changed. Heavy parts are shared pointers so that consecutive
-// snapshots share them without copying; later issues add the costmap layers and the detected
-// objects the same way.
+// snapshots share them without copying.
 struct Snapshot {
   uint64_t version = 0;  // increases by one whenever anything below changes; 0 = nothing yet
 
@@ -64,6 +67,19 @@ struct Snapshot {
   // The laser's pose at every scan mapped so far, oldest first (never null).
   std::shared_ptr<const std::vector<Pose2D>> trajectory = emptyTrajectory();
   slam::HectorStats mapper_stats;  // counters as of the latest scan
+
+  // Costmap (when SessionOptions::costmap and a map exists), map frame. Renewed at most every
+  // SessionOptions::costmap_interval; null before the first costmap update.
+  std::shared_ptr<const CostmapImages> costmap;
+  // The padded footprint polygon at `pose` (map frame, m); null without a costmap.
+  std::shared_ptr<const std::vector<costmap::Point2D>> footprint;
+
+  // Objects (when SessionOptions::detect_objects): the tracker's confirmed tracks after the
+  // latest scan, map frame; null before the first scan.
+  std::shared_ptr<const std::vector<SeenObject>> objects;
+  // D_min at kMinDetectableRanges for the latest scan's angular step (size 0 before a scan).
+  std::array<MinDetectable, kMinDetectableRanges.size()> min_detectable{};
+  double angle_increment = 0.0;  // rad, of the latest scan
 };
 
 }  // namespace lidarmap::session
