@@ -49,7 +49,8 @@ Pose2D HectorMapper::gaussNewton(const OccupancyGrid& g, const std::vector<doubl
       b.noalias() += J * r;
     }
     // The motion prior: (xi - prior)^T W (xi - prior) added to the cost.
-    const double wl = options_.prior_weight_linear, wa = options_.prior_weight_angular;
+    const double wl = odometry_prior_ ? options_.odometry_prior_weight_linear : options_.prior_weight_linear;
+    const double wa = odometry_prior_ ? options_.odometry_prior_weight_angular : options_.prior_weight_angular;
     H(0, 0) += wl;
     H(1, 1) += wl;
     H(2, 2) += wa;
@@ -257,8 +258,10 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
 
   // The prior.
   Pose2D prior = pose_;
+  odometry_prior_ = false;
   if (options_.use_odometry && odometry && last_odometry_) {
     prior = pose_.compose(last_odometry_->inverse().compose(*odometry));
+    odometry_prior_ = true;
   } else if (options_.constant_velocity_prior && stats_.scans > 2) {
     Pose2D delta = previous_pose_.inverse().compose(pose_);
     // Scale the last motion to this scan's interval and clamp it to a plausible speed.

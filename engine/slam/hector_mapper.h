@@ -62,6 +62,7 @@ class HectorMapper {
   // neighbourhood gives no surface.
   void computeNormals(const std::vector<double>& px, const std::vector<double>& py);
   bool project_ = false;  // match() projects gradients on the normals (degenerate scans only)
+  bool odometry_prior_ = false;  // the current scan's prior comes from odometry
   std::vector<double> nx_, ny_;  // normals of the scan being processed (match() uses them)
   Pose2D correlativeSearch(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& prior) const;
 

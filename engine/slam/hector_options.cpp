@@ -31,6 +31,8 @@ Status validate(const HectorOptions& o) {
   if (!(o.no_return_clear_distance >= 0)) return bad("no_return_clear_distance", "must be >= 0");
   if (!(o.prior_weight_linear >= 0)) return bad("prior_weight_linear", "must be >= 0");
   if (!(o.prior_weight_angular >= 0)) return bad("prior_weight_angular", "must be >= 0");
+  if (!(o.odometry_prior_weight_linear >= 0)) return bad("odometry_prior_weight_linear", "must be >= 0");
+  if (!(o.odometry_prior_weight_angular >= 0)) return bad("odometry_prior_weight_angular", "must be >= 0");
   if (!(o.degeneracy_ratio >= 0 && o.degeneracy_ratio <= 1)) return bad("degeneracy_ratio", "must be 0..1");
   if (!(o.unobservable_ratio >= 0 && o.unobservable_ratio <= 1)) return bad("unobservable_ratio", "must be 0..1");
   if (!(o.max_map_cells >= 1e4)) return bad("max_map_cells", "must be >= 10000");
@@ -72,6 +74,8 @@ Result<HectorOptions> parseHectorOptions(const std::string& text) {
       {"no_return_clear_distance", [&](const YAML::Node& n) { o.no_return_clear_distance = n.as<double>(); }},
       {"prior_weight_linear", [&](const YAML::Node& n) { o.prior_weight_linear = n.as<double>(); }},
       {"prior_weight_angular", [&](const YAML::Node& n) { o.prior_weight_angular = n.as<double>(); }},
+      {"odometry_prior_weight_linear", [&](const YAML::Node& n) { o.odometry_prior_weight_linear = n.as<double>(); }},
+      {"odometry_prior_weight_angular", [&](const YAML::Node& n) { o.odometry_prior_weight_angular = n.as<double>(); }},
       {"max_map_cells", [&](const YAML::Node& n) { o.max_map_cells = n.as<double>(); }},
       {"normal_projection", [&](const YAML::Node& n) { o.normal_projection = n.as<bool>(); }},
       {"degeneracy_ratio", [&](const YAML::Node& n) { o.degeneracy_ratio = n.as<double>(); }},

@@ -43,6 +43,13 @@ struct HectorOptions {
   // Gauss-Newton takes steps from noise. 0 disables it (plain hector_mapping).
   double prior_weight_linear = 50.0;
   double prior_weight_angular = 100.0;
+  // The same when the prior is the robot's odometry (use_odometry). With good odometry a stiff
+  // prior (2e4) keeps the map's cell texture from pinning the estimate where the scan constrains
+  // nothing: the simulated corridor ring maps to 7 mm instead of 166 mm. The MIT CSAIL log's real
+  // odometry is too poor for that (81 poor matches at 500, 234 at 2e4, 15 without odometry), so
+  // the default stays as weak as the constant-velocity prior's.
+  double odometry_prior_weight_linear = 50.0;
+  double odometry_prior_weight_angular = 100.0;
   // The grid stops growing beyond this many cells per level (a runaway estimate must not eat the
   // machine's memory); 64 M cells = 400 m x 400 m at 0.05 m.
   double max_map_cells = 64e6;
