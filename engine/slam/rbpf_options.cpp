@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "common/yaml_options.h"
+
 namespace lidarmap::slam {
 
 Status validate(const RbpfOptions& o) {
@@ -55,14 +57,6 @@ Status validate(const RbpfOptions& o) {
 Result<RbpfOptions> parseRbpfOptions(const std::string& text) {
   using R = Result<RbpfOptions>;
   RbpfOptions o;
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    return R::failure(std::string("malformed YAML: ") + e.what());
-  }
-  if (root.IsNull()) return o;
-  if (!root.IsMap()) return R::failure("the options file must be a mapping of key: value");
   auto d = [](double& field) { return [&field](const YAML::Node& n) { field = n.as<double>(); }; };
   auto i = [](int& field) { return [&field](const YAML::Node& n) { field = n.as<int>(); }; };
   std::map<std::string, std::function<void(const YAML::Node&)>> setters = {
@@ -109,36 +103,19 @@ Result<RbpfOptions> parseRbpfOptions(const std::string& text) {
                                                              "xmax",
                                                              "ymax",
                                                              "tf_delay"};
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    if (kIgnoredGmappingKeys.count(key)) {
-      if (!kv.second.IsScalar()) return R::failure("option '" + key + "' must be a scalar");
-      continue;
-    }
-    auto it = setters.find(key);
-    if (it == setters.end()) {
-      return R::failure("unknown option '" + key +
-                        "' (rbpf options are gmapping's: particles, delta, "
-                        "maxUrange, sigma, srr, linearUpdate, ...)");
-    }
-    try {
-      it->second(kv.second);
-    } catch (const YAML::Exception&) {
-      return R::failure("option '" + key + "' has a value of the wrong type");
-    }
+  if (auto s = applyYamlOptions(
+          text, setters,
+          "rbpf options are gmapping's: particles, delta, maxUrange, sigma, srr, linearUpdate, ...",
+          kIgnoredGmappingKeys);
+      !s) {
+    return Result<RbpfOptions>::failure(s.error());
   }
   if (auto s = validate(o); !s) return R::failure(s.error());
   return o;
 }
 
 Result<RbpfOptions> loadRbpfOptions(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Result<RbpfOptions>::failure("cannot open options file " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  auto r = parseRbpfOptions(ss.str());
-  if (!r) return Result<RbpfOptions>::failure(path + ": " + r.error());
-  return r;
+  return loadOptionsFile(path, &parseRbpfOptions);
 }
 
 }  // namespace lidarmap::slam

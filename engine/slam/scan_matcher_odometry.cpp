@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "common/yaml_options.h"
 #include "slam/icp_point_to_line.h"
 
 namespace lidarmap::slam {
@@ -17,9 +18,12 @@ Status validate(const ScanMatcherOdometryOptions& o) {
   auto bad = [](const char* key, const std::string& why) {
     return Status::failure(std::string(key) + ": " + why);
   };
-  if (!(o.kf_dist_linear >= 0 && o.kf_dist_linear <= 10)) return bad("kf_dist_linear", "must be 0..10 m");
-  if (!(o.kf_dist_angular >= 0 && o.kf_dist_angular <= M_PI)) return bad("kf_dist_angular", "must be 0..pi rad");
-  if (o.max_iterations < 1 || o.max_iterations > 100) return bad("max_iterations", "must be 1..100");
+  if (!(o.kf_dist_linear >= 0 && o.kf_dist_linear <= 10))
+    return bad("kf_dist_linear", "must be 0..10 m");
+  if (!(o.kf_dist_angular >= 0 && o.kf_dist_angular <= M_PI))
+    return bad("kf_dist_angular", "must be 0..pi rad");
+  if (o.max_iterations < 1 || o.max_iterations > 100)
+    return bad("max_iterations", "must be 1..100");
   if (!(o.max_correspondence_dist > 0.005 && o.max_correspondence_dist <= 5))
     return bad("max_correspondence_dist", "must be in (0.005, 5] m");
   if (!(o.epsilon_xy > 0)) return bad("epsilon_xy", "must be > 0");
@@ -29,9 +33,11 @@ Status validate(const ScanMatcherOdometryOptions& o) {
     return bad("max_angular_correction_deg", "must be in (0, 180] deg");
   if (!(o.min_range >= 0)) return bad("min_range", "must be >= 0");
   if (!(o.max_range > o.min_range)) return bad("max_range", "must be > min_range");
-  if (!(o.outliers_maxPerc > 0 && o.outliers_maxPerc <= 1)) return bad("outliers_maxPerc", "must be in (0, 1]");
+  if (!(o.outliers_maxPerc > 0 && o.outliers_maxPerc <= 1))
+    return bad("outliers_maxPerc", "must be in (0, 1]");
   if (!(o.huber_delta >= 0)) return bad("huber_delta", "must be >= 0");
-  if (o.normal_neighbours < 1 || o.normal_neighbours > 50) return bad("normal_neighbours", "must be 1..50");
+  if (o.normal_neighbours < 1 || o.normal_neighbours > 50)
+    return bad("normal_neighbours", "must be 1..50");
   if (!(o.clustering_threshold > 0 && o.clustering_threshold <= 5))
     return bad("clustering_threshold", "must be in (0, 5] m");
   if (o.min_correspondences < 3) return bad("min_correspondences", "must be >= 3");
@@ -43,14 +49,6 @@ Status validate(const ScanMatcherOdometryOptions& o) {
 Result<ScanMatcherOdometryOptions> parseScanMatcherOdometryOptions(const std::string& text) {
   using R = Result<ScanMatcherOdometryOptions>;
   ScanMatcherOdometryOptions o;
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    return R::failure(std::string("malformed YAML: ") + e.what());
-  }
-  if (root.IsNull()) return o;
-  if (!root.IsMap()) return R::failure("the options file must be a mapping of key: value");
   auto dbl = [](double& field) {
     return [&field](const YAML::Node& n) { field = n.as<double>(); };
   };
@@ -76,33 +74,18 @@ Result<ScanMatcherOdometryOptions> parseScanMatcherOdometryOptions(const std::st
       {"constant_velocity_prior",
        [&](const YAML::Node& n) { o.constant_velocity_prior = n.as<bool>(); }},
   };
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    auto it = setters.find(key);
-    if (it == setters.end()) {
-      return R::failure("unknown option '" + key +
-                        "' (laser odometry options: kf_dist_linear, kf_dist_angular, "
-                        "max_iterations, max_correspondence_dist, ...)");
-    }
-    try {
-      it->second(kv.second);
-    } catch (const YAML::Exception&) {
-      return R::failure("option '" + key + "' has a value of the wrong type");
-    }
+  if (auto s = applyYamlOptions(text, setters,
+                                "laser odometry options: kf_dist_linear, kf_dist_angular, "
+                                "max_iterations, max_correspondence_dist, ...");
+      !s) {
+    return Result<ScanMatcherOdometryOptions>::failure(s.error());
   }
   if (auto s = validate(o); !s) return R::failure(s.error());
   return o;
 }
 
 Result<ScanMatcherOdometryOptions> loadScanMatcherOdometryOptions(const std::string& path) {
-  using R = Result<ScanMatcherOdometryOptions>;
-  std::ifstream in(path);
-  if (!in) return R::failure("cannot open options file " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  auto r = parseScanMatcherOdometryOptions(ss.str());
-  if (!r) return R::failure(path + ": " + r.error());
-  return r;
+  return loadOptionsFile(path, &parseScanMatcherOdometryOptions);
 }
 
 ScanMatcherOdometry::ScanMatcherOdometry(ScanMatcherOdometryOptions options)
@@ -149,7 +132,8 @@ void ScanMatcherOdometry::takeKeyframe(std::vector<Eigen::Vector2d> points, cons
   ++stats_.keyframes;
 }
 
-Pose2D ScanMatcherOdometry::process(const LaserScan& scan, const std::optional<Pose2D>& prior_delta) {
+Pose2D ScanMatcherOdometry::process(const LaserScan& scan,
+                                    const std::optional<Pose2D>& prior_delta) {
   ++stats_.scans;
   scanToPoints(scan, points_);
   if (!started_) {
@@ -175,7 +159,8 @@ Pose2D ScanMatcherOdometry::process(const LaserScan& scan, const std::optional<P
     // the ratio of the gaps when both are known and the ratio is plausible.
     if (dt > 0.0 && last_dt_ > 0.0) {
       const double k = dt / last_dt_;
-      if (k > 0.2 && k < 5.0) delta = Pose2D{delta.x * k, delta.y * k, normalizeAngle(delta.theta * k)};
+      if (k > 0.2 && k < 5.0)
+        delta = Pose2D{delta.x * k, delta.y * k, normalizeAngle(delta.theta * k)};
     }
   }
   const Pose2D guess_odom = pose_.compose(delta);

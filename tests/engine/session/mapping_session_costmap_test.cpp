@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "testing/sim_recording.h"
 #include "costmap/cost_values.h"
 #include "io/recording_io.h"
 #include "session/mapping_session.h"
@@ -18,23 +19,7 @@ namespace {
 
 using std::chrono::milliseconds;
 
-std::shared_ptr<io::Recording> labRecording(double seconds) {
-  sim::SimulatedScanner scanner(sim::World::builtin("lab"), sim::RobotPath::builtinFor("lab"));
-  const sim::BeamGeometry g;
-  auto rec = std::make_shared<io::Recording>();
-  rec->format = "memory";
-  rec->path = "simulated lab";
-  const auto n = static_cast<uint64_t>(seconds / g.scan_period) + 1;
-  for (uint64_t k = 0; k < n; ++k) {
-    sim::SimulatedScan s = scanner.scan(k, g);
-    io::RecordedScan r;
-    r.scan = std::move(s.scan);
-    r.truth = s.truth;
-    r.odometry = s.odometry;
-    rec->scans.push_back(std::move(r));
-  }
-  return rec;
-}
+using testing::labRecording;
 
 double distanceToSegment(double px, double py, const sim::Segment& s) {
   const double dx = s.x1 - s.x0, dy = s.y1 - s.y0;
