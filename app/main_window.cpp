@@ -731,12 +731,12 @@ void MainWindow::updateMapping(const session::Snapshot& s) {
   mapper_label_->setToolTip(
       tr("Map updates: %1 (the map is updated after the robot moved or turned enough)\n"
          "Poor matches: %2, of which %3 recovered by the correlative search\n"
-         "Degenerate scans (featureless along one direction): %4\n"
+         "Scans featureless along one direction (pose there from the motion prior): %4\n"
          "Last match score: %5")
           .arg(m.map_updates)
           .arg(m.poor_matches)
           .arg(m.recoveries)
-          .arg(m.degenerate)
+          .arg(m.unobservable)
           .arg(m.last_score, 0, 'f', 2));
   setStyleIfChanged(mapper_label_,
                     m.poor_matches > m.recoveries ? QStringLiteral("color: #e0a83c;") : QString());

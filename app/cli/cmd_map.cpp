@@ -302,9 +302,9 @@ int runMap(const std::vector<std::string>& argv) {
                 odo_source.c_str(), pf->memoryBytes() / 1048576.0);
   } else if (hector) {
     const auto& st = hector->stats();
-    std::printf(" map_updates=%llu poor_matches=%llu recoveries=%llu degenerate=%llu unobservable=%llu",
+    std::printf(" map_updates=%llu poor_matches=%llu recoveries=%llu unobservable=%llu",
                 static_cast<unsigned long long>(st.map_updates), static_cast<unsigned long long>(st.poor_matches),
-                static_cast<unsigned long long>(st.recoveries), static_cast<unsigned long long>(st.degenerate),
+                static_cast<unsigned long long>(st.recoveries),
                 static_cast<unsigned long long>(st.unobservable));
   } else {
     const auto& st = odo->stats();

@@ -36,6 +36,7 @@ Pose2D HectorMapper::gaussNewton(const OccupancyGrid& g, const std::vector<doubl
       const double m = g.interpolate(g.toMapX(wx), g.toMapY(wy), &dx, &dy);
       dx *= inv_res;  // per metre
       dy *= inv_res;
+      if (project && sparse_[k]) continue;  // texture, not structure (see computeNormals)
       if (project && (nx_[k] != 0.0 || ny_[k] != 0.0)) {
         const double wnx = c * nx_[k] - s * ny_[k], wny = s * nx_[k] + c * ny_[k];
         const double along = dx * wnx + dy * wny;
@@ -73,10 +74,12 @@ void HectorMapper::computeNormals(const std::vector<double>& px, const std::vect
   // 12 mm noise makes the direction between adjacent points (1 cm apart near the robot) random,
   // so the neighbourhood must span at least kMinSpan. Where a wall is seen at a grazing angle the
   // points are far apart; then the two neighbours, if collinear, define it.
-  constexpr double kRadius = 0.3, kMinSpan = 0.15, kMaxFlatness = 0.05, kFarGap = 2.0;
+  constexpr double kRadius = 0.3, kRadiusPerMetre = 0.03, kMinSpan = 0.15, kMaxFlatness = 0.05, kFarGap = 2.0,
+                   kDenseGap = 0.1;
   const std::size_t n = px.size();
   nx_.assign(n, 0.0);
   ny_.assign(n, 0.0);
+  sparse_.assign(n, 0);
   // Prefix sums of the moments make each window's line fit O(1).
   std::vector<double> sx(n + 1, 0), sy(n + 1, 0), sxx(n + 1, 0), sxy(n + 1, 0), syy(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -86,13 +89,15 @@ void HectorMapper::computeNormals(const std::vector<double>& px, const std::vect
     sxy[i + 1] = sxy[i] + px[i] * py[i];
     syy[i + 1] = syy[i] + py[i] * py[i];
   }
-  const double r2 = kRadius * kRadius;
   auto d2 = [&](std::size_t a, std::size_t b) {
     const double dx = px[a] - px[b], dy = py[a] - py[b];
     return dx * dx + dy * dy;
   };
   std::size_t lo = 0, hi = 0;
   for (std::size_t k = 0; k < n; ++k) {
+    // Far points are sparse: the radius grows with range (3 cm per metre, +-3 beams at 0.5 deg).
+    const double radius = std::max(kRadius, kRadiusPerMetre * std::hypot(px[k], py[k]));
+    const double r2 = radius * radius;
     // The window [lo, hi] of consecutive points within kRadius of point k (two pointers: it
     // moves forward with k; a jump in range shrinks it to k itself).
     if (lo > k) lo = k;
@@ -138,6 +143,14 @@ void HectorMapper::computeNormals(const std::vector<double>& px, const std::vect
     nx_[k] = -ay / len;
     ny_[k] = ax / len;
   }
+  // A point without a surface whose nearer neighbour is farther than kDenseGap is "sparse".
+  for (std::size_t k = 0; k < n; ++k) {
+    if (nx_[k] != 0.0 || ny_[k] != 0.0) continue;
+    double nearest = 1e9;
+    if (k > 0) nearest = std::min(nearest, std::sqrt(d2(k - 1, k)));
+    if (k + 1 < n) nearest = std::min(nearest, std::sqrt(d2(k + 1, k)));
+    sparse_[k] = nearest > kDenseGap ? 1 : 0;
+  }
 }
 
 double HectorMapper::translationalConditioning(const std::vector<double>& px, const std::vector<double>& py,
@@ -148,7 +161,11 @@ double HectorMapper::translationalConditioning(const std::vector<double>& px, co
   for (std::size_t k = 0; k < px.size(); ++k) {
     double dx, dy;
     g.interpolate(g.toMapX(pose.x + c * px[k] - s * py[k]), g.toMapY(pose.y + s * px[k] + c * py[k]), &dx, &dy);
-    double gx = dx, gy = dy;  // points off any surface (legs, corners) constrain every direction
+    // Sparse points on no fitted surface (far along a wall seen at a grazing angle) are left out:
+    // their full gradient is the cell texture along the wall. Dense ones (corners, legs, short
+    // faces such as door jambs) constrain every direction.
+    if (sparse_[k]) continue;
+    double gx = dx, gy = dy;
     if (nx_[k] != 0.0 || ny_[k] != 0.0) {
       const double wnx = c * nx_[k] - s * ny_[k], wny = s * nx_[k] + c * ny_[k];
       const double along = dx * wnx + dy * wny;
@@ -240,6 +257,69 @@ Pose2D HectorMapper::correlativeSearch(const std::vector<double>& px, const std:
   return best_pose;
 }
 
+namespace {
+
+// Least-squares slopes (per second) of x, y and the heading over `poses[first..]`, headings
+// unwrapped to the newest; `mid_heading` receives the mean heading. False when the stamps span
+// no time.
+struct Slopes {
+  double vx = 0, vy = 0, w = 0, mid_heading = 0;
+};
+template <typename Poses>
+bool fitSlopes(const Poses& poses, std::size_t first, Slopes* out) {
+  const auto& last = poses.back();
+  const std::size_t n = poses.size() - first;
+  if (n < 2) return false;
+  double st = 0, sx = 0, sy = 0, sa = 0;
+  for (std::size_t i = first; i < poses.size(); ++i) {
+    st += poses[i].stamp - last.stamp;
+    sx += poses[i].pose.x;
+    sy += poses[i].pose.y;
+    sa += last.pose.theta + normalizeAngle(poses[i].pose.theta - last.pose.theta);
+  }
+  st /= n, sx /= n, sy /= n, sa /= n;
+  double stt = 0, stx = 0, sty = 0, sta = 0;
+  for (std::size_t i = first; i < poses.size(); ++i) {
+    const double t = poses[i].stamp - last.stamp - st;
+    const double th = last.pose.theta + normalizeAngle(poses[i].pose.theta - last.pose.theta);
+    stt += t * t;
+    stx += t * (poses[i].pose.x - sx);
+    sty += t * (poses[i].pose.y - sy);
+    sta += t * (th - sa);
+  }
+  if (stt < 1e-12) return false;
+  *out = {stx / stt, sty / stt, sta / stt, sa};
+  return true;
+}
+
+}  // namespace
+
+Pose2D HectorMapper::estimatedVelocity() const {
+  // Least-squares lines through the window's poses: one scan's match noise moves a slope by ~1/N
+  // of what it moves a plain difference, so the constant-velocity prior does not random-walk
+  // where the scans constrain nothing (along a featureless corridor). The turn rate, which every
+  // scan with walls constrains, comes from a shorter window: robots turn more abruptly than
+  // they change speed (the MIT CSAIL log turns by up to 20 deg between scans).
+  if (history_.size() < 2) return {};
+  const auto& last = history_.back();
+  auto firstWithin = [&](double window) {
+    std::size_t first = history_.size() - 2;  // always the last two
+    while (first > 0 && last.stamp - history_[first - 1].stamp <= window + 1e-9) --first;
+    return first;
+  };
+  Slopes lin, ang;
+  if (!fitSlopes(history_, firstWithin(options_.velocity_window), &lin) ||
+      !fitSlopes(history_, firstWithin(options_.angular_velocity_window), &ang)) {
+    // No usable stamps (all equal): the last inter-scan motion per nominal scan period.
+    const Pose2D d = history_[history_.size() - 2].pose.inverse().compose(last.pose);
+    return {d.x / 0.02, d.y / 0.02, d.theta / 0.02};
+  }
+  // The fitted world velocity is that of the window's middle: turn it into the robot frame of
+  // that moment, so that composing it onto the newest pose follows an arc.
+  const double c = std::cos(lin.mid_heading), s = std::sin(lin.mid_heading);
+  return {c * lin.vx + s * lin.vy, -s * lin.vx + c * lin.vy, ang.w};
+}
+
 Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>& odometry) {
   ++stats_.scans;
   std::vector<double> px, py;
@@ -263,14 +343,12 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
     prior = pose_.compose(last_odometry_->inverse().compose(*odometry));
     odometry_prior_ = true;
   } else if (options_.constant_velocity_prior && stats_.scans > 2) {
-    Pose2D delta = previous_pose_.inverse().compose(pose_);
-    // Scale the last motion to this scan's interval and clamp it to a plausible speed.
-    const double dt_prev = stamp_ - previous_stamp_, dt = scan.stamp - stamp_;
-    const double period = scan.scan_time > 0 ? scan.scan_time : 0.02;
-    const double k = dt_prev > 1e-6 && dt > 1e-6 ? std::clamp(dt / dt_prev, 0.0, 4.0) : 1.0;
-    delta.x *= k, delta.y *= k, delta.theta *= k;
-    const double interval = dt > 1e-6 ? dt : period;
-    const double lin = std::hypot(delta.x, delta.y) / interval, ang = std::abs(delta.theta) / interval;
+    const double dt = scan.stamp - stamp_;
+    const double interval = dt > 1e-6 ? dt : (scan.scan_time > 0 ? scan.scan_time : 0.02);
+    const Pose2D v = estimatedVelocity();  // robot frame: m/s, m/s, rad/s
+    Pose2D delta{v.x * interval, v.y * interval, v.theta * interval};
+    // Clamp it to a plausible speed.
+    const double lin = std::hypot(v.x, v.y), ang = std::abs(v.theta);
     if (lin > options_.max_velocity_linear) {
       const double f = options_.max_velocity_linear / lin;
       delta.x *= f, delta.y *= f;
@@ -282,18 +360,18 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
 
   Pose2D estimate = prior;
   if (have_map_ && px.size() >= 10) {
-    project_ = false;
+    // With normal projection the map's gradient at each point counts only along the point's
+    // surface normal (and sparse points on no surface not at all), so that the cell texture along
+    // a wall exerts no pull along it; where the scan then constrains one direction not at all (a
+    // corridor with no end in range), the pose along it is the motion prior's, so that no noise
+    // feeds back into the constant-velocity prior ("solution remapping", Zhang et al., ICRA 2016).
+    project_ = options_.normal_projection;
     estimate = match(px, py, prior);
     double wx = 0, wy = 0;
-    // Judged at the prior: a plain match may already have slid along the weak direction to where
-    // some structure is (the corner the robot just left), where it would look well conditioned.
-    const double cond = options_.normal_projection ? translationalConditioning(px, py, prior, &wx, &wy) : 1.0;
-    if (cond < options_.degeneracy_ratio) {
-      // Featureless along one direction: let the motion prior, not the map's texture, decide it.
-      project_ = true;
-      estimate = match(px, py, prior);
-      project_ = false;
-      ++stats_.degenerate;
+    if (project_) {
+      // Judged at the prior: the match may already have slid along the weak direction to where
+      // some structure is (the corner the robot just left), where it would look well conditioned.
+      const double cond = translationalConditioning(px, py, prior, &wx, &wy);
       if (cond < options_.unobservable_ratio) {
         const double along = (estimate.x - prior.x) * wx + (estimate.y - prior.y) * wy;
         estimate.x -= along * wx;
@@ -301,6 +379,7 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
         ++stats_.unobservable;
       }
     }
+    project_ = false;
     double s = score(px, py, estimate);
     if (options_.recovery_enabled) {
       const double jump = std::hypot(estimate.x - prior.x, estimate.y - prior.y);
@@ -310,7 +389,9 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
       if (implausible || low) {
         ++stats_.poor_matches;
         const Pose2D coarse = correlativeSearch(px, py, prior);
+        project_ = options_.normal_projection;
         const Pose2D refined = match(px, py, coarse, coarse);
+        project_ = false;
         const double rs = score(px, py, refined);
         // The recovered pose must lie within the searched window (plus a little refinement).
         const bool refined_ok =
@@ -334,10 +415,14 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
       typical_score_ = 0.95 * typical_score_ + 0.05 * s;
     }
   }
-  previous_pose_ = pose_;
   pose_ = estimate;
-  previous_stamp_ = stamp_;
   stamp_ = scan.stamp;
+  history_.push_back({scan.stamp, pose_});
+  // Keep the poses of the velocity windows, and always the last two.
+  const double window = std::max(options_.velocity_window, options_.angular_velocity_window);
+  while (history_.size() > 2 && history_.back().stamp - history_[1].stamp > window + 1e-9) {
+    history_.pop_front();
+  }
 
   // Map update after enough motion (always for the first scan).
   const double moved = std::hypot(pose_.x - last_update_pose_.x, pose_.y - last_update_pose_.y);

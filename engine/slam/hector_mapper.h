@@ -1,5 +1,6 @@
 #pragma once
 
+#include <deque>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -17,8 +18,7 @@ struct HectorStats {
   uint64_t map_updates = 0;
   uint64_t poor_matches = 0;  // matches judged poor (low score or implausible jump)
   uint64_t recoveries = 0;    // poor matches the correlative search improved
-  uint64_t degenerate = 0;    // scans matched with normal projection (featureless along a direction)
-  uint64_t unobservable = 0;  // ... of them with a direction the scan says nothing about
+  uint64_t unobservable = 0;  // scans with a direction they say nothing about (see normal_projection)
   double last_score = 0;      // mean occupancy at the scan endpoints after the match (0..1)
 };
 
@@ -61,16 +61,23 @@ class HectorMapper {
   // Unit surface normals of the scan points (laser frame) from their neighbours; (0, 0) where the
   // neighbourhood gives no surface.
   void computeNormals(const std::vector<double>& px, const std::vector<double>& py);
-  bool project_ = false;  // match() projects gradients on the normals (degenerate scans only)
+  bool project_ = false;  // match() projects gradients on the normals (options.normal_projection)
   bool odometry_prior_ = false;  // the current scan's prior comes from odometry
   std::vector<double> nx_, ny_;  // normals of the scan being processed (match() uses them)
+  std::vector<char> sparse_;     // 1: no normal and no neighbour within kDenseGap
+  // Velocity (robot frame; m/s, m/s, rad/s) of the poses in the last velocity_window seconds.
+  Pose2D estimatedVelocity() const;
   Pose2D correlativeSearch(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& prior) const;
 
   const HectorOptions options_;
   std::vector<std::unique_ptr<OccupancyGrid>> levels_;
   Pose2D pose_;
-  Pose2D previous_pose_;
-  double previous_stamp_ = 0, stamp_ = 0;
+  double stamp_ = 0;
+  struct StampedPose {
+    double stamp;
+    Pose2D pose;
+  };
+  std::deque<StampedPose> history_;  // the estimates of the velocity window
   Pose2D last_update_pose_;
   std::optional<Pose2D> last_odometry_;
   bool have_map_ = false;

@@ -33,6 +33,8 @@ Status validate(const HectorOptions& o) {
     return bad("iterations_fine", "must be 1..50");
   if (o.iterations_coarse < 1 || o.iterations_coarse > 50)
     return bad("iterations_coarse", "must be 1..50");
+  if (!(o.velocity_window >= 0)) return bad("velocity_window", "must be >= 0");
+  if (!(o.angular_velocity_window >= 0)) return bad("angular_velocity_window", "must be >= 0");
   if (!(o.max_velocity_linear > 0)) return bad("max_velocity_linear", "must be > 0");
   if (!(o.max_velocity_angular > 0)) return bad("max_velocity_angular", "must be > 0");
   if (!(o.recovery_score_ratio > 0 && o.recovery_score_ratio <= 1))
@@ -50,8 +52,6 @@ Status validate(const HectorOptions& o) {
     return bad("odometry_prior_weight_linear", "must be >= 0");
   if (!(o.odometry_prior_weight_angular >= 0))
     return bad("odometry_prior_weight_angular", "must be >= 0");
-  if (!(o.degeneracy_ratio >= 0 && o.degeneracy_ratio <= 1))
-    return bad("degeneracy_ratio", "must be 0..1");
   if (!(o.unobservable_ratio >= 0 && o.unobservable_ratio <= 1))
     return bad("unobservable_ratio", "must be 0..1");
   if (!(o.max_map_cells >= 1e4)) return bad("max_map_cells", "must be >= 10000");
@@ -79,6 +79,9 @@ Result<HectorOptions> parseHectorOptions(const std::string& text) {
       {"use_odometry", [&](const YAML::Node& n) { o.use_odometry = n.as<bool>(); }},
       {"constant_velocity_prior",
        [&](const YAML::Node& n) { o.constant_velocity_prior = n.as<bool>(); }},
+      {"velocity_window", [&](const YAML::Node& n) { o.velocity_window = n.as<double>(); }},
+      {"angular_velocity_window",
+       [&](const YAML::Node& n) { o.angular_velocity_window = n.as<double>(); }},
       {"max_velocity_linear", [&](const YAML::Node& n) { o.max_velocity_linear = n.as<double>(); }},
       {"max_velocity_angular",
        [&](const YAML::Node& n) { o.max_velocity_angular = n.as<double>(); }},
@@ -102,7 +105,6 @@ Result<HectorOptions> parseHectorOptions(const std::string& text) {
        [&](const YAML::Node& n) { o.odometry_prior_weight_angular = n.as<double>(); }},
       {"max_map_cells", [&](const YAML::Node& n) { o.max_map_cells = n.as<double>(); }},
       {"normal_projection", [&](const YAML::Node& n) { o.normal_projection = n.as<bool>(); }},
-      {"degeneracy_ratio", [&](const YAML::Node& n) { o.degeneracy_ratio = n.as<double>(); }},
       {"unobservable_ratio", [&](const YAML::Node& n) { o.unobservable_ratio = n.as<double>(); }},
       {"endpoint_connect_distance",
        [&](const YAML::Node& n) { o.endpoint_connect_distance = n.as<double>(); }},

@@ -23,6 +23,12 @@ struct HectorOptions {
   bool use_odometry = false;  // use the recording's odometry as the prior
   // Motion prior without odometry: continue the last inter-scan motion (true) or stay (false).
   bool constant_velocity_prior = true;
+  // The velocity it continues is the least-squares slope of the estimates of the last
+  // velocity_window seconds (at least the last two scans): a plain difference of the last two
+  // feeds each match's noise back into the next prior, which random-walks along a featureless
+  // corridor.
+  double velocity_window = 1.0;  // s, for the linear velocity
+  double angular_velocity_window = 0.0;  // s, for the turn rate (0: the last two scans)
   // The motion the prior continues is clamped to these (m/s, rad/s): one bad match must not become
   // a velocity that carries the estimate away where the scans cannot correct it.
   double max_velocity_linear = 2.0;
@@ -53,18 +59,16 @@ struct HectorOptions {
   // The grid stops growing beyond this many cells per level (a runaway estimate must not eat the
   // machine's memory); 64 M cells = 400 m x 400 m at 0.05 m.
   double max_map_cells = 64e6;
-  // For scans that constrain one direction poorly (translational conditioning below
-  // degeneracy_ratio, as in a featureless corridor), project each point's map gradient onto the
-  // surface normal fitted to its scan neighbours (as point-to-line ICP does), so that the map's
-  // cell-level texture along the walls exerts no pull along them, and below unobservable_ratio
-  // keep the motion prior's pose along the weak direction. Off by default: on the simulated
-  // corridor ring it fixed the legs whose end walls are in range but made the unobservable legs
-  // jumpier (see README, "Mapping accuracy"), and it costs ~20% speed.
-  bool normal_projection = false;
-  double degeneracy_ratio = 0.01;
-  // Below this conditioning the weak direction carries no information at all (a corridor with no
-  // end in range): the pose along it is the motion prior's, so that no noise feeds back into the
-  // constant-velocity prior ("solution remapping", Zhang et al., ICRA 2016).
+  // Project each point's map gradient onto the surface normal fitted to its scan neighbours (as
+  // point-to-line ICP does) and leave out sparse points on no surface, so that the map's
+  // cell-level texture along a wall exerts no pull along it; where the scan's surfaces then
+  // constrain one direction not at all (translational conditioning below unobservable_ratio: a
+  // corridor with no end in range) the pose along it is the motion prior's ("solution
+  // remapping", Zhang et al., ICRA 2016). Plain hector_mapping matching when false: on the
+  // simulated corridor ring the texture pins the estimate (161 mm mean error against 8 mm).
+  bool normal_projection = true;
+  // lambda_min / lambda_max of the translational information below which a direction counts as
+  // unobservable: ~1e-4 along a bare corridor, 5e-3..5e-2 with its end wall 10-17 m ahead.
   double unobservable_ratio = 0.003;
   // Neighbouring endpoints closer than this are joined by an occupied line in the map (m; 0 off).
   double endpoint_connect_distance = 0.3;

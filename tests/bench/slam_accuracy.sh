@@ -2,6 +2,7 @@
 # Accuracy of the mappers on simulated runs with ground truth, scored with the Kuemmerle relations
 # metric (../shared/tools/slam_score.py, relations 1 s apart). Prints one row per run.
 # usage: tests/bench/slam_accuracy.sh [BUILD_DIR] [OUT_DIR]   (takes a few minutes)
+# LIDARMAP_MAP_OPTIONS=FILE.yaml maps with those Hector options instead of the defaults.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:-$here/build}
@@ -24,7 +25,7 @@ for r in "${runs[@]}"; do
   bag=$out/$name.bag
   [ -f "$bag" ] || "$cli" simulate --world "$world" --freq "$hz" --res "$res" --no-telegrams --out "$bag" > /dev/null
   "$cli" truth --input "$bag" --relations "$out/$name.rel" > /dev/null
-  result=$("$cli" map --input "$bag" --trajectory "$out/$name.traj" --map "$out/$name.yaml")
+  result=$("$cli" map --input "$bag" ${LIDARMAP_MAP_OPTIONS:+--options "$LIDARMAP_MAP_OPTIONS"} --trajectory "$out/$name.traj" --map "$out/$name.yaml")
   s=$(python3 "$score" "$out/$name.traj" "$out/$name.rel" --json)
   python3 - "$name" "$hz" "$result" "$s" <<'PY'
 import json, sys, re

@@ -5,6 +5,7 @@
 #include "sim/simulated_scanner.h"
 #include "testing/temp_dir.h"
 
+#include <cstdio>
 #include <fstream>
 
 namespace lidarmap::slam {
@@ -54,6 +55,40 @@ TEST(HectorMapper, TracksASimulatedRunAndIsDeterministic) {
   EXPECT_EQ(pa.y, pb.y);
   EXPECT_EQ(pa.theta, pb.theta);
   EXPECT_EQ(a.map(0).toPercent(), b.map(0).toPercent());
+}
+
+// Drives 12 m down a bare corridor 80 m long, past two cabinets 2-3 m from the start: once they
+// have left the field of view (after ~3.5 m) nothing in range says where along the corridor the
+// robot is. Plain Gauss-Newton on the grid lets the cells' texture along the walls pin the estimate,
+// so it stalls; with normal projection the pose along the corridor follows the
+// constant-velocity prior and keeps up with the robot.
+double corridorDriveError(bool normal_projection) {
+  sim::World w;
+  w.addRectangle(-1.0, -1.0, 80.0, 2.0);
+  w.addRectangle(2.0, 0.7, 0.9, 0.3);
+  w.addRectangle(2.0, -1.0, 0.9, 0.3);
+  sim::SimulatedScanner sc(w, sim::RobotPath({{0.0, 0.0}, {12.0, 0.0}}, 0.4, 0.8, false, 0.0));
+  sim::BeamGeometry g;
+  HectorOptions o;
+  o.normal_projection = normal_projection;
+  HectorMapper m(o);
+  Pose2D p;
+  sim::SimulatedScan s;
+  for (uint64_t k = 0; k < 1500; ++k) {  // 30 s at 50 Hz: 12 m
+    s = sc.scan(k, g);
+    p = m.process(s.scan);
+  }
+  EXPECT_NEAR(p.y, s.truth.y, 0.05);
+  EXPECT_NEAR(p.theta, s.truth.theta, degToRad(1.0));
+  return std::abs(p.x - s.truth.x);
+}
+
+TEST(HectorMapper, KeepsUpAlongAFeaturelessCorridor) {
+  const double projected = corridorDriveError(true);
+  const double plain = corridorDriveError(false);
+  std::printf("corridor drive: along-track error %.3f m projected, %.3f m plain\n", projected, plain);
+  EXPECT_LT(projected, 0.6) << "plain: " << plain;  // 5% of the 12 m
+  EXPECT_GT(plain, 2.0) << "projected: " << projected;  // the stall the projection prevents
 }
 
 TEST(HectorMapper, RecoversFromALargeTurnBetweenScans) {
