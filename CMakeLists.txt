@@ -38,6 +38,9 @@ if(LIDARMAP_BUILD_GUI)
   add_subdirectory(widgets)
 endif()
 add_subdirectory(app)
+if(LIDARMAP_BUILD_GUI)
+  add_subdirectory(resources)  # the icon, the .desktop entry, the demo data
+endif()
 
 if(LIDARMAP_BUILD_TESTS)
   enable_testing()
@@ -45,3 +48,4 @@ if(LIDARMAP_BUILD_TESTS)
 endif()
 
 install(FILES README.md DESTINATION share/doc/lidarmap)
+include(installer/packaging.cmake)  # the Debian package (cpack -G DEB)

@@ -13,7 +13,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libopencv-dev
   libgtest-dev libbenchmark-dev
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libstd-msgs-dev libgeometry-msgs-dev
-  dpkg-dev fakeroot file
+  dpkg-dev fakeroot file desktop-file-utils
 )
 if [ "$mode" = test ]; then
   packages+=(xvfb xauth libgl1-mesa-dri x11-apps imagemagick clang libclang-rt-14-dev python3-rosbag python3-sensor-msgs)
