@@ -6,9 +6,11 @@ if(LIDARMAP_BUILD_GUI)
 # library so that GUI tests can drive the real main window.
 file(GLOB APP_GUI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 list(FILTER APP_GUI_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+find_package(Qt5 5.15 REQUIRED COMPONENTS Charts)  # the Sensor quality dock's charts
 add_library(lidarmap_app STATIC ${APP_GUI_SOURCES})
 target_include_directories(lidarmap_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lidarmap_app PUBLIC lidarmap_widgets lidarmap_engine Qt5::Widgets Qt5::Concurrent)
+target_link_libraries(lidarmap_app PUBLIC lidarmap_widgets lidarmap_engine Qt5::Widgets Qt5::Concurrent
+  Qt5::Charts)
 
 add_executable(lidarmap main.cpp)
 target_link_libraries(lidarmap PRIVATE lidarmap_app)

@@ -26,6 +26,7 @@
 #include "elided_label.h"
 #include "map_view.h"
 #include "scan_view.h"
+#include "sensor_quality_panel.h"
 #include "sim/world.h"
 #include "theme.h"
 
@@ -103,6 +104,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   createConnectionBar();
   createScanDock();
   createCostmapDock();
+  createSensorQualityDock();
   createStatusBar();
 
   worker_thread_.setObjectName(QStringLiteral("mapping worker"));
@@ -386,6 +388,28 @@ void MainWindow::createCostmapDock() {
   QAction* show = costmap_dock_->toggleViewAction();
   show->setText(tr("&Costmap Panel"));
   show->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_M));
+  if (QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"))) {
+    view->addAction(show);
+  }
+}
+
+void MainWindow::createSensorQualityDock() {
+  sensor_quality_dock_ = new QDockWidget(tr("Sensor quality"), this);
+  sensor_quality_dock_->setObjectName(QStringLiteral("sensorQualityDock"));
+  sensor_quality_dock_->setAllowedAreas(Qt::AllDockWidgetAreas);
+  sensor_quality_dock_->setFeatures(QDockWidget::DockWidgetMovable |
+                                    QDockWidget::DockWidgetFloatable |
+                                    QDockWidget::DockWidgetClosable);
+  sensor_quality_panel_ = new SensorQualityPanel(sensor_quality_dock_);
+  sensor_quality_panel_->setObjectName(QStringLiteral("sensorQualityPanel"));
+  sensor_quality_dock_->setWidget(sensor_quality_panel_);
+  // A tab behind the Costmap dock: it is for the sensor check, not for everyday mapping.
+  addDockWidget(Qt::RightDockWidgetArea, sensor_quality_dock_);
+  tabifyDockWidget(costmap_dock_, sensor_quality_dock_);
+  costmap_dock_->raise();
+  QAction* show = sensor_quality_dock_->toggleViewAction();
+  show->setText(tr("Sensor &Quality Panel"));
+  show->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_R));
   if (QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"))) {
     view->addAction(show);
   }
@@ -682,6 +706,7 @@ void MainWindow::onSnapshot(std::shared_ptr<const session::Snapshot> snapshot) {
   map_view_->setFootprint(s.footprint);
   map_view_->setObjects(s.objects);
   costmap_panel_->showSnapshot(s);
+  sensor_quality_panel_->showSnapshot(s);
   if (s.has_pose) {
     const Pose2D& shown = map_view_->pose();
     if (!map_view_->hasPose() || shown.x != s.pose.x || shown.y != s.pose.y ||

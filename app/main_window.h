@@ -26,6 +26,7 @@ class ScanView;
 namespace lidarmap::app {
 
 class CostmapPanel;
+class SensorQualityPanel;
 class ElidedLabel;
 
 struct MainWindowOptions {
@@ -63,6 +64,8 @@ class MainWindow : public QMainWindow {
   QDockWidget* scanDock() const { return scan_dock_; }
   QDockWidget* costmapDock() const { return costmap_dock_; }
   CostmapPanel* costmapPanel() const { return costmap_panel_; }
+  QDockWidget* sensorQualityDock() const { return sensor_quality_dock_; }
+  SensorQualityPanel* sensorQualityPanel() const { return sensor_quality_panel_; }
   // The status bar's texts, as the user sees them.
   QString stateText() const;
   QString sourceText() const;  // the whole text, also where the status bar shows it shortened
@@ -122,6 +125,7 @@ class MainWindow : public QMainWindow {
   void createConnectionBar();
   void createScanDock();
   void createCostmapDock();
+  void createSensorQualityDock();
   void createStatusBar();
   void updateStatus(const session::Snapshot& s);
   void updateMapping(const session::Snapshot& s);
@@ -139,6 +143,8 @@ class MainWindow : public QMainWindow {
   QDockWidget* scan_dock_ = nullptr;
   QDockWidget* costmap_dock_ = nullptr;
   CostmapPanel* costmap_panel_ = nullptr;
+  QDockWidget* sensor_quality_dock_ = nullptr;
+  SensorQualityPanel* sensor_quality_panel_ = nullptr;
   QComboBox* source_box_ = nullptr;
   QComboBox* world_box_ = nullptr;
   QComboBox* speed_box_ = nullptr;

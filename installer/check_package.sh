@@ -42,6 +42,11 @@ if grep -Ev '^\./(usr/(bin|share)(/.*)?|usr/?|)$' "$tmp/contents" | grep -q .; t
   fail "unexpected paths: $(grep -Ev '^\./(usr/(bin|share)(/.*)?|usr/?|)$' "$tmp/contents" | head -3)"
 fi
 [ "$(ls "$root/usr/bin" | sort | tr '\n' ' ')" = "lidarmap lidarmap-cli " ] || fail "usr/bin holds $(ls "$root/usr/bin")"
+# The programs must not refer to the source or build tree (data paths, RPATHs).
+src=$(cd "$(dirname "$0")/.." && pwd)
+for f in "$root"/usr/bin/*; do
+  if grep -a -q -F -e "$src/" -e "$build/" "$f"; then fail "$(basename "$f") refers to $src or $build"; fi
+done
 
 desktop=$root/usr/share/applications/lidarmap.desktop
 [ -f "$desktop" ] || fail "no usr/share/applications/lidarmap.desktop"

@@ -1,7 +1,7 @@
 // Renders the application's SVG icon as a square PNG, for the hicolor sizes that desktops
 // without SVG support look up. Build-time tool: render_icon IN.svg OUT.png SIZE
-#include <QGuiApplication>
 #include <QFile>
+#include <QGuiApplication>
 #include <QImage>
 #include <QPainter>
 #include <QSvgRenderer>

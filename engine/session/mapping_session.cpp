@@ -144,6 +144,10 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
     if (mapper_) perceive(*scan, trajectory_.back().pose, *next);
     next->scan = std::make_shared<const LaserScan>(std::move(*scan));
     next->scan_index = total_scans_;
+    recent_scans_.push_back(next->scan);
+    if (recent_scans_.size() > kRecentScans) recent_scans_.pop_front();
+    next->recent_scans =
+        std::make_shared<const ScanList>(recent_scans_.begin(), recent_scans_.end());
   }
   next->dropped = status.dropped;
   next->source_status = std::move(status);

@@ -134,6 +134,7 @@ class MappingSession {
   bool finished_ = false;
   uint64_t total_scans_ = 0;
   std::deque<Clock::time_point> recent_;  // arrival times within the rate window
+  std::deque<std::shared_ptr<const LaserScan>> recent_scans_;  // the snapshot's recent_scans
   Clock::time_point started_at_{};
 
   // Mapping state (worker thread).

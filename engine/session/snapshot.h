@@ -23,6 +23,17 @@ inline std::shared_ptr<const std::vector<Pose2D>> emptyTrajectory() {
   return empty;
 }
 
+// How many of the latest scans a snapshot carries (Snapshot::recent_scans): 2.56 s at 50 Hz.
+inline constexpr std::size_t kRecentScans = 128;
+
+using ScanList = std::vector<std::shared_ptr<const LaserScan>>;
+
+// The shared empty scan list.
+inline std::shared_ptr<const ScanList> emptyScanList() {
+  static const auto empty = std::make_shared<const ScanList>();
+  return empty;
+}
+
 // Where a recording being replayed is (seconds from its first scan).
 struct ReplayStatus {
   bool active = false;    // the source is a recording player
@@ -45,6 +56,11 @@ struct Snapshot {
   // when a new scan arrived, so `scan.get()` identifies it.
   std::shared_ptr<const LaserScan> scan;
   uint64_t scan_index = 0;  // 1-based number of `scan` in this session (0: none)
+  // The latest scans, oldest first, at most kRecentScans, the last one being `scan`: element k
+  // of n is scan number scan_index - (n - 1 - k). A viewer that sees only some snapshots (the
+  // GUI gets at most 30 a second) still gets every scan, unless it misses more than
+  // kRecentScans in a row, which it can tell from scan_index. Never null.
+  std::shared_ptr<const ScanList> recent_scans = emptyScanList();
 
   SourceStatus source_status;  // as the source reported it at the last step
   std::string source;          // the source's description, e.g. "LMS100 at 192.168.0.1:2111"

@@ -220,6 +220,31 @@ TEST(MappingSession, MappingOffLeavesTheMapOut) {
   EXPECT_NE(map.error().find("mapping is off"), std::string::npos);
 }
 
+TEST(MappingSession, SnapshotsCarryTheLatestScansInOrder) {
+  SessionOptions o;
+  o.mapping = false;
+  const auto rec = labRecording(4.0);  // 201 scans, more than kRecentScans
+  ASSERT_GT(rec->scans.size(), kRecentScans);
+  MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0), o);
+  EXPECT_TRUE(session.snapshot()->recent_scans->empty());
+  ASSERT_TRUE(session.start());
+  std::size_t checked = 0;
+  for (int i = 0; i < 100000 && !session.finished(); ++i) {
+    if (!session.step(milliseconds(50))) continue;
+    const auto snap = session.snapshot();
+    const ScanList& recent = *snap->recent_scans;
+    ASSERT_EQ(recent.size(), std::min<std::size_t>(snap->scan_index, kRecentScans));
+    ASSERT_EQ(recent.back(), snap->scan);
+    // Element k is scan number scan_index - (n - 1 - k), i.e. recording scan scan_index - n + k.
+    for (std::size_t k = 0; k < recent.size(); ++k) {
+      const std::size_t number = snap->scan_index - recent.size() + k;  // 0-based
+      ASSERT_EQ(recent[k]->stamp, rec->scans[number].scan.stamp) << "k " << k;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, rec->scans.size());
+}
+
 TEST(MappingSession, InvalidMapperOptionsFailTheStart) {
   SessionOptions o;
   o.hector.map_resolution = 5.0;
