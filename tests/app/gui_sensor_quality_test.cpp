@@ -222,6 +222,48 @@ class GuiSensorQualityTest : public QObject {
     }
   }
 
+  // Live: the built-in emulator streams the wall world at 50 Hz (real time); the dock takes
+  // every scan in order, none skipped, and its RMSE is the engine's and in the datasheet's range.
+  void liveEmulatorWallTakesEveryScan() {
+    MainWindowOptions o;
+    o.world = QStringLiteral("wall");
+    MainWindow w(o);  // connects to the built-in emulator at start
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.sensorQualityDock()->raise();
+    SensorQualityPanel* panel = w.sensorQualityPanel();
+    panel->setMeanScans(5);
+    QTRY_VERIFY_WITH_TIMEOUT(panel->rawSeries().size() >= 150, 20000);  // 3 s of scans
+    const auto snap = w.lastSnapshot();
+    const std::vector<SensorQualityPanel::Point> raw = panel->rawSeries();
+    QCOMPARE(panel->skippedScans(), uint64_t(0));
+    for (std::size_t k = 1; k < raw.size(); ++k) {
+      QCOMPARE(raw[k].scan_index, raw[k - 1].scan_index + 1);  // every scan, in order
+      QVERIFY(raw[k].t > raw[k - 1].t);
+    }
+    // The scans the last snapshot still carries: the panel's values are the engine's.
+    const lidarmap::session::ScanList& recent = *snap->recent_scans;
+    std::vector<lidarmap::LaserScan> scans;
+    for (const auto& p : recent) scans.push_back(*p);
+    const lidarmap::filter::WallRmseResult engine =
+        lidarmap::filter::computeWallRmse(scans, panel->options());
+    const uint64_t first = snap->scan_index - recent.size() + 1;
+    std::size_t compared = 0;
+    for (const auto& p : raw) {
+      if (p.scan_index < first || p.scan_index > snap->scan_index) continue;
+      QVERIFY(std::abs(p.rmse - engine.rmse[p.scan_index - first]) < 1e-12);
+      ++compared;
+    }
+    QVERIFY2(compared >= 100, qPrintable(QString::number(compared)));
+    // The emulator's device: sigma 12 mm and a systematic error within +-30 mm.
+    const double mean = panel->rawStats().mean;
+    QVERIFY2(mean > 0.9 * kSigma && mean < 1.1 * std::hypot(kSigma, 0.030),
+             qPrintable(QStringLiteral("raw %1 mm").arg(mean * 1000)));
+    qInfo("live wall: %zu scans, raw RMSE %.2f mm, mean N=5 %.2f mm", raw.size(), mean * 1000,
+          panel->meanStats().mean * 1000);
+    QVERIFY(w.grab().save(lidarmap::testing::screenshotPath("sensor_quality_live.png")));
+  }
+
  private:
   QTemporaryDir dir_;
   QString bag_;
