@@ -18,6 +18,7 @@
 #include <QScreen>
 #include <QStatusBar>
 #include <QToolBar>
+#include <QUndoStack>
 #include <algorithm>
 #include <cmath>
 
@@ -25,6 +26,7 @@
 #include "costmap_panel.h"
 #include "elided_label.h"
 #include "map_view.h"
+#include "measure_panel.h"
 #include "scan_view.h"
 #include "sim/world.h"
 #include "theme.h"
@@ -103,6 +105,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   createConnectionBar();
   createScanDock();
   createCostmapDock();
+  createMeasureDock();
   createStatusBar();
 
   worker_thread_.setObjectName(QStringLiteral("mapping worker"));
@@ -388,6 +391,65 @@ void MainWindow::createCostmapDock() {
   show->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_M));
   if (QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"))) {
     view->addAction(show);
+  }
+}
+
+void MainWindow::createMeasureDock() {
+  measure_dock_ = new QDockWidget(tr("Measurements"), this);
+  measure_dock_->setObjectName(QStringLiteral("measureDock"));
+  measure_dock_->setAllowedAreas(Qt::AllDockWidgetAreas);
+  measure_dock_->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
+                             QDockWidget::DockWidgetClosable);
+  measure_panel_ = new MeasurePanel(map_view_, measure_dock_);
+  measure_panel_->setObjectName(QStringLiteral("measurePanel"));
+  measure_dock_->setWidget(measure_panel_);
+  addDockWidget(Qt::RightDockWidgetArea, measure_dock_);
+  tabifyDockWidget(costmap_dock_, measure_dock_);
+  costmap_dock_->raise();
+
+  addToolBarBreak(Qt::TopToolBarArea);  // the connection bar fills its row
+  QToolBar* bar = addToolBar(tr("Measure"));
+  bar->setObjectName(QStringLiteral("measureBar"));
+  bar->setToolButtonStyle(Qt::ToolButtonTextOnly);
+  bar->addWidget(new QLabel(tr(" Measure "), bar));
+  const QList<QAction*> tools = measure_panel_->toolActions();
+  for (QAction* a : tools) {
+    if (a == measure_panel_->snapAction()) bar->addSeparator();
+    bar->addAction(a);
+  }
+  // Picking a tool shows the list the measurement will go to.
+  for (QAction* a : tools) {
+    if (a == measure_panel_->snapAction()) continue;
+    connect(a, &QAction::triggered, measure_dock_, [this](bool on) {
+      if (on) {
+        measure_dock_->show();
+        measure_dock_->raise();
+      }
+    });
+  }
+
+  QMenu* edit = new QMenu(tr("&Edit"), this);
+  edit->setObjectName(QStringLiteral("editMenu"));
+  QAction* undo = measure_panel_->undoStack()->createUndoAction(this, tr("&Undo"));
+  undo->setObjectName(QStringLiteral("undoAction"));
+  undo->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Z));
+  QAction* redo = measure_panel_->undoStack()->createRedoAction(this, tr("&Redo"));
+  redo->setObjectName(QStringLiteral("redoAction"));
+  redo->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z));
+  edit->addAction(undo);
+  edit->addAction(redo);
+  edit->addSeparator();
+  QMenu* measure = edit->addMenu(tr("&Measure"));
+  measure->addActions(tools);
+  QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"));
+  if (view) {
+    menuBar()->insertMenu(view->menuAction(), edit);
+    QAction* show = measure_dock_->toggleViewAction();
+    show->setText(tr("M&easurements Panel"));
+    view->addAction(show);
+    view->addAction(bar->toggleViewAction());
+  } else {
+    menuBar()->addMenu(edit);
   }
 }
 

@@ -27,6 +27,7 @@ namespace lidarmap::app {
 
 class CostmapPanel;
 class ElidedLabel;
+class MeasurePanel;
 
 struct MainWindowOptions {
   // What the connection bar starts with: "built-in emulator", "HOST:PORT" of an LMS100 or
@@ -63,6 +64,8 @@ class MainWindow : public QMainWindow {
   QDockWidget* scanDock() const { return scan_dock_; }
   QDockWidget* costmapDock() const { return costmap_dock_; }
   CostmapPanel* costmapPanel() const { return costmap_panel_; }
+  QDockWidget* measureDock() const { return measure_dock_; }
+  MeasurePanel* measurePanel() const { return measure_panel_; }
   // The status bar's texts, as the user sees them.
   QString stateText() const;
   QString sourceText() const;  // the whole text, also where the status bar shows it shortened
@@ -122,6 +125,7 @@ class MainWindow : public QMainWindow {
   void createConnectionBar();
   void createScanDock();
   void createCostmapDock();
+  void createMeasureDock();  // the Measurements dock, the Measure toolbar and the Edit menu
   void createStatusBar();
   void updateStatus(const session::Snapshot& s);
   void updateMapping(const session::Snapshot& s);
@@ -139,6 +143,8 @@ class MainWindow : public QMainWindow {
   QDockWidget* scan_dock_ = nullptr;
   QDockWidget* costmap_dock_ = nullptr;
   CostmapPanel* costmap_panel_ = nullptr;
+  QDockWidget* measure_dock_ = nullptr;
+  MeasurePanel* measure_panel_ = nullptr;
   QComboBox* source_box_ = nullptr;
   QComboBox* world_box_ = nullptr;
   QComboBox* speed_box_ = nullptr;

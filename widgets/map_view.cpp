@@ -1,6 +1,7 @@
 #include "map_view.h"
 
 #include <QFontMetricsF>
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
@@ -11,6 +12,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+
+#include "measure_overlay.h"
 
 namespace lidarmap::widgets {
 
@@ -174,6 +177,7 @@ MapView::MapView(QWidget* parent) : QWidget(parent) {
   setFocusPolicy(Qt::StrongFocus);
   setCursor(Qt::CrossCursor);
   placeholder_ = tr("No map yet \u2014 connect a source or open a recording");
+  measure_ = new MeasureOverlay(this);
 }
 
 QRgb MapView::cellColour(int value) {
@@ -453,6 +457,14 @@ void MapView::wheelEvent(QWheelEvent* event) {
 }
 
 void MapView::mousePressEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton) {
+    press_pos_ = event->localPos();
+    press_moved_ = false;
+  }
+  if (event->button() == Qt::RightButton && measure_->finish()) {
+    event->accept();
+    return;
+  }
   if (event->button() == Qt::LeftButton || event->button() == Qt::MiddleButton) {
     dragging_ = true;
     drag_last_ = event->localPos();
@@ -466,6 +478,9 @@ void MapView::mousePressEvent(QMouseEvent* event) {
 void MapView::mouseMoveEvent(QMouseEvent* event) {
   hovering_ = true;
   hover_pos_ = event->localPos();
+  measure_->hover(hover_pos_, true);
+  const QPointF from_press = event->localPos() - press_pos_;
+  if (std::abs(from_press.x()) + std::abs(from_press.y()) > 4.0) press_moved_ = true;
   if (dragging_) {
     const QPointF delta = event->localPos() - drag_last_;
     drag_last_ = event->localPos();
@@ -483,6 +498,7 @@ void MapView::mouseReleaseEvent(QMouseEvent* event) {
   if (dragging_ && (event->button() == Qt::LeftButton || event->button() == Qt::MiddleButton)) {
     dragging_ = false;
     setCursor(Qt::CrossCursor);
+    if (event->button() == Qt::LeftButton && !press_moved_) measure_->click(event->localPos());
     event->accept();
     return;
   }
@@ -490,6 +506,11 @@ void MapView::mouseReleaseEvent(QMouseEvent* event) {
 }
 
 void MapView::mouseDoubleClickEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton && measure_->active()) {
+    measure_->finish();  // a polyline ends here; the other tools took the click already
+    event->accept();
+    return;
+  }
   if (event->button() == Qt::LeftButton) {
     fit();
     event->accept();
@@ -498,8 +519,21 @@ void MapView::mouseDoubleClickEvent(QMouseEvent* event) {
   QWidget::mouseDoubleClickEvent(event);
 }
 
+void MapView::keyPressEvent(QKeyEvent* event) {
+  if (event->key() == Qt::Key_Escape && measure_->cancel()) {
+    event->accept();
+    return;
+  }
+  if ((event->key() == Qt::Key_Return || event->key() == Qt::Key_Enter) && measure_->finish()) {
+    event->accept();
+    return;
+  }
+  QWidget::keyPressEvent(event);
+}
+
 void MapView::leaveEvent(QEvent* event) {
   hovering_ = false;
+  measure_->hover(hover_pos_, false);
   update();
   QWidget::leaveEvent(event);
 }
@@ -544,6 +578,7 @@ void MapView::paintEvent(QPaintEvent*) {
   if (show_objects_) paintObjects(p);
   if (show_footprint_) paintFootprint(p);
   if (has_pose_) paintRobot(p);
+  measure_->paint(p);
   paintOverlay(p);
 }
 

@@ -19,6 +19,8 @@
 
 namespace lidarmap::widgets {
 
+class MeasureOverlay;
+
 // Draws an occupancy map the way map_server's images and RViz show one: free cells light,
 // occupied cells dark, unknown cells mid-grey (intermediate occupancy shaded between free and
 // occupied), with the robot's pose as an arrow, its path as a line, a metric grid, the map
@@ -108,6 +110,9 @@ class MapView : public QWidget {
   QPointF toWorld(const QPointF& widget_pos) const;
   // The colour a cell value (-1, 0..100) is drawn with.
   static QRgb cellColour(int value);
+  // The measuring tool (never null, owned by the view): in its tool modes a click (a press and
+  // release without dragging) adds a point instead of only panning; see measure_overlay.h.
+  MeasureOverlay* measureOverlay() const { return measure_; }
 
   QSize sizeHint() const override { return {900, 700}; }
   QSize minimumSizeHint() const override { return {240, 200}; }
@@ -133,6 +138,7 @@ class MapView : public QWidget {
   void mouseReleaseEvent(QMouseEvent* event) override;
   void mouseDoubleClickEvent(QMouseEvent* event) override;
   void leaveEvent(QEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
 
  private:
   // One level of the image pyramid: `cells` map cells per pixel side; pixel row 0 is the top.
@@ -205,6 +211,10 @@ class MapView : public QWidget {
   QPointF drag_last_;
   bool hovering_ = false;
   QPointF hover_pos_;
+
+  MeasureOverlay* measure_ = nullptr;  // child QObject
+  QPointF press_pos_;                  // where the left button went down
+  bool press_moved_ = false;           // it moved more than a click's slack since
 };
 
 }  // namespace lidarmap::widgets
