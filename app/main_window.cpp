@@ -119,6 +119,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   connect(worker_, &MappingWorker::sourceStopped, this, &MainWindow::onSourceStopped);
   connect(worker_, &MappingWorker::openProgress, this, &MainWindow::onOpenProgress);
   connect(worker_, &MappingWorker::mapSaved, this, &MainWindow::onMapSaved);
+  connect(worker_, &MappingWorker::staticMapImported, this, &MainWindow::onStaticMapImported);
   worker_thread_.start();
 
   // Wide enough for the status bar's figures, but never wider than the screen.
@@ -248,6 +249,7 @@ void MainWindow::createMenus() {
   file->addAction(open_action_);
   file->addAction(save_map_action_);
   file->addAction(reset_map_action_);
+  createExportMenu(file);
   file->addSeparator();
   file->addAction(screenshot_action_);
   file->addSeparator();

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "io/map_file.h"
 #include "mapping_worker.h"
 #include "session/mapping_session.h"
 #include "session/snapshot.h"
@@ -16,6 +17,7 @@ class QAction;
 class QComboBox;
 class QDockWidget;
 class QLabel;
+class QMenu;
 class QProgressBar;
 
 namespace lidarmap::widgets {
@@ -99,9 +101,24 @@ class MainWindow : public QMainWindow {
   // shows them at its next update. What the Costmap dock's controls call.
   void setInflation(double inflation_radius, double cost_scaling_factor);
 
+  // File > Export and Import (main_window_export.cpp). Exports run off the GUI thread (a
+  // progress dialog appears when one takes long); each answers with exportFinished, failures
+  // also in a message box. `what`: "map", "costmap", "view", "measurements".
+  // The map shown, cropped to its known cells plus a margin (as Save Map): trinary and raw as
+  // PGM, scale as PNG (a PGM cannot mark unknown cells in scale mode).
+  void exportMapTo(const QString& yaml_path, io::MapMode mode);
+  // The costmap layers shown as <layer>.pgm/.yaml/.png into `directory`.
+  void exportCostmapTo(const QString& directory);
+  // A PNG of the map view as it is on screen.
+  void exportViewTo(const QString& png_path);
+  // Loads a map_server map as the costmap's static layer; answers with staticMapImported.
+  void importStaticMap(const QString& yaml_path);
+
  signals:
   // The worker's answer to saveMapTo.
   void mapSaved(const QString& yaml_path, bool ok, const QString& message);
+  void exportFinished(const QString& what, const QString& path, bool ok, const QString& message);
+  void staticMapImported(const QString& yaml_path, bool ok, const QString& message);
 
  private slots:
   void onSnapshot(std::shared_ptr<const lidarmap::session::Snapshot> snapshot);
@@ -126,6 +143,15 @@ class MainWindow : public QMainWindow {
   void createScanDock();
   void createCostmapDock();
   void createMeasureDock();  // the Measurements dock, the Measure toolbar and the Edit menu
+  void createExportMenu(QMenu* file);  // File > Export, File > Import (main_window_export.cpp)
+  void exportMapDialog(io::MapMode mode);
+  void exportCostmapDialog();
+  void exportViewDialog();
+  void importStaticMapDialog();
+  void onStaticMapImported(const QString& yaml_path, bool ok, const QString& message);
+  void finishExport(const QString& what, const QString& path, const QString& error);
+  void showError(const QString& title, const QString& text, const QString& details);
+  QString exportDirectory() const;
   void createStatusBar();
   void updateStatus(const session::Snapshot& s);
   void updateMapping(const session::Snapshot& s);

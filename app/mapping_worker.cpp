@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "io/map_file.h"
+#include "session/costmap_export.h"
 #include "session/recording_player.h"
 #include "session/recording_source.h"
 
@@ -196,6 +197,50 @@ void MappingWorker::publish(bool force) {
   last_published_ = snap;
   since_publish_.start();
   emit snapshotReady(std::move(snap));
+}
+
+void MappingWorker::importStaticMap(const QString& yaml_path) {
+  const auto loaded = io::loadMap(yaml_path.toStdString());
+  if (!loaded) {
+    emit staticMapImported(yaml_path, false, QString::fromStdString(loaded.error()));
+    return;
+  }
+  auto map = std::make_shared<const io::OccupancyMap>(loaded->map);
+  std::shared_ptr<const session::CostmapImages> preview;
+  if (session_) {
+    if (const Status s = session_->setStaticMap(map); !s) {
+      emit staticMapImported(yaml_path, false, QString::fromStdString(s.error()));
+      return;
+    }
+  } else {
+    const auto c = session::costmapForStaticMap(session_options_.costmap_params, *map);
+    if (!c) {
+      emit staticMapImported(yaml_path, false, QString::fromStdString(c.error()));
+      return;
+    }
+    preview = *c;
+  }
+  session_options_.static_map = map;
+  QString message = tr("%1 (%2 \u00d7 %3 cells of %4 cm) is the static layer")
+                        .arg(QFileInfo(yaml_path).fileName())
+                        .arg(map->width)
+                        .arg(map->height)
+                        .arg(map->resolution * 100.0, 0, 'g', 3);
+  for (const std::string& w : loaded->warnings)
+    message += QStringLiteral("; ") + QString::fromStdString(w);
+  if (preview) {  // no session: publish the costmap of the map alone
+    auto next = last_published_ ? std::make_shared<session::Snapshot>(*last_published_)
+                                : std::make_shared<session::Snapshot>();
+    if (!next->trajectory) next->trajectory = session::emptyTrajectory();
+    next->version = (last_published_ ? last_published_->version : 0) + 1;
+    next->costmap = preview;
+    next->running = false;  // no source: the last scan stays a stale one
+    next->source_status.connected = false;
+    last_published_ = next;
+    since_publish_.start();
+    emit snapshotReady(std::move(next));
+  }
+  emit staticMapImported(yaml_path, true, message);
 }
 
 }  // namespace lidarmap::app

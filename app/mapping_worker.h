@@ -78,6 +78,11 @@ class MappingWorker : public QObject {
   // its next costmap update, and the sessions opened later start with them. Invalid values
   // (the inflation layer's validate) are ignored.
   void setInflation(double inflation_radius, double cost_scaling_factor);
+  // Loads the map_server map at `yaml_path` and makes it the costmap's static layer, for the
+  // current session and the ones opened later (instead of the live map). Without a session the
+  // costmap of the map alone is published, so it can be inspected without a sensor. Answers
+  // with staticMapImported.
+  void importStaticMap(const QString& yaml_path);
 
  signals:
   void snapshotReady(std::shared_ptr<const lidarmap::session::Snapshot> snapshot);
@@ -89,6 +94,8 @@ class MappingWorker : public QObject {
   // The answer to saveMap: `message` says what was written, or why nothing was. `cells` and
   // `resolution` (m) describe the saved grid.
   void mapSaved(QString yaml_path, bool ok, QString message, QSize cells, double resolution);
+  // The answer to importStaticMap.
+  void staticMapImported(QString yaml_path, bool ok, QString message);
 
  private slots:
   void pump();

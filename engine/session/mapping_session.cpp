@@ -26,6 +26,7 @@ MappingSession::MappingSession(std::unique_ptr<ScanSource> source, SessionOption
   map_interval_ = options_.publish_interval;
   if (options_.mapping) mapper_ = std::make_unique<slam::HectorMapper>(options_.hector);
   inflation_ = options_.costmap_params.inflation_layer;
+  static_map_ = options_.static_map;
   if (options_.mapping && options_.detect_objects &&
       detect::ObjectDetector::validate(options_.detector).ok() &&
       detect::ObjectTracker::validate(options_.tracker).ok()) {
@@ -188,7 +189,7 @@ void MappingSession::refreshMapping(Snapshot& next, Clock::time_point now, bool 
     imaged_map_updates_ = updates;
     last_map_image_ = now;
     map_rebuilt = true;
-    static_map_pending_ = true;  // the static layer follows the same throttle
+    if (!static_map_) static_map_pending_ = true;  // the static layer follows the same throttle
   }
   if (trajectory_.size() != published_poses_ &&
       (force || map_rebuilt || published_poses_ == 0 ||
@@ -237,6 +238,10 @@ void MappingSession::makeCostmap() {
   static_revision_ = 0;
   imaged_static_version_ = 0;
   last_costmap_ = Clock::time_point{};
+  if (static_map_ && static_layer_ && static_layer_->setMap(*static_map_).ok()) {
+    ++static_revision_;
+    costmap_dirty_ = true;
+  }
   if (tracker_) {
     // A track on a lethal cell of the static map is static: the map already holds it.
     const costmap::StaticLayer* layer = static_layer_;
@@ -247,6 +252,21 @@ void MappingSession::makeCostmap() {
       return g.worldToMap(x, y, mx, my) && g.getCost(mx, my) == costmap::kLethalObstacle;
     });
   }
+}
+
+Status MappingSession::setStaticMap(std::shared_ptr<const io::OccupancyMap> map) {
+  if (!costmap_ || !static_layer_) return Status::failure("this session has no static layer");
+  if (map) {
+    if (Status s = static_layer_->setMap(*map); !s) return s;
+    ++static_revision_;
+    static_map_pending_ = false;
+  } else {
+    static_map_pending_ = mapper_ != nullptr;  // the live map again, at the next update
+  }
+  static_map_ = std::move(map);
+  costmap_dirty_ = true;
+  costmap_force_ = true;
+  return Status::success();
 }
 
 Status MappingSession::setInflation(double inflation_radius, double cost_scaling_factor) {

@@ -41,6 +41,9 @@ struct SessionOptions {
   // the full reinflation after each new static map stays a small part of the mapping thread).
   bool costmap = true;
   costmap::CostmapParams costmap_params = costmap::labRobotCostmapParams();
+  // A map (e.g. a loaded map_server map) that the static layer keeps instead of the live map;
+  // null: the static layer follows the live map.
+  std::shared_ptr<const io::OccupancyMap> static_map;
   std::chrono::milliseconds costmap_interval{200};
   // Object detection and tracking on every scan (detect/); tracks go to the map frame with the
   // mapper's pose, so it needs `mapping`.
@@ -106,6 +109,12 @@ class MappingSession {
   // contents). Fails, changing nothing, for values the inflation layer rejects or without a
   // costmap. Stays in force after resetMap().
   Status setInflation(double inflation_radius, double cost_scaling_factor);
+  // Pins the static layer to `map` (the costmap takes its geometry; the live map no longer
+  // feeds it), or with nullptr lets it follow the live map again. Applied at the next costmap
+  // update. Fails, changing nothing, for a map the static layer rejects or without a costmap.
+  // Stays in force after resetMap().
+  Status setStaticMap(std::shared_ptr<const io::OccupancyMap> map);
+  const std::shared_ptr<const io::OccupancyMap>& staticMap() const { return static_map_; }
   // The costmap (nullptr when off).
   const costmap::LayeredCostmap* costmap() const { return costmap_.get(); }
   // The tracker (nullptr when detection is off).
@@ -148,6 +157,7 @@ class MappingSession {
 
   // Costmap and detection state (worker thread).
   costmap::InflationOptions inflation_;  // in force (setInflation changes it)
+  std::shared_ptr<const io::OccupancyMap> static_map_;  // pinned static map (setStaticMap)
   std::unique_ptr<costmap::LayeredCostmap> costmap_;
   costmap::ObstacleLayer* obstacle_layer_ = nullptr;  // owned by costmap_; null when absent
   costmap::StaticLayer* static_layer_ = nullptr;
