@@ -507,7 +507,10 @@ void MapView::mouseReleaseEvent(QMouseEvent* event) {
 
 void MapView::mouseDoubleClickEvent(QMouseEvent* event) {
   if (event->button() == Qt::LeftButton && measure_->active()) {
-    measure_->finish();  // a polyline ends here; the other tools took the click already
+    // The second press of a double click: a point like any click (the same spot adds none),
+    // and a polyline ends with it.
+    measure_->click(event->localPos());
+    measure_->finish();
     event->accept();
     return;
   }

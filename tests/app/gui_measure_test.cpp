@@ -218,6 +218,43 @@ class GuiMeasureTest : public QObject {
     QVERIFY(!panel->exportCsv(QStringLiteral("/nonexistent-dir/m.csv"), &error));
     QVERIFY(!error.isEmpty());
     QCOMPARE(panel->count(), 2);
+    // Polylines with snapping off: the points are where the clicks are (to a pixel). One ends
+    // with Enter, one with a double click on its last point.
+    QAction* snap = findAction(w, QStringLiteral("Snap to Walls"));
+    QVERIFY(snap);
+    snap->trigger();
+    QVERIFY(!overlay->snapToWalls());
+    QAction* polyline = findAction(w, QStringLiteral("Polyline"));
+    QVERIFY(polyline);
+    polyline->trigger();
+    QCOMPARE(overlay->tool(), lidarmap::widgets::MeasureTool::kPolyline);
+    const double pixel = 1.0 / w.mapView()->pixelsPerMetre();
+    clickWorld(w, -2.0, -1.0);
+    clickWorld(w, 0.0, -1.0);
+    clickWorld(w, 0.0, 1.0);
+    QCOMPARE(overlay->pendingPoints().size(), std::size_t{3});
+    QCOMPARE(panel->count(), 2);  // a polyline goes on until it is ended
+    QTest::keyClick(w.mapView(), Qt::Key_Return);
+    QTRY_COMPARE(panel->count(), 3);
+    QCOMPARE(panel->item(2).measurement.kind, MeasurementKind::kPolyline);
+    QVERIFY2(std::abs(panel->value(2)->value - 4.0) < 4 * pixel,
+             qPrintable(QString::number(panel->value(2)->value)));
+    clickWorld(w, 1.0, -1.0);
+    clickWorld(w, 2.0, -1.0);
+    const lidarmap::Pose2D last = first_.inverse().compose({2.0, 0.0, 0.0});
+    const QPoint at = w.mapView()->toWidget(last.x, last.y).toPoint();
+    QTest::mouseClick(w.mapView(), Qt::LeftButton, Qt::NoModifier, at);
+    QTest::mouseDClick(w.mapView(), Qt::LeftButton, Qt::NoModifier, at);
+    QTRY_COMPARE(panel->count(), 4);
+    QCOMPARE(panel->item(3).measurement.points.size(), std::size_t{3});
+    QVERIFY(std::abs(panel->value(3)->value - 2.0) < 4 * pixel);
+    QVERIFY(overlay->pendingPoints().empty());
+    undo->undo();
+    QCOMPARE(panel->count(), 3);
+    QTest::keyClick(w.mapView(), Qt::Key_Escape);
+    QCOMPARE(overlay->tool(), lidarmap::widgets::MeasureTool::kNone);
+    snap->trigger();
+
     w.measureDock()->raise();
     panel->table()->selectRow(0);
     QTest::qWait(50);
