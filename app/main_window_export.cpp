@@ -25,9 +25,7 @@ namespace lidarmap::app {
 
 namespace {
 
-QString stamp() {
-  return QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"));
-}
+QString stamp() { return QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss")); }
 
 QString withSuffix(QString path, const QString& suffix, const QStringList& accepted) {
   if (!accepted.contains(QFileInfo(path).suffix().toLower())) path += QLatin1Char('.') + suffix;
@@ -105,8 +103,8 @@ template <typename Work>
 static void runExport(MainWindow* window, const QString& what, const QString& path, Work work,
                       std::function<void(const QString&)> done) {
   auto* watcher = new QFutureWatcher<QString>(window);
-  auto* progress = new QProgressDialog(
-      MainWindow::tr("Exporting the %1\u2026").arg(what), QString(), 0, 0, window);
+  auto* progress = new QProgressDialog(MainWindow::tr("Exporting the %1\u2026").arg(what),
+                                       QString(), 0, 0, window);
   progress->setWindowTitle(MainWindow::tr("Export"));
   progress->setCancelButton(nullptr);  // a file half written is removed, not kept: no cancel
   progress->setMinimumDuration(500);
@@ -186,8 +184,8 @@ void MainWindow::exportMapDialog(io::MapMode mode) {
   const QString mode_name = QString::fromLatin1(io::formatMapMode(mode));
   const QString suggested =
       QDir(exportDirectory()).filePath(QStringLiteral("map-%1-%2.yaml").arg(mode_name, stamp()));
-  QString path = QFileDialog::getSaveFileName(this, tr("Export Map (%1)").arg(mode_name),
-                                              suggested, tr("map_server maps (*.yaml *.yml)"));
+  QString path = QFileDialog::getSaveFileName(this, tr("Export Map (%1)").arg(mode_name), suggested,
+                                              tr("map_server maps (*.yaml *.yml)"));
   if (path.isEmpty()) return;
   path = withSuffix(path, QStringLiteral("yaml"), {QStringLiteral("yaml"), QStringLiteral("yml")});
   last_map_dir_ = QFileInfo(path).absolutePath();
@@ -195,8 +193,8 @@ void MainWindow::exportMapDialog(io::MapMode mode) {
 }
 
 void MainWindow::exportCostmapDialog() {
-  const QString dir = QFileDialog::getExistingDirectory(
-      this, tr("Export Costmap Layers into"), exportDirectory());
+  const QString dir =
+      QFileDialog::getExistingDirectory(this, tr("Export Costmap Layers into"), exportDirectory());
   if (dir.isEmpty()) return;
   last_map_dir_ = dir;
   exportCostmapTo(dir);
@@ -222,9 +220,9 @@ void MainWindow::importStaticMap(const QString& yaml_path) {
 }
 
 void MainWindow::importStaticMapDialog() {
-  const QString path = QFileDialog::getOpenFileName(this, tr("Import Map as Static Layer"),
-                                                    exportDirectory(),
-                                                    tr("map_server maps (*.yaml *.yml)"));
+  const QString path =
+      QFileDialog::getOpenFileName(this, tr("Import Map as Static Layer"), exportDirectory(),
+                                   tr("map_server maps (*.yaml *.yml)"));
   if (path.isEmpty()) return;
   last_map_dir_ = QFileInfo(path).absolutePath();
   importStaticMap(path);
@@ -237,10 +235,10 @@ void MainWindow::onStaticMapImported(const QString& yaml_path, bool ok, const QS
     costmap_panel_->setLayerChecked(session::CostLayer::kStatic, true);
   } else {
     statusBar()->showMessage(tr("The map was not imported: %1").arg(message), 10000);
-    showError(tr("Import Map as Static Layer"),
-              tr("%1 could not be used as the static layer.")
-                  .arg(QDir::toNativeSeparators(yaml_path)),
-              message);
+    showError(
+        tr("Import Map as Static Layer"),
+        tr("%1 could not be used as the static layer.").arg(QDir::toNativeSeparators(yaml_path)),
+        message);
   }
   emit staticMapImported(yaml_path, ok, message);
 }

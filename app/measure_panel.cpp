@@ -56,8 +56,7 @@ class AddCommand : public QUndoCommand {
 
 class RemoveCommand : public QUndoCommand {
  public:
-  RemoveCommand(MeasurePanel* panel, int row)
-      : panel_(panel), row_(row), item_(panel->item(row)) {
+  RemoveCommand(MeasurePanel* panel, int row) : panel_(panel), row_(row), item_(panel->item(row)) {
     setText(MeasurePanel::tr("Remove %1 %2").arg(kindText(item_.measurement.kind)).arg(item_.id));
   }
   void redo() override { panel_->eraseItem(row_); }
@@ -123,9 +122,9 @@ MeasurePanel::MeasurePanel(widgets::MapView* view, QWidget* parent)
     });
     return a;
   };
-  distance_action_ = tool(tr("Distance"),
-                          tr("Measure the distance between two points (click twice; Esc cancels)"),
-                          QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_D), widgets::MeasureTool::kDistance);
+  distance_action_ =
+      tool(tr("Distance"), tr("Measure the distance between two points (click twice; Esc cancels)"),
+           QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_D), widgets::MeasureTool::kDistance);
   polyline_action_ = tool(
       tr("Polyline"),
       tr("Measure a polyline's length (click its points, Enter or double click ends; Esc cancels)"),
@@ -158,9 +157,9 @@ MeasurePanel::MeasurePanel(widgets::MapView* view, QWidget* parent)
   table_->horizontalHeader()->setSectionResizeMode(kValueColumn, QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setSectionResizeMode(kUncertaintyColumn,
                                                    QHeaderView::ResizeToContents);
-  table_->setToolTip(
-      tr("U = 2\u03c3 from the map's cell size (res/\u221a12) and the LMS100's noise (\u03c3 12 mm, "
-         "systematic \u00b130 mm) per point. Double click the points to edit them."));
+  table_->setToolTip(tr(
+      "U = 2\u03c3 from the map's cell size (res/\u221a12) and the LMS100's noise (\u03c3 12 mm, "
+      "systematic \u00b130 mm) per point. Double click the points to edit them."));
   connect(table_, &QTableWidget::cellChanged, this, &MeasurePanel::onCellChanged);
   connect(table_->selectionModel(), &QItemSelectionModel::selectionChanged, this,
           &MeasurePanel::pushToView);
@@ -182,8 +181,9 @@ MeasurePanel::MeasurePanel(widgets::MapView* view, QWidget* parent)
   message_ = new QLabel(this);
   message_->setWordWrap(true);
   message_->setObjectName(QStringLiteral("measureMessage"));
-  message_->setText(tr("Choose Distance, Polyline or Angle in the Measure toolbar and click on "
-                       "the map."));
+  message_->setText(
+      tr("Choose Distance, Polyline or Angle in the Measure toolbar and click on "
+         "the map."));
   message_->setStyleSheet(QStringLiteral("color: #8d97a5;"));
 
   auto* buttons = new QHBoxLayout;
@@ -388,10 +388,9 @@ void MeasurePanel::onToolChanged(widgets::MeasureTool tool) {
 
 bool MeasurePanel::exportCsv(const QString& path, QString* error) {
   const Status s = measure::writeMeasurementsCsv(path.toStdString(), items_, model());
-  const QString text = s ? tr("%1 measurements written to %2")
-                               .arg(count())
-                               .arg(QDir::toNativeSeparators(path))
-                         : tr("The CSV was not written: %1").arg(QString::fromStdString(s.error()));
+  const QString text =
+      s ? tr("%1 measurements written to %2").arg(count()).arg(QDir::toNativeSeparators(path))
+        : tr("The CSV was not written: %1").arg(QString::fromStdString(s.error()));
   showMessage(text, !s);
   if (!s && error) *error = QString::fromStdString(s.error());
   emit exported(path, s.ok(), text);

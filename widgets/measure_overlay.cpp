@@ -12,9 +12,9 @@ namespace lidarmap::widgets {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-const QColor kMeasure(0xff, 0xc1, 0x07);      // amber
-const QColor kSelected(0x4d, 0xd0, 0xe1);     // cyan
-const QColor kPending(0xff, 0x6e, 0x40);      // the one being made
+const QColor kMeasure(0xff, 0xc1, 0x07);   // amber
+const QColor kSelected(0x4d, 0xd0, 0xe1);  // cyan
+const QColor kPending(0xff, 0x6e, 0x40);   // the one being made
 const QColor kLabelBack(0x0b, 0x0d, 0x11, 210);
 const QColor kLabelText(0xf1, 0xf3, 0xf5);
 
@@ -48,7 +48,8 @@ void drawShape(QPainter& p, const MapView& v, measure::MeasurementKind kind,
   p.drawPolyline(line);
   if (kind == measure::MeasurementKind::kAngle && pts.size() == 3) {
     const QPointF a = pts[0] - pts[1], c = pts[2] - pts[1];
-    const double r = std::min({26.0, std::hypot(a.x(), a.y()) * 0.6, std::hypot(c.x(), c.y()) * 0.6});
+    const double r =
+        std::min({26.0, std::hypot(a.x(), a.y()) * 0.6, std::hypot(c.x(), c.y()) * 0.6});
     if (r > 4.0) {
       // Screen y is down: angles in Qt's drawArc are counter-clockwise with y up.
       const double aa = std::atan2(-a.y(), a.x()) * 180.0 / kPi;
@@ -101,8 +102,8 @@ measure::MapPoint MeasureOverlay::pointAt(const QPointF& widget_pos, bool* snapp
   if (snapped) *snapped = false;
   const auto map = view_->map();
   if (snap_ && map) {
-    const measure::GridView g{map->width, map->height, map->resolution, map->origin_x,
-                              map->origin_y, map->cells.data()};
+    const measure::GridView g{map->width,    map->height,   map->resolution,
+                              map->origin_x, map->origin_y, map->cells.data()};
     if (map->cells.size() == static_cast<std::size_t>(map->width) * map->height) {
       if (const auto s = measure::snapToWall(g, p, snap_options_)) {
         p = *s;
@@ -165,8 +166,7 @@ bool MeasureOverlay::click(const QPointF& widget_pos) {
 }
 
 bool MeasureOverlay::finish() {
-  if (!active() || static_cast<int>(pending_.size()) < measure::minimumPoints(kind()))
-    return false;
+  if (!active() || static_cast<int>(pending_.size()) < measure::minimumPoints(kind())) return false;
   emitFinished();
   view_->update();
   return true;
@@ -224,8 +224,8 @@ void MeasureOverlay::paint(QPainter& p) const {
     if (const auto v = measure::evaluate(m, model()); v.ok() && !q.empty())
       drawLabel(p, labelAnchor(kind(), q), formatValue(kind(), *v), kPending);
     else if (pts.size() >= 2 && kind() == measure::MeasurementKind::kAngle && q.size() == 2)
-      drawLabel(p, q.back(), QStringLiteral("%1 m").arg(measure::distance(pts[0], pts[1]), 0, 'f', 3),
-                kPending);
+      drawLabel(p, q.back(),
+                QStringLiteral("%1 m").arg(measure::distance(pts[0], pts[1]), 0, 'f', 3), kPending);
   }
   p.restore();
 }

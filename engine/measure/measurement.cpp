@@ -100,16 +100,16 @@ double polylineSigma(const std::vector<MapPoint>& p, const std::vector<double>& 
   return std::sqrt(var);
 }
 
-double angleSigma(const MapPoint& a, const MapPoint& v, const MapPoint& c, double s_a,
-                  double s_v, double s_c) {
+double angleSigma(const MapPoint& a, const MapPoint& v, const MapPoint& c, double s_a, double s_v,
+                  double s_c) {
   const double ux = a.x - v.x, uy = a.y - v.y;
   const double wx = c.x - v.x, wy = c.y - v.y;
   const double u2 = ux * ux + uy * uy, w2 = wx * wx + wy * wy;
   if (u2 == 0.0 || w2 == 0.0) return 0.0;
   // Signed angle theta = phi_w - phi_u, with d phi_u / d u = (-u_y, u_x) / |u|^2. The unsigned
   // angle has the same gradient up to sign, which squares away.
-  const double gax = uy / u2, gay = -ux / u2;   // d theta / d a
-  const double gcx = -wy / w2, gcy = wx / w2;   // d theta / d c
+  const double gax = uy / u2, gay = -ux / u2;  // d theta / d a
+  const double gcx = -wy / w2, gcy = wx / w2;  // d theta / d c
   const double gvx = -(gax + gcx), gvy = -(gay + gcy);
   const double var = s_a * s_a * (gax * gax + gay * gay) + s_c * s_c * (gcx * gcx + gcy * gcy) +
                      s_v * s_v * (gvx * gvx + gvy * gvy);

@@ -83,8 +83,7 @@ Result<std::string> formatMeasurementsCsv(const std::vector<NumberedMeasurement>
   return text;
 }
 
-Status writeMeasurementsCsv(const std::string& path,
-                            const std::vector<NumberedMeasurement>& items,
+Status writeMeasurementsCsv(const std::string& path, const std::vector<NumberedMeasurement>& items,
                             const UncertaintyModel& model) {
   const Result<std::string> text = formatMeasurementsCsv(items, model);
   if (!text) return Status::failure(text.error());
@@ -142,7 +141,8 @@ Result<std::vector<NumberedMeasurement>> parseMeasurementsCsv(const std::string&
     if (Status s = validate(item.measurement); !s) return R::failure(where + s.error());
     out.push_back(std::move(item));
   }
-  if (!header) return R::failure("empty file: expected the header \"" + std::string(kHeader) + "\"");
+  if (!header)
+    return R::failure("empty file: expected the header \"" + std::string(kHeader) + "\"");
   return out;
 }
 

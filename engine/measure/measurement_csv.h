@@ -28,8 +28,7 @@ struct NumberedMeasurement {
 Result<std::string> formatMeasurementsCsv(const std::vector<NumberedMeasurement>& items,
                                           const UncertaintyModel& model);
 // Writes the file under a temporary name next to `path`, syncs it and renames it into place.
-Status writeMeasurementsCsv(const std::string& path,
-                            const std::vector<NumberedMeasurement>& items,
+Status writeMeasurementsCsv(const std::string& path, const std::vector<NumberedMeasurement>& items,
                             const UncertaintyModel& model);
 
 Result<std::vector<NumberedMeasurement>> parseMeasurementsCsv(const std::string& text);

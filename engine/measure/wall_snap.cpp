@@ -7,8 +7,8 @@ namespace lidarmap::measure {
 
 std::optional<MapPoint> snapToWall(const GridView& g, const MapPoint& p,
                                    const SnapOptions& options) {
-  if (!g.cells || g.width <= 0 || g.height <= 0 || !(g.resolution > 0.0) ||
-      !std::isfinite(p.x) || !std::isfinite(p.y) || !(options.radius >= 0.0))
+  if (!g.cells || g.width <= 0 || g.height <= 0 || !(g.resolution > 0.0) || !std::isfinite(p.x) ||
+      !std::isfinite(p.y) || !(options.radius >= 0.0))
     return std::nullopt;
   const double r = g.resolution;
   // The cells whose centres can lie within the radius, clipped to the grid.

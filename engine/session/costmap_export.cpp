@@ -50,7 +50,8 @@ Result<std::shared_ptr<const CostmapImages>> costmapForStaticMap(
   costmap->updateMap(cx, cy, 0.0);
   auto images = std::make_shared<CostmapImages>();
   uint64_t revision = 0;
-  const auto image = [&revision](const costmap::Costmap2D* grid) -> std::shared_ptr<const CostImage> {
+  const auto image =
+      [&revision](const costmap::Costmap2D* grid) -> std::shared_ptr<const CostImage> {
     if (!grid) return nullptr;
     return std::make_shared<const CostImage>(CostImage::fromCostmap(*grid, ++revision));
   };

@@ -157,7 +157,8 @@ class MappingSession {
 
   // Costmap and detection state (worker thread).
   costmap::InflationOptions inflation_;  // in force (setInflation changes it)
-  std::shared_ptr<const io::OccupancyMap> static_map_;  // pinned static map (setStaticMap)
+  // The pinned static map (setStaticMap); null: the static layer follows the live map.
+  std::shared_ptr<const io::OccupancyMap> static_map_;
   std::unique_ptr<costmap::LayeredCostmap> costmap_;
   costmap::ObstacleLayer* obstacle_layer_ = nullptr;  // owned by costmap_; null when absent
   costmap::StaticLayer* static_layer_ = nullptr;

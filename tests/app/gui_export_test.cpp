@@ -12,9 +12,9 @@
 #include <QtTest>
 
 #include "costmap/costmap_file.h"
+#include "costmap_panel.h"
 #include "io/map_file.h"
 #include "io/recording_io.h"
-#include "costmap_panel.h"
 #include "main_window.h"
 #include "map_view.h"
 #include "session/map_image.h"
@@ -58,7 +58,10 @@ QString compareStatic(const lidarmap::session::CostImage& image,
                       const lidarmap::io::OccupancyMap& map) {
   if (image.width != map.width || image.height != map.height)
     return QStringLiteral("size %1x%2 vs %3x%4")
-        .arg(image.width).arg(image.height).arg(map.width).arg(map.height);
+        .arg(image.width)
+        .arg(image.height)
+        .arg(map.width)
+        .arg(map.height);
   if (std::abs(image.origin_x - map.origin_x) > 1e-9 ||
       std::abs(image.origin_y - map.origin_y) > 1e-9 ||
       std::abs(image.resolution - map.resolution) > 1e-12)
@@ -67,7 +70,10 @@ QString compareStatic(const lidarmap::session::CostImage& image,
     for (int x = 0; x < map.width; ++x) {
       if (image.at(x, y) != staticCost(map.at(x, y)))
         return QStringLiteral("cell %1,%2: cost %3, map %4")
-            .arg(x).arg(y).arg(image.at(x, y)).arg(map.at(x, y));
+            .arg(x)
+            .arg(y)
+            .arg(image.at(x, y))
+            .arg(map.at(x, y));
     }
   }
   return {};

@@ -113,8 +113,9 @@ class GuiMeasureTest : public QObject {
     const double width_error = width->value - 8.0;
     qInfo("room width: measured %.4f m, true 8.0000 m, error %+.4f m, U (k=2) %.4f m", width->value,
           width_error, width->expanded);
-    QVERIFY2(std::abs(width_error) <= width->expanded,
-             qPrintable(QStringLiteral("%1 m vs 8 m, U %2 m").arg(width->value).arg(width->expanded)));
+    QVERIFY2(
+        std::abs(width_error) <= width->expanded,
+        qPrintable(QStringLiteral("%1 m vs 8 m, U %2 m").arg(width->value).arg(width->expanded)));
     // Both points snapped onto occupied cells (cell centres).
     for (const MapPoint& p : panel->item(0).measurement.points) {
       const int cx = static_cast<int>(std::floor((p.x - map->origin_x) / map->resolution));

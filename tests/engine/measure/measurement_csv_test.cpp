@@ -3,10 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <cstdio>
 
 #include "testing/temp_dir.h"
 
@@ -73,7 +73,7 @@ TEST(MeasurementCsv, ReadingNamesTheLineOfAProblem) {
   const auto bad_point = parseMeasurementsCsv(header + "\n1,distance,1,m,0,0,2,0 0;1 x\n");
   ASSERT_FALSE(bad_point.ok());
   EXPECT_NE(bad_point.error().find("line 3"), std::string::npos) << bad_point.error();
-  EXPECT_FALSE(parseMeasurementsCsv(header + "1,distance,1,m,0,0,2,0 0\n").ok());  // 1 point
+  EXPECT_FALSE(parseMeasurementsCsv(header + "1,distance,1,m,0,0,2,0 0\n").ok());       // 1 point
   EXPECT_FALSE(parseMeasurementsCsv(header + "1,angle,1,m,0,0,2,0 0;1 0;1 1\n").ok());  // unit
   EXPECT_FALSE(parseMeasurementsCsv("a,b\n").ok());
   EXPECT_FALSE(parseMeasurementsCsv("").ok());

@@ -31,8 +31,7 @@ TEST(Measurement, AnglesBetweenSegments) {
 
 TEST(Measurement, PointSigmaFollowsTheStatedFormula) {
   UncertaintyModel m;
-  EXPECT_NEAR(m.pointSigma(),
-              std::sqrt(0.05 * 0.05 / 12 + 0.012 * 0.012 + 0.03 * 0.03 / 3), 1e-15);
+  EXPECT_NEAR(m.pointSigma(), std::sqrt(0.05 * 0.05 / 12 + 0.012 * 0.012 + 0.03 * 0.03 / 3), 1e-15);
   m.resolution = 0.1;
   m.sensor_sigma = 0;
   m.systematic_limit = 0;

@@ -71,8 +71,8 @@ TEST(StaticMap, ExportWritesEveryLayerAndReadsBack) {
     const auto back = costmap::loadCostmap(out + "/" + name + ".yaml");
     ASSERT_TRUE(back.ok()) << back.error();
     const auto& image = *(*c)->layers[static_cast<std::size_t>(
-        std::string(name) == "static"     ? CostLayer::kStatic
-        : std::string(name) == "obstacle" ? CostLayer::kObstacle
+        std::string(name) == "static"      ? CostLayer::kStatic
+        : std::string(name) == "obstacle"  ? CostLayer::kObstacle
         : std::string(name) == "inflation" ? CostLayer::kInflation
                                            : CostLayer::kMaster)];
     EXPECT_EQ(back->cells(), image.costs) << name;
