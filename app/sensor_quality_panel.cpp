@@ -351,7 +351,10 @@ void SensorQualityPanel::showSnapshot(const session::Snapshot& s) {
   if (s.scan_index == last_index_) return;
   uint64_t from = last_index_ + 1;
   if (last_index_ == 0) {
-    from = first;  // the first snapshot: every scan it has
+    // The first snapshot: every scan it has; those before it (a busy machine at max replay
+    // speed can number more than kRecentScans before the first snapshot) were missed.
+    skipped_ += first - 1;
+    from = first;
   } else if (first > from) {
     skipped_ += first - from;  // more than kRecentScans passed since the last snapshot seen
     from = first;
