@@ -236,6 +236,7 @@ Status Lms100Client::configure(const DeviceSettings& s) {
   std::lock_guard<std::mutex> lock(mutex_);
   status_.config = *cfg;
   if (mean) status_.mean_filter = *mean;
+  if (s.rssi) status_.rssi = *s.rssi;  // the scans that follow confirm it
   return Status::success();
 }
 
@@ -395,6 +396,9 @@ void Lms100Client::handleScanFrame(std::string payload, double host_now) {
   std::lock_guard<std::mutex> lock(mutex_);
   status_.dropped += gap;
   ++status_.scans;
+  status_.serial_number = t->serial_number;
+  status_.telegram_status = (t->device_status[0] << 8) | t->device_status[1];
+  status_.rssi = t->remission() != nullptr;
   rate_window_count_ += 1;
   if (last_rate_time_ == Clock::time_point{}) last_rate_time_ = now;
   const double dt = std::chrono::duration<double>(now - last_rate_time_).count();
@@ -468,6 +472,14 @@ Lms100Client::SessionEnd Lms100Client::streamSession() {
       if (!sub) return fail(sub.error(), true);
       streaming_ = true;
       last_scan_time_ = Clock::time_point{};
+      // Telegrams the device made while we were unsubscribed were never meant for us: no gap.
+      // The delivered rate starts afresh at the new configuration.
+      last_telegram_counter_.reset();
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        rate_window_count_ = 0;
+        last_rate_time_ = Clock::time_point{};
+      }
       setState(ClientState::kStreaming, st ? "" : st.error());
     }
     if (auto f = framer_.next()) {

@@ -77,6 +77,12 @@ struct ClientStatus {
   MeanFilterConfig mean_filter;
   std::optional<DeviceStatus> device_status;
   std::optional<DeviceIdent> ident;
+  // From the latest scan telegram: the device's serial number, its status word (0 ok, 1 error,
+  // 2 contamination warning, 4 contamination error; bits may combine) and whether the scans
+  // carry an RSSI channel (also set when RSSI output is configured). Unset before the first scan.
+  std::optional<uint32_t> serial_number;
+  uint32_t telegram_status = 0;
+  bool rssi = false;
 };
 
 // A CoLa-A client for the SICK LMS100 over TCP (port 2111).

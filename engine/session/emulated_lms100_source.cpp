@@ -113,4 +113,18 @@ std::optional<sensor::EmulatorStats> EmulatedLms100Source::emulatorStats() const
   return emulator_->stats();
 }
 
+std::future<Status> EmulatedLms100Source::applySettings(const sensor::DeviceSettings& settings) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (client_) return client_->applySettings(settings);
+  std::promise<Status> failed;
+  failed.set_value(Status::failure("the built-in emulator is not running"));
+  return failed.get_future();
+}
+
+sensor::ClientStatus EmulatedLms100Source::clientStatus() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (client_) return client_->clientStatus();
+  return {};
+}
+
 }  // namespace lidarmap::session

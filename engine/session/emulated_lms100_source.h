@@ -10,6 +10,7 @@
 #include "sensor/lms100_emulator.h"
 #include "session/lms100_source.h"
 #include "session/scan_source.h"
+#include "session/sensor_control.h"
 #include "sim/simulated_scanner.h"
 
 namespace lidarmap::session {
@@ -24,7 +25,7 @@ struct EmulatedSourceOptions {
 // "The built-in emulator": an Lms100Emulator serving a simulated world on 127.0.0.1 (an ephemeral
 // port) and an Lms100Client connected to it, so scans take the same path through the protocol
 // as those of a real device. Both are created by start() and run on their own threads.
-class EmulatedLms100Source : public ScanSource {
+class EmulatedLms100Source : public ScanSource, public SensorControl {
  public:
   explicit EmulatedLms100Source(EmulatedSourceOptions options = {});
   ~EmulatedLms100Source() override;
@@ -42,6 +43,10 @@ class EmulatedLms100Source : public ScanSource {
   const EmulatedSourceOptions& options() const { return options_; }
   // The emulator's counters; nullopt before start(). Any thread.
   std::optional<sensor::EmulatorStats> emulatorStats() const;
+  // The client's side (see SensorControl): before start() the future fails and the status is
+  // the disconnected default.
+  std::future<Status> applySettings(const sensor::DeviceSettings& settings) override;
+  sensor::ClientStatus clientStatus() const override;
 
  private:
   const EmulatedSourceOptions options_;

@@ -8,6 +8,7 @@
 
 #include "sensor/lms100_client.h"
 #include "session/scan_source.h"
+#include "session/sensor_control.h"
 
 namespace lidarmap::session {
 
@@ -19,7 +20,7 @@ SourceStatus toSourceStatus(const sensor::ClientStatus& status);
 // A live SICK LMS100 (or anything that speaks its CoLa-A protocol) as a scan source. The client
 // streams on its own thread, reconnecting on silence or a dropped link; next() takes scans from
 // its queue. start() does not wait for the connection: connection problems show in status().
-class Lms100Source : public ScanSource {
+class Lms100Source : public ScanSource, public SensorControl {
  public:
   // Connects to host:port (2111 is the device's CoLa-A port) and applies `settings` after each
   // (re)connect; unset fields of the settings are left as the device has them.
@@ -37,9 +38,9 @@ class Lms100Source : public ScanSource {
   std::string describe() const override;  // "LMS100 at 192.168.0.1:2111"
 
   // Applies new device settings while streaming (see Lms100Client::applySettings).
-  std::future<Status> applySettings(const sensor::DeviceSettings& settings);
+  std::future<Status> applySettings(const sensor::DeviceSettings& settings) override;
   // The full client status (device configuration, ident, reconnects...). Any thread.
-  sensor::ClientStatus clientStatus() const;
+  sensor::ClientStatus clientStatus() const override;
 
  private:
   sensor::Lms100Client client_;

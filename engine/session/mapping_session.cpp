@@ -7,6 +7,7 @@
 #include "costmap/static_layer.h"
 #include "detect/min_detectable_size.h"
 #include "session/recording_player.h"
+#include "session/sensor_control.h"
 
 namespace lidarmap::session {
 
@@ -23,6 +24,7 @@ bool sameStatus(const SourceStatus& a, const SourceStatus& b) {
 MappingSession::MappingSession(std::unique_ptr<ScanSource> source, SessionOptions options)
     : options_(std::move(options)), source_(std::move(source)) {
   player_ = dynamic_cast<RecordingPlayer*>(source_.get());
+  sensor_ = dynamic_cast<SensorControl*>(source_.get());
   map_interval_ = options_.publish_interval;
   if (options_.mapping) mapper_ = std::make_unique<slam::HectorMapper>(options_.hector);
   inflation_ = options_.costmap_params.inflation_layer;
@@ -120,6 +122,7 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
   } else {
     scan = source_->next(timeout);
   }
+  if (scan && tap_) tap_(*scan);
   if (scan && mapper_) {
     const Pose2D pose = mapper_->process(*scan, odometry);
     trajectory_.push_back({scan->stamp, pose});

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -22,6 +23,7 @@
 namespace lidarmap::session {
 
 class RecordingPlayer;
+class SensorControl;
 
 // Unknown cells kept around the known part of a saved map.
 inline constexpr int kSavedMapMargin = 5;
@@ -87,7 +89,12 @@ class MappingSession {
   // The source as a recording player, or nullptr when it is another kind of source. Its
   // controls (speed, pause, seek) may then be used from any thread.
   RecordingPlayer* recordingPlayer() const { return player_; }
+  // The source as a configurable LMS100 (live or emulated), or nullptr. Any thread.
+  SensorControl* sensorControl() const { return sensor_; }
   const SessionOptions& options() const { return options_; }
+  // Called by step() with every scan the source delivers, before it is mapped (e.g. to record
+  // the stream); on the session's thread, so it must not block. Empty: none.
+  void setScanTap(std::function<void(const LaserScan&)> tap) { tap_ = std::move(tap); }
 
   // Forgets the map and the trajectory and starts mapping afresh from the next scan (whose pose
   // becomes the new origin). The source goes on.
@@ -130,6 +137,8 @@ class MappingSession {
   const SessionOptions options_;
   std::unique_ptr<ScanSource> source_;
   RecordingPlayer* player_ = nullptr;  // source_ when it is a recording player
+  SensorControl* sensor_ = nullptr;    // source_ when it is a configurable LMS100
+  std::function<void(const LaserScan&)> tap_;
   bool running_ = false;
   bool finished_ = false;
   uint64_t total_scans_ = 0;

@@ -111,6 +111,14 @@ void RecordingPlayer::seek(double t) {
   cv_.notify_all();
 }
 
+void RecordingPlayer::seekIndex(std::size_t index) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  index_ = std::min(index, recording_->scans.size());
+  steps_ = 0;  // a step asked for before the seek belongs to the old place
+  rebaseLocked();
+  cv_.notify_all();
+}
+
 void RecordingPlayer::setSpeed(double speed) {
   std::lock_guard<std::mutex> lock(mutex_);
   speed_ = speed <= 0 ? 0.0 : std::clamp(speed, 0.1, 1000.0);

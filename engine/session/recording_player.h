@@ -34,6 +34,9 @@ class RecordingPlayer : public ScanSource {
   void step();
   // Moves to the first scan at or after `t` seconds from the recording's start.
   void seek(double t);
+  // Moves to scan `index` (0-based; clamped to size(), which is the end: finished unless
+  // looping). While paused nothing is released; step() then plays that scan.
+  void seekIndex(std::size_t index);
   // 1.0 = real time; <= 0 = as fast as possible; clamped to [0.1, 1000] otherwise.
   void setSpeed(double speed);
   double speed() const;

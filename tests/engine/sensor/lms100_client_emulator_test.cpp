@@ -254,11 +254,19 @@ TEST(Lms100ClientEmulator, ApplySettingsWhileStreamingAndSaveToDevice) {
     auto sc = c.nextScan(milliseconds(100));
     if (sc && sc->scan.size() == 1081) after.push_back(std::move(*sc));
   }
+  const ClientStatus st = c.status();
   c.stop();
   ASSERT_EQ(after.size(), 5u);
   EXPECT_EQ(after[0].scan.intensities.size(), 1081u);
   EXPECT_EQ(emu.stats().eeprom_writes, 1u);
   EXPECT_TRUE(emu.stats().rssi);
+  // Telegrams the device made while unsubscribed for the change are not counted as dropped.
+  EXPECT_EQ(st.dropped, 0u);
+  // What the telegrams tell about the device: its serial number, a clean status, RSSI on.
+  ASSERT_TRUE(st.serial_number.has_value());
+  EXPECT_EQ(*st.serial_number, EmulatorOptions{}.serial_number);
+  EXPECT_EQ(st.telegram_status, 0u);
+  EXPECT_TRUE(st.rssi);
 }
 
 TEST(Lms100ClientEmulator, RefusedLoginIsAnErrorState) {

@@ -68,6 +68,42 @@ TEST(RecordingPlayer, PauseStepResume) {
   EXPECT_EQ(p.next(milliseconds(100))->scan_counter, 4u);
 }
 
+TEST(RecordingPlayer, SeekIndexWhilePausedThenStep) {
+  RecordingPlayer p(makeRecording(100), 0.0);
+  ASSERT_TRUE(p.start());
+  p.pause();
+  p.seekIndex(42);
+  EXPECT_EQ(p.index(), 42u);
+  EXPECT_NEAR(p.position(), 42 * 0.02, 1e-9);
+  EXPECT_FALSE(p.next(milliseconds(20)));  // still paused: the seek releases nothing
+  p.step();
+  EXPECT_EQ(p.next(milliseconds(100))->scan_counter, 42u);
+  p.step();
+  p.seekIndex(10);  // the step asked for before the seek is dropped
+  EXPECT_FALSE(p.next(milliseconds(20)));
+  p.step();
+  EXPECT_EQ(p.next(milliseconds(100))->scan_counter, 10u);
+  // Backwards and forwards while playing; past the end is the end.
+  p.resume();
+  p.seekIndex(3);
+  EXPECT_EQ(p.next(milliseconds(100))->scan_counter, 3u);
+  p.seekIndex(1000);
+  EXPECT_EQ(p.index(), 100u);
+  EXPECT_FALSE(p.next(milliseconds(10)));
+  EXPECT_TRUE(p.finished());
+}
+
+TEST(RecordingPlayer, SpeedsOfTheReplayBarAreKept) {
+  RecordingPlayer p(makeRecording(3), 1.0);
+  for (double v : {0.25, 0.5, 2.0, 4.0, 8.0, 16.0}) {
+    p.setSpeed(v);
+    EXPECT_DOUBLE_EQ(p.speed(), v);
+  }
+  // At 16x, scans 20 ms apart are due 1.25 ms apart: three come well within 200 ms.
+  ASSERT_TRUE(p.start());
+  for (uint32_t i = 0; i < 3; ++i) EXPECT_EQ(p.next(milliseconds(200))->scan_counter, i);
+}
+
 TEST(RecordingPlayer, SeekAndPosition) {
   RecordingPlayer p(makeRecording(100), 0.0);
   ASSERT_TRUE(p.start());
