@@ -11,6 +11,7 @@
 #include <QDir>
 #include <QFileInfo>
 #include <QPixmap>
+#include <QStandardPaths>
 #include <QTimer>
 #include <algorithm>
 #include <cstdio>
@@ -207,6 +208,15 @@ int main(int argc, char* argv[]) {
   lidarmap::app::applyDarkTheme(app);
   QApplication::setWindowIcon(lidarmap::app::appIcon());
 
+  // The window's state, recent files and last connection, in the user's configuration directory.
+  // Not for --screenshot, whose pictures must not depend on how the window was left.
+  if (screenshot.isEmpty()) {
+    options.settings_file =
+        QDir(QStandardPaths::writableLocation(QStandardPaths::AppConfigLocation))
+            .filePath(QStringLiteral("lidarmap.ini"));
+  }
+  options.restore_last_connection = !parser.isSet(connect_opt) && !parser.isSet(emulator_opt) &&
+                                    !parser.isSet(world_opt);
   lidarmap::app::MainWindow window(options);
   window.show();
 

@@ -2,6 +2,12 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCloseEvent>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMimeData>
+#include <QSettings>
+#include <QUrl>
 #include <QComboBox>
 #include <QDateTime>
 #include <QDir>
@@ -16,6 +22,7 @@
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QScreen>
+#include <QScrollArea>
 #include <QStatusBar>
 #include <QToolBar>
 #include <algorithm>
@@ -25,7 +32,9 @@
 #include "costmap_panel.h"
 #include "elided_label.h"
 #include "map_view.h"
+#include "replay_controls.h"
 #include "scan_view.h"
+#include "sensor_panel.h"
 #include "sim/world.h"
 #include "theme.h"
 
@@ -101,8 +110,10 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   createActions();
   createMenus();
   createConnectionBar();
+  createReplayBar();
   createScanDock();
   createCostmapDock();
+  createSensorDock();
   createStatusBar();
 
   worker_thread_.setObjectName(QStringLiteral("mapping worker"));
@@ -116,6 +127,11 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   connect(worker_, &MappingWorker::sourceStopped, this, &MainWindow::onSourceStopped);
   connect(worker_, &MappingWorker::openProgress, this, &MainWindow::onOpenProgress);
   connect(worker_, &MappingWorker::mapSaved, this, &MainWindow::onMapSaved);
+  connect(worker_, &MappingWorker::sensorStatusReady, this, &MainWindow::onSensorStatus);
+  connect(worker_, &MappingWorker::recordingStarted, this, &MainWindow::onRecordingStarted);
+  connect(worker_, &MappingWorker::recordingProgress, this, &MainWindow::onRecordingProgress);
+  connect(worker_, &MappingWorker::recordingStopped, this, &MainWindow::onRecordingStopped);
+  connect(worker_, &MappingWorker::sensorApplied, sensor_panel_, &SensorPanel::showApplyResult);
   worker_thread_.start();
 
   // Wide enough for the status bar's figures, but never wider than the screen.
@@ -125,6 +141,9 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   resize(std::min(1440, screen.width() - 40), std::min(880, screen.height() - 60));
   resizeDocks({scan_dock_}, {400}, Qt::Horizontal);
   resizeDocks({scan_dock_, costmap_dock_}, {420, 380}, Qt::Vertical);
+  setAcceptDrops(true);
+  restoreSettings();
+  rebuildRecentMenu();
   updateConnectionUi();
   updateMapBanner();
   if (!options_.open_recording.isEmpty()) {
@@ -167,6 +186,14 @@ void MainWindow::createActions() {
   reset_map_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
   reset_map_action_->setToolTip(tr("Forget the map and the path and start mapping afresh"));
   connect(reset_map_action_, &QAction::triggered, this, &MainWindow::confirmResetMap);
+
+  record_action_ = new QAction(tr("Re&cord\u2026"), this);
+  record_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_R));
+  record_action_->setToolTip(tr("Record the scans of the live source to a ROS bag"));
+  connect(record_action_, &QAction::triggered, this, &MainWindow::recordDialog);
+  stop_record_action_ = new QAction(tr("S&top Recording"), this);
+  stop_record_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_T));
+  connect(stop_record_action_, &QAction::triggered, this, &MainWindow::stopRecording);
 
   screenshot_action_ = new QAction(tr("Save Scree&nshot\u2026"), this);
   screenshot_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
@@ -243,8 +270,13 @@ void MainWindow::createMenus() {
   file->addAction(disconnect_action_);
   file->addSeparator();
   file->addAction(open_action_);
+  recent_menu_ = file->addMenu(tr("Open &Recent"));
+  recent_menu_->setObjectName(QStringLiteral("recentMenu"));
   file->addAction(save_map_action_);
   file->addAction(reset_map_action_);
+  file->addSeparator();
+  file->addAction(record_action_);
+  file->addAction(stop_record_action_);
   file->addSeparator();
   file->addAction(screenshot_action_);
   file->addSeparator();
@@ -340,6 +372,234 @@ void MainWindow::createConnectionBar() {
   }
 }
 
+void MainWindow::createReplayBar() {
+  addToolBarBreak();
+  replay_bar_ = addToolBar(tr("Replay"));
+  replay_bar_->setObjectName(QStringLiteral("replayBar"));
+  replay_bar_->setMovable(false);
+  replay_controls_ = new ReplayControls(replay_bar_);
+  replay_controls_->setObjectName(QStringLiteral("replayControls"));
+  replay_bar_->addWidget(replay_controls_);
+  replay_bar_->setVisible(false);  // while a recording is replayed
+  connect(replay_controls_, &ReplayControls::pauseRequested, this, &MainWindow::setReplayPaused);
+  connect(replay_controls_, &ReplayControls::stepRequested, this, &MainWindow::stepReplay);
+  connect(replay_controls_, &ReplayControls::seekRequested, this, &MainWindow::seekReplay);
+}
+
+void MainWindow::setReplayPaused(bool paused) {
+  MappingWorker* worker = worker_;
+  QMetaObject::invokeMethod(
+      worker, [worker, paused] { worker->setReplayPaused(paused); }, Qt::QueuedConnection);
+}
+
+void MainWindow::stepReplay() {
+  MappingWorker* worker = worker_;
+  QMetaObject::invokeMethod(
+      worker, [worker] { worker->stepReplay(); }, Qt::QueuedConnection);
+}
+
+void MainWindow::seekReplay(quint64 index) {
+  MappingWorker* worker = worker_;
+  QMetaObject::invokeMethod(
+      worker, [worker, index] { worker->seekReplay(index); }, Qt::QueuedConnection);
+  statusBar()->showMessage(tr("Seek: the map starts afresh at scan %1").arg(index + 1), 4000);
+}
+
+namespace {
+// Keys of the settings file.
+constexpr const char* kGeometryKey = "window/geometry";
+constexpr const char* kStateKey = "window/state";
+constexpr const char* kRecentKey = "files/recent";
+constexpr const char* kSourceKey = "connection/source";
+constexpr const char* kWorldKey = "connection/world";
+constexpr int kStateVersion = 1;  // bump when the docks or toolbars change incompatibly
+}  // namespace
+
+void MainWindow::restoreSettings() {
+  if (options_.settings_file.isEmpty()) return;
+  QSettings settings(options_.settings_file, QSettings::IniFormat);
+  restoreGeometry(settings.value(QLatin1String(kGeometryKey)).toByteArray());
+  restoreState(settings.value(QLatin1String(kStateKey)).toByteArray(), kStateVersion);
+  // Only what still exists is offered again.
+  for (const QString& f : settings.value(QLatin1String(kRecentKey)).toStringList()) {
+    if (QFileInfo(f).isFile() && recent_files_.size() < kMaxRecentFiles) recent_files_ << f;
+  }
+  if (options_.restore_last_connection) {
+    const QString source = settings.value(QLatin1String(kSourceKey)).toString();
+    if (!source.isEmpty() && session::parseSourceSpec(source.toStdString()).ok()) {
+      options_.source = source;
+      source_box_->setEditText(source);
+    }
+    const QString world = settings.value(QLatin1String(kWorldKey)).toString();
+    if (!world.isEmpty()) {
+      options_.world = world;
+      if (world_box_->findText(world) < 0) world_box_->addItem(world);
+      world_box_->setCurrentText(world);
+    }
+  }
+}
+
+void MainWindow::saveSettings() const {
+  if (options_.settings_file.isEmpty()) return;
+  QSettings settings(options_.settings_file, QSettings::IniFormat);
+  settings.setValue(QLatin1String(kGeometryKey), saveGeometry());
+  settings.setValue(QLatin1String(kStateKey), saveState(kStateVersion));
+  settings.setValue(QLatin1String(kRecentKey), recent_files_);
+  // The last live connection (a recording is remembered under Recent instead).
+  const QString source = source_box_->currentText();
+  const auto spec = session::parseSourceSpec(source.toStdString());
+  if (spec.ok() && spec->kind != session::SourceSpec::Kind::kRecording) {
+    settings.setValue(QLatin1String(kSourceKey), source);
+    settings.setValue(QLatin1String(kWorldKey), world_box_->currentText());
+  }
+  settings.sync();
+}
+
+void MainWindow::addRecentFile(const QString& path) {
+  const QString abs = QFileInfo(path).absoluteFilePath();
+  recent_files_.removeAll(abs);
+  recent_files_.prepend(abs);
+  while (recent_files_.size() > kMaxRecentFiles) recent_files_.removeLast();
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  recent_menu_->clear();
+  for (int i = 0; i < recent_files_.size(); ++i) {
+    const QString path = recent_files_[i];
+    QAction* a = recent_menu_->addAction(
+        QStringLiteral("&%1 %2").arg(i + 1).arg(QFileInfo(path).fileName()));
+    a->setToolTip(QDir::toNativeSeparators(path));
+    a->setData(path);
+    connect(a, &QAction::triggered, this, [this, path] { openRecording(path); });
+  }
+  if (recent_files_.isEmpty()) {
+    recent_menu_->addAction(tr("(none)"))->setEnabled(false);
+  } else {
+    recent_menu_->addSeparator();
+    connect(recent_menu_->addAction(tr("&Clear List")), &QAction::triggered, this, [this] {
+      recent_files_.clear();
+      rebuildRecentMenu();
+    });
+  }
+}
+
+bool MainWindow::looksLikeRecording(const QString& path) {
+  const QString name = QFileInfo(path).fileName().toLower();
+  for (const char* suffix : {".bag", ".bag.active", ".log", ".clf", ".txt", ".gfs"}) {
+    if (name.endsWith(QLatin1String(suffix))) return true;
+  }
+  return false;
+}
+
+namespace {
+// The one local recording file a drag carries, or "".
+QString droppedRecording(const QMimeData* mime) {
+  if (!mime || !mime->hasUrls() || mime->urls().size() != 1) return {};
+  const QUrl url = mime->urls().front();
+  if (!url.isLocalFile()) return {};
+  const QString path = url.toLocalFile();
+  return MainWindow::looksLikeRecording(path) && QFileInfo(path).isFile() ? path : QString();
+}
+}  // namespace
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  if (!droppedRecording(event->mimeData()).isEmpty()) {
+    event->acceptProposedAction();
+  } else {
+    event->ignore();
+  }
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  const QString path = droppedRecording(event->mimeData());
+  if (path.isEmpty()) {
+    event->ignore();
+    return;
+  }
+  event->acceptProposedAction();
+  options_.open_recording = path;
+  openRecording(path);
+}
+
+void MainWindow::recordDialog() {
+  const QString suggested = QDir::home().filePath(
+      QStringLiteral("lidarmap-%1.bag")
+          .arg(QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"))));
+  QString path = QFileDialog::getSaveFileName(this, tr("Record"), suggested,
+                                              tr("ROS bags (*.bag)"));
+  if (path.isEmpty()) return;
+  if (QFileInfo(path).suffix().toLower() != QLatin1String("bag")) path += QStringLiteral(".bag");
+  startRecording(path);
+}
+
+void MainWindow::startRecording(const QString& path) {
+  MappingWorker* worker = worker_;
+  QMetaObject::invokeMethod(
+      worker, [worker, path] { worker->startRecording(path); }, Qt::QueuedConnection);
+}
+
+void MainWindow::stopRecording() {
+  MappingWorker* worker = worker_;
+  QMetaObject::invokeMethod(
+      worker, [worker] { worker->stopRecording(); }, Qt::QueuedConnection);
+}
+
+QString MainWindow::recordingText() const { return recording_label_->text(); }
+
+void MainWindow::onRecordingStarted(const QString& path) {
+  recording_ = true;
+  recording_path_ = path;
+  recorded_scans_ = 0;
+  recording_clock_.start();
+  onRecordingProgress(0, 0);
+  recording_label_->setToolTip(
+      tr("Recording to %1 (written as .active until it is stopped)")
+          .arg(QDir::toNativeSeparators(path)));
+  recording_label_->setVisible(true);
+  updateConnectionUi();
+}
+
+void MainWindow::onRecordingProgress(quint64 scans, quint64 dropped) {
+  if (!recording_) return;
+  recorded_scans_ = scans;
+  const qint64 s = recording_clock_.elapsed() / 1000;
+  QString text = tr("\u25cf REC %1:%2 \u00b7 %3 scans")
+                     .arg(s / 60)
+                     .arg(s % 60, 2, 10, QLatin1Char('0'))
+                     .arg(scans);
+  if (dropped > 0) text += tr(" \u00b7 %1 dropped").arg(dropped);
+  setTextIfChanged(recording_label_, text);
+}
+
+void MainWindow::onRecordingStopped(const QString& path, bool ok, const QString& message) {
+  recording_ = false;
+  recording_path_.clear();
+  recording_label_->setVisible(false);
+  last_recording_message_ = message;
+  statusBar()->showMessage(ok ? message : tr("Recording failed: %1").arg(message), 10000);
+  updateConnectionUi();
+  emit recordingFinished(path, ok, message);
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  if (recording_ && options_.confirm_close) {
+    const auto answer = QMessageBox::question(
+        this, tr("Quit while recording"),
+        tr("A recording to %1 is in progress. Stop it and quit? What was recorded is kept.")
+            .arg(QDir::toNativeSeparators(recording_path_)),
+        QMessageBox::Yes | QMessageBox::Cancel, QMessageBox::Cancel);
+    if (answer != QMessageBox::Yes) {
+      event->ignore();
+      return;
+    }
+  }
+  // The worker closes the bag (renaming PATH.active to PATH) before the thread ends.
+  if (recording_) stopRecording();
+  saveSettings();
+  QMainWindow::closeEvent(event);
+}
+
 void MainWindow::createScanDock() {
   scan_dock_ = new QDockWidget(tr("Live scan"), this);
   scan_dock_->setObjectName(QStringLiteral("liveScanDock"));
@@ -391,6 +651,53 @@ void MainWindow::createCostmapDock() {
   }
 }
 
+void MainWindow::createSensorDock() {
+  sensor_dock_ = new QDockWidget(tr("Sensor"), this);
+  sensor_dock_->setObjectName(QStringLiteral("sensorDock"));
+  sensor_dock_->setAllowedAreas(Qt::AllDockWidgetAreas);
+  sensor_dock_->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
+                            QDockWidget::DockWidgetClosable);
+  // In a scroll area: the dock may be shorter than the whole form.
+  auto* scroll = new QScrollArea(sensor_dock_);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  sensor_panel_ = new SensorPanel(scroll);
+  sensor_panel_->setObjectName(QStringLiteral("sensorPanel"));
+  scroll->setWidget(sensor_panel_);
+  sensor_dock_->setWidget(scroll);
+  addDockWidget(Qt::RightDockWidgetArea, sensor_dock_);
+  tabifyDockWidget(costmap_dock_, sensor_dock_);
+  costmap_dock_->raise();
+  // Queued to the worker, which answers with sensorApplied: the GUI never waits for the device.
+  connect(sensor_panel_, &SensorPanel::applyRequested, this,
+          [this](const sensor::DeviceSettings& settings) {
+            MappingWorker* worker = worker_;
+            QMetaObject::invokeMethod(
+                worker, [worker, settings] { worker->applySensorSettings(settings); },
+                Qt::QueuedConnection);
+          });
+  QAction* show = sensor_dock_->toggleViewAction();
+  show->setText(tr("S&ensor Panel"));
+  show->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
+  if (QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"))) {
+    view->addAction(show);
+  }
+}
+
+void MainWindow::onSensorStatus(std::shared_ptr<const sensor::ClientStatus> status) {
+  if (status) {
+    if (!sensor_panel_->available()) sensor_panel_->setAvailable(true);
+    sensor_panel_->setSensorStatus(std::move(status));
+    return;
+  }
+  const bool recording = snapshot_ && snapshot_->replay.active && (source_open_ || connecting_);
+  sensor_panel_->setAvailable(
+      false, recording ? tr("The source is a recording: its scan configuration is fixed. "
+                            "Connect to an LMS100 or the built-in emulator to configure a sensor.")
+                       : tr("Connect to an LMS100 or the built-in emulator to see and change its "
+                            "configuration."));
+}
+
 void MainWindow::setInflation(double inflation_radius, double cost_scaling_factor) {
   costmap_panel_->setInflation(inflation_radius, cost_scaling_factor);
   // The values as the controls took them (clamped to their ranges).
@@ -425,7 +732,11 @@ void MainWindow::createStatusBar() {
   rate_label_ = label("rateLabel", 100);
   dropped_label_ = label("droppedLabel", 84);
   total_label_ = label("totalLabel", 96);
+  recording_label_ = label("recordingLabel", 0);
+  recording_label_->setStyleSheet(QStringLiteral("color: #ff4d4d; font-weight: bold;"));
+  recording_label_->setVisible(false);
   bar->addWidget(state_label_);
+  bar->addWidget(recording_label_);
   bar->addWidget(source_label_, 1);
   bar->addPermanentWidget(pose_label_);
   bar->addPermanentWidget(map_label_);
@@ -533,6 +844,7 @@ void MainWindow::requestConnect(const session::SourceSpec& spec) {
 
 bool MainWindow::openRecording(const QString& path) {
   if (path.isEmpty()) return false;
+  if (QFileInfo(path).isFile()) addRecentFile(path);
   const QString text = QString::fromLatin1(session::kRecordingPrefix) + path;
   return connectToSource(text, world_box_->currentText());
 }
@@ -743,7 +1055,8 @@ void MainWindow::updateMapping(const session::Snapshot& s) {
 
   // The replay's progress.
   const session::ReplayStatus& r = s.replay;
-  if (r.active && !connecting_) {
+  // The Replay bar shows a replay's progress when it is up; the toolbar's bar only while reading.
+  if (r.active && !connecting_ && !source_open_) {
     progress_action_->setVisible(true);
     const double f = r.size > 0 ? static_cast<double>(r.index) / static_cast<double>(r.size) : 0.0;
     progress_bar_->setValue(static_cast<int>(std::lround(f * 1000.0)));
@@ -752,6 +1065,9 @@ void MainWindow::updateMapping(const session::Snapshot& s) {
   } else if (!connecting_) {
     progress_action_->setVisible(false);
   }
+  const bool replaying = r.active && source_open_;
+  if (replaying) replay_controls_->showReplay(r);
+  if (replay_bar_->isVisible() != replaying) replay_bar_->setVisible(replaying);
 }
 
 void MainWindow::updateMapBanner() {
@@ -858,6 +1174,10 @@ void MainWindow::updateConnectionUi() {
   connect_action_->setText(source_open_ ? tr("Re&connect") : tr("&Connect"));
   disconnect_action_->setEnabled(source_open_ || connecting_);
   world_box_->setEnabled(isEmulatorText(source_box_->currentText()));
+  if (!source_open_ && replay_bar_->isVisible()) replay_bar_->setVisible(false);
+  const bool replaying = snapshot_ && snapshot_->replay.active;
+  record_action_->setEnabled(source_open_ && !recording_ && !replaying);
+  stop_record_action_->setEnabled(recording_);
 }
 
 void MainWindow::saveScreenshot() {

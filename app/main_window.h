@@ -3,6 +3,7 @@
 #include <QElapsedTimer>
 #include <QMainWindow>
 #include <QString>
+#include <QStringList>
 #include <QThread>
 #include <memory>
 #include <vector>
@@ -16,7 +17,9 @@ class QAction;
 class QComboBox;
 class QDockWidget;
 class QLabel;
+class QMenu;
 class QProgressBar;
+class QToolBar;
 
 namespace lidarmap::widgets {
 class MapView;
@@ -27,6 +30,8 @@ namespace lidarmap::app {
 
 class CostmapPanel;
 class ElidedLabel;
+class ReplayControls;
+class SensorPanel;
 
 struct MainWindowOptions {
   // What the connection bar starts with: "built-in emulator", "HOST:PORT" of an LMS100 or
@@ -38,6 +43,15 @@ struct MainWindowOptions {
   QString open_recording;
   // Replay speed of recordings: 1 = real time, 0 = as fast as possible.
   double replay_speed = 1.0;
+  // Ask before closing the window while recording (tests turn it off: the recording is then
+  // stopped and closed without asking).
+  bool confirm_close = true;
+  // The INI file where the window keeps its geometry and dock layout, the recent recordings
+  // and the last connection; empty: nothing is read or written (what tests get by default).
+  // The program passes one in the user's configuration directory.
+  QString settings_file;
+  // Start with the last connection the settings remember instead of `source` and `world`.
+  bool restore_last_connection = false;
   // Options of the mapping sessions (mapper options and all).
   session::SessionOptions session;
   // Makes the scan sources; empty = session::makeSource. Tests inject fakes here.
@@ -63,6 +77,12 @@ class MainWindow : public QMainWindow {
   QDockWidget* scanDock() const { return scan_dock_; }
   QDockWidget* costmapDock() const { return costmap_dock_; }
   CostmapPanel* costmapPanel() const { return costmap_panel_; }
+  QDockWidget* sensorDock() const { return sensor_dock_; }
+  SensorPanel* sensorPanel() const { return sensor_panel_; }
+  // Play/pause, step and seek of the recording being replayed (in the Replay toolbar, shown
+  // while one is).
+  ReplayControls* replayControls() const { return replay_controls_; }
+  QToolBar* replayBar() const { return replay_bar_; }
   // The status bar's texts, as the user sees them.
   QString stateText() const;
   QString sourceText() const;  // the whole text, also where the status bar shows it shortened
@@ -73,6 +93,20 @@ class MainWindow : public QMainWindow {
   double replaySpeed() const;
   // The answer to the last Save Map (empty before one).
   QString lastSaveMessage() const { return last_save_message_; }
+  // Recording the live stream (File > Record): on between recordingStarted and
+  // recordingStopped; the answer to the last recording.
+  bool recording() const { return recording_; }
+  QString recordingText() const;  // what the red indicator says
+  QString lastRecordingMessage() const { return last_recording_message_; }
+  // Recordings opened last, newest first (File > Recent), at most kMaxRecentFiles.
+  static constexpr int kMaxRecentFiles = 8;
+  QStringList recentFiles() const { return recent_files_; }
+  // Writes geometry, dock state, recent files and the last connection to the settings file
+  // (also done when the window closes). No-op without a settings file.
+  void saveSettings() const;
+  // Whether a dropped file would be opened as a recording (by its name: .bag, .bag.active,
+  // .log, .clf, .txt, .gfs).
+  static bool looksLikeRecording(const QString& path);
 
  public slots:
   // Parses `source` ("built-in emulator", "HOST:PORT" or "file:PATH") and asks the worker to
@@ -95,10 +129,26 @@ class MainWindow : public QMainWindow {
   // New inflation_radius (m) and cost_scaling_factor (1/m), queued to the worker; the costmap
   // shows them at its next update. What the Costmap dock's controls call.
   void setInflation(double inflation_radius, double cost_scaling_factor);
+  // The recording being replayed: pause/play on, one scan, go to scan `index` (the map starts
+  // afresh there). Queued to the worker.
+  void setReplayPaused(bool paused);
+  void stepReplay();
+  void seekReplay(quint64 index);
+  // Records the scans of the open source as a ROS 1 bag at `path` (PATH.active while it is
+  // written); what File > Record does after its dialog. Stop with stopRecording.
+  void startRecording(const QString& path);
+  void stopRecording();
 
  signals:
   // The worker's answer to saveMapTo.
   void mapSaved(const QString& yaml_path, bool ok, const QString& message);
+  // A recording ended (or could not start).
+  void recordingFinished(const QString& path, bool ok, const QString& message);
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
 
  private slots:
   void onSnapshot(std::shared_ptr<const lidarmap::session::Snapshot> snapshot);
@@ -110,6 +160,11 @@ class MainWindow : public QMainWindow {
   void onMapSaved(const QString& yaml_path, bool ok, const QString& message, QSize cells,
                   double resolution);
   void onSpeedChosen(int index);
+  void onSensorStatus(std::shared_ptr<const lidarmap::sensor::ClientStatus> status);
+  void onRecordingStarted(const QString& path);
+  void onRecordingProgress(quint64 scans, quint64 dropped);
+  void onRecordingStopped(const QString& path, bool ok, const QString& message);
+  void recordDialog();
   void openRecordingDialog();
   void saveMapDialog();
   void confirmResetMap();
@@ -122,6 +177,11 @@ class MainWindow : public QMainWindow {
   void createConnectionBar();
   void createScanDock();
   void createCostmapDock();
+  void createSensorDock();
+  void createReplayBar();
+  void restoreSettings();
+  void addRecentFile(const QString& path);
+  void rebuildRecentMenu();
   void createStatusBar();
   void updateStatus(const session::Snapshot& s);
   void updateMapping(const session::Snapshot& s);
@@ -139,6 +199,10 @@ class MainWindow : public QMainWindow {
   QDockWidget* scan_dock_ = nullptr;
   QDockWidget* costmap_dock_ = nullptr;
   CostmapPanel* costmap_panel_ = nullptr;
+  QDockWidget* sensor_dock_ = nullptr;
+  SensorPanel* sensor_panel_ = nullptr;
+  QToolBar* replay_bar_ = nullptr;
+  ReplayControls* replay_controls_ = nullptr;
   QComboBox* source_box_ = nullptr;
   QComboBox* world_box_ = nullptr;
   QComboBox* speed_box_ = nullptr;
@@ -157,6 +221,16 @@ class MainWindow : public QMainWindow {
   QAction* disconnect_action_ = nullptr;
   QAction* open_action_ = nullptr;
   QAction* save_map_action_ = nullptr;
+  QAction* record_action_ = nullptr;
+  QAction* stop_record_action_ = nullptr;
+  QLabel* recording_label_ = nullptr;
+  bool recording_ = false;
+  QString recording_path_;
+  QString last_recording_message_;
+  QElapsedTimer recording_clock_;
+  quint64 recorded_scans_ = 0;
+  QStringList recent_files_;
+  QMenu* recent_menu_ = nullptr;
   QAction* reset_map_action_ = nullptr;
   QAction* screenshot_action_ = nullptr;
   QAction* quit_action_ = nullptr;

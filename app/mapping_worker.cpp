@@ -1,5 +1,6 @@
 #include "mapping_worker.h"
 
+#include <QDateTime>
 #include <QDir>
 #include <QFileInfo>
 #include <QTimer>
@@ -10,6 +11,7 @@
 #include "io/map_file.h"
 #include "session/recording_player.h"
 #include "session/recording_source.h"
+#include "session/sensor_control.h"
 
 namespace lidarmap::app {
 
@@ -22,7 +24,10 @@ constexpr double kProgressStep = 0.02;  // report reading progress in steps of 2
 void MappingWorker::registerMetaTypes() {
   static const int id = qRegisterMetaType<std::shared_ptr<const session::Snapshot>>(
       "std::shared_ptr<const lidarmap::session::Snapshot>");
+  static const int sensor_id = qRegisterMetaType<std::shared_ptr<const sensor::ClientStatus>>(
+      "std::shared_ptr<const lidarmap::sensor::ClientStatus>");
   (void)id;
+  (void)sensor_id;
 }
 
 MappingWorker::MappingWorker(SourceFactory factory, QObject* parent)
@@ -34,6 +39,7 @@ MappingWorker::MappingWorker(SourceFactory factory, QObject* parent)
 
 MappingWorker::~MappingWorker() {
   timer_->stop();
+  stopRecording();  // a recording in progress is closed and renamed into place
   session_.reset();  // stops the source and joins its threads
 }
 
@@ -83,6 +89,7 @@ void MappingWorker::connectToSource(const session::SourceSpec& spec, uint64_t re
     return;
   }
   emit sourceStarted(QString::fromStdString(session_->snapshot()->source));
+  serveSensor(true);
   timer_->start();
 }
 
@@ -95,6 +102,15 @@ void MappingWorker::disconnectSource() {
 
 void MappingWorker::closeSession() {
   timer_->stop();
+  if (sensor_apply_.valid()) {
+    sensor_apply_ = {};
+    emit sensorApplied(false, tr("The source was closed before the device answered."), false);
+  }
+  if (sensor_published_) {
+    sensor_published_ = false;
+    emit sensorStatusReady(nullptr);
+  }
+  stopRecording();
   if (!session_) return;
   session_->stop();
   publish(true);  // the final counts and map, with the source's "disconnected" state
@@ -102,9 +118,163 @@ void MappingWorker::closeSession() {
   session_.reset();
 }
 
+void MappingWorker::applySensorSettings(const sensor::DeviceSettings& settings) {
+  session::SensorControl* sensor = session_ ? session_->sensorControl() : nullptr;
+  if (!sensor) {
+    emit sensorApplied(false, tr("The source is not an LMS100: there is no device to configure."),
+                       settings.save_to_eeprom);
+    return;
+  }
+  if (sensor_apply_.valid()) {
+    emit sensorApplied(false, tr("The previous change is still being applied; try again when it "
+                                 "is done."),
+                       settings.save_to_eeprom);
+    return;
+  }
+  if (settings.scan) {
+    const sensor::SetScanConfigError e = sensor::validateScanConfig(*settings.scan);
+    if (e != sensor::SetScanConfigError::kOk) {
+      emit sensorApplied(false,
+                         tr("Not sent: the LMS100 does not accept %1 (%2).")
+                             .arg(QString::fromStdString(settings.scan->describe()),
+                                  QString::fromStdString(sensor::describe(e))),
+                         settings.save_to_eeprom);
+      return;
+    }
+  }
+  if (settings.mean_filter && settings.mean_filter->enabled &&
+      (settings.mean_filter->scans < 2 || settings.mean_filter->scans > 100)) {
+    emit sensorApplied(false, tr("Not sent: the device mean filter averages 2 to 100 scans."),
+                       settings.save_to_eeprom);
+    return;
+  }
+  sensor_apply_saves_ = settings.save_to_eeprom;
+  sensor_apply_ = sensor->applySettings(settings);
+}
+
+void MappingWorker::startRecording(const QString& path) {
+  if (recorder_) {
+    emit recordingStopped(path, false, tr("Already recording to %1.").arg(recording_path_));
+    return;
+  }
+  if (!session_) {
+    emit recordingStopped(path, false, tr("Nothing to record: connect a source first."));
+    return;
+  }
+  if (session_->recordingPlayer()) {
+    emit recordingStopped(path, false,
+                          tr("The source is a recording already; record a live source."));
+    return;
+  }
+  auto writer = io::RosBagWriter::open(path.toStdString());
+  if (!writer) {
+    emit recordingStopped(path, false, QString::fromStdString(writer.error()));
+    return;
+  }
+  recorder_ = std::move(writer).value();
+  recording_path_ = path;
+  if (session::SensorControl* sensor = session_->sensorControl()) {
+    const sensor::ClientStatus c = sensor->clientStatus();
+    (void)recorder_->writeDeviceConfig(
+        static_cast<double>(QDateTime::currentMSecsSinceEpoch()) / 1000.0, c.config.describe());
+  }
+  io::RosBagWriter* rec = recorder_.get();
+  session_->setScanTap([rec](const LaserScan& scan) {
+    io::RecordedScan r;
+    r.scan = scan;
+    (void)rec->write(r);  // queued for the writer's thread; a full queue is counted, never waited for
+  });
+  since_recording_progress_.start();
+  emit recordingStarted(path);
+}
+
+void MappingWorker::stopRecording() {
+  if (!recorder_) return;
+  if (session_) session_->setScanTap({});
+  const Status closed = recorder_->close();
+  const io::BagWriterStats st = recorder_->stats();
+  recorder_.reset();
+  const QString path = recording_path_;
+  recording_path_.clear();
+  if (!closed) {
+    emit recordingStopped(path, false, QString::fromStdString(closed.error()));
+    return;
+  }
+  QString message = tr("Recorded %1 scans to %2").arg(st.scans_written).arg(
+      QDir::toNativeSeparators(path));
+  if (st.scans_dropped > 0)
+    message += tr(" (%1 scans dropped: the disk was too slow)").arg(st.scans_dropped);
+  emit recordingStopped(path, true, message);
+}
+
+void MappingWorker::serveSensor(bool force) {
+  if (recorder_ && since_recording_progress_.elapsed() >= 500) {
+    since_recording_progress_.start();
+    const io::BagWriterStats st = recorder_->stats();
+    emit recordingProgress(st.scans_written, st.scans_dropped);
+  }
+  session::SensorControl* sensor = session_ ? session_->sensorControl() : nullptr;
+  if (sensor_apply_.valid() &&
+      sensor_apply_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    const Status s = sensor_apply_.get();
+    sensor_apply_ = {};
+    force = true;  // show the configuration read back at once
+    if (s) {
+      emit sensorApplied(true,
+                         sensor_apply_saves_
+                             ? tr("Applied and saved to the device: it starts with this "
+                                  "configuration after a power-up.")
+                             : tr("Applied (until the device is powered off; Save to device "
+                                  "keeps it)."),
+                         sensor_apply_saves_);
+    } else {
+      emit sensorApplied(false, QString::fromStdString(s.error()), sensor_apply_saves_);
+    }
+  }
+  if (!sensor) {
+    if (sensor_published_ || force) {
+      sensor_published_ = false;
+      emit sensorStatusReady(nullptr);
+    }
+    return;
+  }
+  if (!force && since_sensor_status_.isValid() &&
+      since_sensor_status_.elapsed() < 1000 / kSensorStatusHz)
+    return;
+  since_sensor_status_.start();
+  sensor_published_ = true;
+  emit sensorStatusReady(std::make_shared<const sensor::ClientStatus>(sensor->clientStatus()));
+}
+
 void MappingWorker::setReplaySpeed(double speed) {
   if (!session_) return;
   if (session::RecordingPlayer* player = session_->recordingPlayer()) player->setSpeed(speed);
+}
+
+void MappingWorker::setReplayPaused(bool paused) {
+  session::RecordingPlayer* player = session_ ? session_->recordingPlayer() : nullptr;
+  if (!player) return;
+  if (paused) {
+    player->pause();
+  } else {
+    player->resume();
+  }
+}
+
+void MappingWorker::stepReplay() {
+  session::RecordingPlayer* player = session_ ? session_->recordingPlayer() : nullptr;
+  if (!player) return;
+  if (!player->paused()) player->pause();
+  player->step();
+}
+
+void MappingWorker::seekReplay(quint64 index) {
+  session::RecordingPlayer* player = session_ ? session_->recordingPlayer() : nullptr;
+  if (!player) return;
+  player->seekIndex(static_cast<std::size_t>(index));
+  session_->resetMap();
+  if (player->paused()) player->step();
+  publish(true);
 }
 
 void MappingWorker::saveMap(const QString& yaml_path) {
@@ -176,6 +346,7 @@ void MappingWorker::pump() {
     return;
   }
   session_->step(kStepTimeout);
+  serveSensor(false);
   if (session_->finished()) {
     publish(true);
     timer_->stop();

@@ -9,8 +9,11 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <future>
 #include <memory>
 
+#include "io/ros_bag_writer.h"
+#include "sensor/lms100_client.h"
 #include "session/map_image.h"
 #include "session/mapping_session.h"
 #include "session/scan_source.h"
@@ -20,6 +23,7 @@
 class QTimer;
 
 Q_DECLARE_METATYPE(std::shared_ptr<const lidarmap::session::Snapshot>)
+Q_DECLARE_METATYPE(std::shared_ptr<const lidarmap::sensor::ClientStatus>)
 
 namespace lidarmap::app {
 
@@ -42,6 +46,7 @@ class MappingWorker : public QObject {
       std::function<std::unique_ptr<session::ScanSource>(const session::SourceSpec&)>;
 
   static constexpr int kMaxPublishHz = 30;
+  static constexpr int kSensorStatusHz = 2;  // sensorStatusReady while an LMS100 source is open
   static constexpr std::chrono::milliseconds kStepTimeout{10};
 
   // `factory` makes the source a spec names; the default is session::makeSource, except that it
@@ -69,6 +74,12 @@ class MappingWorker : public QObject {
   void disconnectSource();
   // The speed of the recording being replayed (1 = real time, <= 0 = as fast as possible).
   void setReplaySpeed(double speed);
+  // The recording being replayed: pause or play on; one scan while paused; go to scan `index`.
+  // A seek restarts the map at the new place (the mapper needs consecutive scans) and, while
+  // paused, plays the scan there so that it shows.
+  void setReplayPaused(bool paused);
+  void stepReplay();
+  void seekReplay(quint64 index);
   // Saves the map so far (or that of the source closed last) as a map_server YAML + PGM at
   // `yaml_path`; answers with mapSaved.
   void saveMap(const QString& yaml_path);
@@ -78,6 +89,16 @@ class MappingWorker : public QObject {
   // its next costmap update, and the sessions opened later start with them. Invalid values
   // (the inflation layer's validate) are ignored.
   void setInflation(double inflation_radius, double cost_scaling_factor);
+  // Sends new device settings to the LMS100 source (live or emulated) without waiting: the
+  // client applies them on its streaming thread and the answer comes as sensorApplied. Refused
+  // (with sensorApplied false) without such a source, while another change is being applied,
+  // or for a scan configuration the LMS100 does not accept.
+  void applySensorSettings(const lidarmap::sensor::DeviceSettings& settings);
+  // Records the scans of the open live source (LMS100 or emulator) as a ROS 1 bag at `path`
+  // (written as PATH.active, renamed at the end), until stopRecording, the source closing or
+  // the worker's end. Answers with recordingStarted, or recordingStopped with ok false.
+  void startRecording(const QString& path);
+  void stopRecording();
 
  signals:
   void snapshotReady(std::shared_ptr<const lidarmap::session::Snapshot> snapshot);
@@ -89,6 +110,16 @@ class MappingWorker : public QObject {
   // The answer to saveMap: `message` says what was written, or why nothing was. `cells` and
   // `resolution` (m) describe the saved grid.
   void mapSaved(QString yaml_path, bool ok, QString message, QSize cells, double resolution);
+  // The LMS100 client's status, at most kSensorStatusHz times a second while the source is a
+  // configurable LMS100; null when the source is not one (or closed).
+  void sensorStatusReady(std::shared_ptr<const lidarmap::sensor::ClientStatus> status);
+  // The answer to applySensorSettings; `saved` when the settings were also written to EEPROM.
+  void sensorApplied(bool ok, QString message, bool saved);
+  void recordingStarted(QString path);
+  // Scans written so far and dropped (the disk could not keep up), about twice a second.
+  void recordingProgress(quint64 scans, quint64 dropped);
+  // The recording ended: `message` says what was written (or why it failed).
+  void recordingStopped(QString path, bool ok, QString message);
 
  private slots:
   void pump();
@@ -99,6 +130,8 @@ class MappingWorker : public QObject {
   bool stale(uint64_t request) const { return request != 0 && request != latest_request_; }
   void publish(bool force);
   void closeSession();
+  // Sends the sensor status when due (or `force`d) and answers a finished apply.
+  void serveSensor(bool force);
 
   SourceFactory factory_;  // empty: makeDefaultSource
   session::SessionOptions session_options_;
@@ -110,6 +143,14 @@ class MappingWorker : public QObject {
   // Held so that its address cannot be reused by a newer snapshot: compared by identity.
   std::shared_ptr<const session::Snapshot> last_published_;
   std::atomic<uint64_t> latest_request_{0};
+  // An applySensorSettings under way (valid() while it is).
+  std::future<Status> sensor_apply_;
+  bool sensor_apply_saves_ = false;
+  QElapsedTimer since_sensor_status_;
+  bool sensor_published_ = false;  // the last sensorStatusReady was non-null
+  std::unique_ptr<io::RosBagWriter> recorder_;  // while recording
+  QString recording_path_;
+  QElapsedTimer since_recording_progress_;
 };
 
 }  // namespace lidarmap::app
