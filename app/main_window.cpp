@@ -661,6 +661,7 @@ void MainWindow::createSensorDock() {
   auto* scroll = new QScrollArea(sensor_dock_);
   scroll->setWidgetResizable(true);
   scroll->setFrameShape(QFrame::NoFrame);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   sensor_panel_ = new SensorPanel(scroll);
   sensor_panel_->setObjectName(QStringLiteral("sensorPanel"));
   scroll->setWidget(sensor_panel_);

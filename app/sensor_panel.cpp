@@ -68,6 +68,7 @@ SensorPanel::SensorPanel(QWidget* parent) : QWidget(parent) {
   auto* stf = new QFormLayout(status_box_);
   state_label_ = valueLabel("sensorState", status_box_);
   state_label_->setToolTip(tr("The device state as STlms reports it (7 = measurement)"));
+  state_label_->setWordWrap(true);
   contamination_label_ = valueLabel("sensorContamination", status_box_);
   contamination_label_->setToolTip(
       tr("The status word of the scan telegrams: error, contamination warning or error of the "
@@ -78,9 +79,7 @@ SensorPanel::SensorPanel(QWidget* parent) : QWidget(parent) {
       tr("Scans per second delivered, against what the configuration gives (the scan "
          "frequency divided by the device mean filter's N)"));
   dropped_label_ = valueLabel("sensorDropped", status_box_);
-  dropped_label_->setToolTip(
-      tr("Scans that never reached LidarMap: telegram counter gaps and scans the client's queue "
-         "discarded"));
+
   stf->addRow(tr("State"), state_label_);
   stf->addRow(tr("Front screen"), contamination_label_);
   stf->addRow(tr("Temperature"), temperature_label_);
@@ -359,12 +358,14 @@ void SensorPanel::setSensorStatus(std::shared_ptr<const sensor::ClientStatus> st
       short_of ? kWarn : kOk));
   const uint64_t dropped = c.dropped + c.queue_overflows;
   dropped_label_->setText(coloured(
-      tr("%1 (%2 counter gaps, %3 queue overflows, %4 rejected)")
-          .arg(dropped)
+      tr("%1 \u00b7 %2 rejected").arg(dropped).arg(c.rejected), dropped > 0 ? kWarn : kOk));
+  dropped_label_->setToolTip(
+      tr("Scans that never reached LidarMap: %1 telegram counter gaps and %2 scans the client's "
+         "queue discarded; %3 telegrams could not be decoded; %4 reconnects")
           .arg(c.dropped)
           .arg(c.queue_overflows)
-          .arg(c.rejected),
-      dropped > 0 ? kWarn : kOk));
+          .arg(c.rejected)
+          .arg(c.reconnects));
   if (!edited_ && !pending_ && c.config.frequency != 0) loadForm(c);
   updateButtons();
 }

@@ -479,6 +479,7 @@ Lms100Client::SessionEnd Lms100Client::streamSession() {
         std::lock_guard<std::mutex> lock(mutex_);
         rate_window_count_ = 0;
         last_rate_time_ = Clock::time_point{};
+        status_.scan_rate_hz = 0;  // unknown until measured at the new configuration
       }
       setState(ClientState::kStreaming, st ? "" : st.error());
     }

@@ -142,7 +142,7 @@ class GuiSensorTest : public QObject {
     // The form now shows the configuration read back from the device.
     QCOMPARE(freq->currentData().toInt(), 2500);
     QCOMPARE(res->currentData().toInt(), 2500);
-    QTest::qWait(600);  // a settled rate in the screenshot
+    QTest::qWait(1500);  // a measured rate at the new configuration in the screenshot
     screenshot(w, "sensor_dock_25hz.png");
 
     // Save to device (the confirmation turned off): the mean filter and RSSI with it.

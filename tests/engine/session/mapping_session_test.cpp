@@ -9,9 +9,12 @@
 #include <stdexcept>
 
 #include "io/recording_io.h"
+#include "session/emulated_lms100_source.h"
+#include "session/lms100_source.h"
 #include "session/map_image.h"
 #include "session/recording_player.h"
 #include "session/recording_source.h"
+#include "session/sensor_control.h"
 #include "session/source_spec.h"
 #include "sim/simulated_scanner.h"
 #include "testing/temp_dir.h"
@@ -218,6 +221,37 @@ TEST(MappingSession, MappingOffLeavesTheMapOut) {
   const auto map = session.currentMap();
   ASSERT_FALSE(map.ok());
   EXPECT_NE(map.error().find("mapping is off"), std::string::npos);
+}
+
+TEST(MappingSession, ScanTapSeesEveryScanInOrderUntilRemoved) {
+  SessionOptions o;
+  o.mapping = false;
+  auto rec = labRecording(1.0);
+  MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0), o);
+  std::vector<double> stamps;
+  session.setScanTap([&stamps](const LaserScan& s) { stamps.push_back(s.stamp); });
+  ASSERT_TRUE(session.start());
+  while (stamps.size() < 20) ASSERT_TRUE(session.step(std::chrono::milliseconds(100)));
+  session.setScanTap({});
+  runToEnd(session);
+  ASSERT_EQ(stamps.size(), 20u);
+  for (std::size_t i = 0; i < stamps.size(); ++i) EXPECT_EQ(stamps[i], rec->scans[i].scan.stamp);
+  EXPECT_EQ(session.snapshot()->total_scans, rec->scans.size());
+}
+
+TEST(MappingSession, OnlyLms100SourcesOfferSensorControl) {
+  MappingSession replay(std::make_unique<RecordingPlayer>(labRecording(0.1), 0.0));
+  EXPECT_EQ(replay.sensorControl(), nullptr);
+  MappingSession live(std::make_unique<Lms100Source>("127.0.0.1", 2111));
+  EXPECT_NE(live.sensorControl(), nullptr);
+  MappingSession emulated(std::make_unique<EmulatedLms100Source>());
+  ASSERT_NE(emulated.sensorControl(), nullptr);
+  // Before start the emulated source has no client: the request fails at once, with a reason.
+  auto f = emulated.sensorControl()->applySettings({});
+  ASSERT_EQ(f.wait_for(std::chrono::seconds(0)), std::future_status::ready);
+  const Status s = f.get();
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.error().find("not running"), std::string::npos) << s.error();
 }
 
 TEST(MappingSession, InvalidMapperOptionsFailTheStart) {
