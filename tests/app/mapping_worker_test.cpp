@@ -4,17 +4,23 @@
 #include "mapping_worker.h"
 
 #include <QElapsedTimer>
+#include <QFileInfo>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QThread>
 #include <QtTest>
 #include <atomic>
 #include <chrono>
+#include <future>
 #include <memory>
+#include <mutex>
 #include <thread>
+#include <vector>
 
 #include "io/map_file.h"
+#include "io/recording_io.h"
 #include "session/mapping_session.h"
+#include "session/sensor_control.h"
 #include "session/source_spec.h"
 #include "test_support.h"
 
@@ -84,6 +90,34 @@ class FakeSource : public ScanSource {
   std::atomic<int>* alive_;
   std::atomic<bool> started_{false};
   std::atomic<int64_t> count_{0};
+};
+
+// A FakeSource that is also a configurable LMS100: applySettings hands back a future the test
+// fulfils when it likes (a device that takes its time), and counts the requests.
+class FakeSensorSource : public FakeSource, public lidarmap::session::SensorControl {
+ public:
+  struct Shared {
+    std::mutex mutex;
+    std::vector<lidarmap::sensor::DeviceSettings> requests;
+    std::promise<Status> pending;
+  };
+  FakeSensorSource(FakeSourceOptions o, std::shared_ptr<Shared> shared)
+      : FakeSource(o), shared_(std::move(shared)) {}
+  std::future<Status> applySettings(const lidarmap::sensor::DeviceSettings& s) override {
+    std::lock_guard<std::mutex> lock(shared_->mutex);
+    shared_->requests.push_back(s);
+    shared_->pending = std::promise<Status>();
+    return shared_->pending.get_future();
+  }
+  lidarmap::sensor::ClientStatus clientStatus() const override {
+    lidarmap::sensor::ClientStatus c;
+    c.state = lidarmap::sensor::ClientState::kStreaming;
+    c.ident = lidarmap::sensor::DeviceIdent{"FAKE", "V0"};
+    return c;
+  }
+
+ private:
+  std::shared_ptr<Shared> shared_;
 };
 
 // A worker on its own thread, shut down the way the main window does it.
@@ -245,6 +279,119 @@ class MappingWorkerTest : public QObject {
     QCOMPARE(last->total_scans, uint64_t{500});  // the final snapshot is always published
     QCOMPARE(last->scan->scan_counter, uint32_t{500});
     QVERIFY(last->source_status.finished);
+  }
+
+  void sensorCommandsNeedAnLms100Source() {
+    FakeSourceOptions o;
+    o.period = std::chrono::microseconds(2000);
+    WorkerOnThread w([o](const SourceSpec&) { return std::make_unique<FakeSource>(o); });
+    QSignalSpy status(w.worker, &MappingWorker::sensorStatusReady);
+    QSignalSpy applied(w.worker, &MappingWorker::sensorApplied);
+    QSignalSpy started(w.worker, &MappingWorker::sourceStarted);
+    w.connectTo(SourceSpec{});
+    QTRY_COMPARE(started.count(), 1);
+    QTRY_VERIFY(!status.isEmpty());
+    QVERIFY(!status.last().at(0).value<std::shared_ptr<const lidarmap::sensor::ClientStatus>>());
+    MappingWorker* worker = w.worker;
+    QMetaObject::invokeMethod(
+        worker, [worker] { worker->applySensorSettings({}); }, Qt::QueuedConnection);
+    QTRY_COMPARE(applied.count(), 1);
+    QVERIFY(!applied.first().at(0).toBool());
+    QVERIFY(applied.first().at(1).toString().contains(QStringLiteral("not an LMS100")));
+  }
+
+  void sensorChangesAreValidatedAndAnsweredWithoutBlocking() {
+    auto shared = std::make_shared<FakeSensorSource::Shared>();
+    FakeSourceOptions o;
+    o.period = std::chrono::microseconds(2000);
+    WorkerOnThread w(
+        [o, shared](const SourceSpec&) { return std::make_unique<FakeSensorSource>(o, shared); });
+    QSignalSpy status(w.worker, &MappingWorker::sensorStatusReady);
+    QSignalSpy applied(w.worker, &MappingWorker::sensorApplied);
+    QSignalSpy snaps(w.worker, &MappingWorker::snapshotReady);
+    w.connectTo(SourceSpec{});
+    QTRY_VERIFY(!status.isEmpty() &&
+                status.last().at(0).value<std::shared_ptr<const lidarmap::sensor::ClientStatus>>());
+    MappingWorker* worker = w.worker;
+    const auto send = [worker](lidarmap::sensor::DeviceSettings s) {
+      QMetaObject::invokeMethod(
+          worker, [worker, s] { worker->applySensorSettings(s); }, Qt::QueuedConnection);
+    };
+    // 50 Hz at 0.25 deg: refused by the worker, never sent to the device.
+    lidarmap::sensor::DeviceSettings bad;
+    bad.scan = lidarmap::sensor::DeviceScanConfig{5000, 2500, -450000, 2250000};
+    send(bad);
+    QTRY_COMPARE(applied.count(), 1);
+    QVERIFY(!applied.at(0).at(0).toBool());
+    QVERIFY(applied.at(0).at(1).toString().startsWith(QStringLiteral("Not sent")));
+    {
+      std::lock_guard<std::mutex> lock(shared->mutex);
+      QCOMPARE(shared->requests.size(), std::size_t{0});
+    }
+    // A valid change is sent; while the device takes its time, scans go on and a second
+    // change is refused.
+    lidarmap::sensor::DeviceSettings good;
+    good.scan = lidarmap::sensor::DeviceScanConfig{2500, 2500, -450000, 2250000};
+    good.save_to_eeprom = true;
+    send(good);
+    QTRY_VERIFY([&] {
+      std::lock_guard<std::mutex> lock(shared->mutex);
+      return shared->requests.size() == 1;
+    }());
+    const int before = snaps.count();
+    QTRY_VERIFY(snaps.count() > before + 3);  // the worker did not wait for the device
+    QCOMPARE(applied.count(), 1);
+    send(good);
+    QTRY_COMPARE(applied.count(), 2);
+    QVERIFY(applied.at(1).at(1).toString().contains(QStringLiteral("still being applied")));
+    {
+      std::lock_guard<std::mutex> lock(shared->mutex);
+      QCOMPARE(shared->requests.size(), std::size_t{1});
+      shared->pending.set_value(Status::success());
+    }
+    QTRY_COMPARE(applied.count(), 3);
+    QVERIFY(applied.at(2).at(0).toBool());
+    QVERIFY(applied.at(2).at(2).toBool());  // saved
+  }
+
+  void recordsTheScansOfTheSourceAsABag() {
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString path = dir.filePath(QStringLiteral("fake.bag"));
+    FakeSourceOptions o;
+    o.period = std::chrono::microseconds(2000);
+    o.stall_after = 1000;  // 2 s of scans: the recording starts well before the source stalls
+    WorkerOnThread w([o](const SourceSpec&) { return std::make_unique<FakeSource>(o); });
+    QSignalSpy started(w.worker, &MappingWorker::recordingStarted);
+    QSignalSpy stopped(w.worker, &MappingWorker::recordingStopped);
+    QSignalSpy snaps(w.worker, &MappingWorker::snapshotReady);
+    MappingWorker* worker = w.worker;
+    // Nothing open: refused.
+    QMetaObject::invokeMethod(
+        worker, [worker, path] { worker->startRecording(path); }, Qt::QueuedConnection);
+    QTRY_COMPARE(stopped.count(), 1);
+    QVERIFY(!stopped.at(0).at(1).toBool());
+    w.connectTo(SourceSpec{});
+    QTRY_VERIFY(lastOf(snaps) && lastOf(snaps)->total_scans > 0);
+    QMetaObject::invokeMethod(
+        worker, [worker, path] { worker->startRecording(path); }, Qt::QueuedConnection);
+    QTRY_COMPARE(started.count(), 1);
+    // The source stalls after 1000 scans: everything from the start of the recording is in it.
+    QTRY_VERIFY_WITH_TIMEOUT(lastOf(snaps) && lastOf(snaps)->total_scans == 1000, 20000);
+    QTest::qWait(100);
+    w.disconnect();  // closing the source ends the recording cleanly
+    QTRY_COMPARE(stopped.count(), 2);
+    QVERIFY2(stopped.at(1).at(1).toBool(), qPrintable(stopped.at(1).at(2).toString()));
+    QVERIFY(QFileInfo::exists(path));
+    auto rec = lidarmap::io::openRecording(path.toStdString());
+    QVERIFY2(rec.ok(), rec.ok() ? "" : rec.error().c_str());
+    QVERIFY(!rec->scans.empty());
+    QVERIFY(rec->scans.size() < 1000);  // it started after the first scan
+    // The last recorded scan is the source's last one; the counters are consecutive.
+    QCOMPARE(rec->scans.back().scan.scan_counter, 1000u);
+    for (std::size_t i = 1; i < rec->scans.size(); ++i)
+      QCOMPARE(rec->scans[i].scan.scan_counter, rec->scans[i - 1].scan.scan_counter + 1);
+    QVERIFY(stopped.at(1).at(2).toString().contains(QString::number(rec->scans.size())));
   }
 
   void startFailureIsReported() {
