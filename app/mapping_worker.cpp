@@ -173,15 +173,18 @@ void MappingWorker::startRecording(const QString& path) {
   }
   recorder_ = std::move(writer).value();
   recording_path_ = path;
+  // The device's configuration as the client read it, as lidarmap-cli record writes it.
   if (session::SensorControl* sensor = session_->sensorControl()) {
     const sensor::ClientStatus c = sensor->clientStatus();
+    std::string text = c.config.describe() + ", mean filter " +
+                       (c.mean_filter.enabled ? std::to_string(c.mean_filter.scans) + " scans"
+                                              : std::string("off"));
+    if (c.ident) text = c.ident->name + " " + c.ident->version + ": " + text;
     (void)recorder_->writeDeviceConfig(
-        static_cast<double>(QDateTime::currentMSecsSinceEpoch()) / 1000.0, c.config.describe());
+        static_cast<double>(QDateTime::currentMSecsSinceEpoch()) / 1000.0, text);
   }
   io::RosBagWriter* rec = recorder_.get();
-  session_->setScanTap([rec](const LaserScan& scan) {
-    io::RecordedScan r;
-    r.scan = scan;
+  session_->setScanTap([rec](const io::RecordedScan& r) {
     (void)rec->write(r);  // queued for the writer's thread; a full queue is counted, never waited for
   });
   since_recording_progress_.start();

@@ -121,6 +121,12 @@ std::future<Status> EmulatedLms100Source::applySettings(const sensor::DeviceSett
   return failed.get_future();
 }
 
+std::optional<sensor::ReceivedScan> EmulatedLms100Source::nextReceived(
+    std::chrono::milliseconds timeout) {
+  if (!client_) return std::nullopt;  // owning thread only, as next()
+  return client_->nextReceived(timeout);
+}
+
 sensor::ClientStatus EmulatedLms100Source::clientStatus() const {
   std::lock_guard<std::mutex> lock(mutex_);
   if (client_) return client_->clientStatus();

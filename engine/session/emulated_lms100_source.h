@@ -47,6 +47,7 @@ class EmulatedLms100Source : public ScanSource, public SensorControl {
   // the disconnected default.
   std::future<Status> applySettings(const sensor::DeviceSettings& settings) override;
   sensor::ClientStatus clientStatus() const override;
+  std::optional<sensor::ReceivedScan> nextReceived(std::chrono::milliseconds timeout) override;
 
  private:
   const EmulatedSourceOptions options_;

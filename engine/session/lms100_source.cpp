@@ -68,4 +68,8 @@ std::future<Status> Lms100Source::applySettings(const sensor::DeviceSettings& se
 
 sensor::ClientStatus Lms100Source::clientStatus() const { return client_.status(); }
 
+std::optional<sensor::ReceivedScan> Lms100Source::nextReceived(std::chrono::milliseconds timeout) {
+  return client_.nextScan(timeout);
+}
+
 }  // namespace lidarmap::session

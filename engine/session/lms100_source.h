@@ -41,6 +41,7 @@ class Lms100Source : public ScanSource, public SensorControl {
   std::future<Status> applySettings(const sensor::DeviceSettings& settings) override;
   // The full client status (device configuration, ident, reconnects...). Any thread.
   sensor::ClientStatus clientStatus() const override;
+  std::optional<sensor::ReceivedScan> nextReceived(std::chrono::milliseconds timeout) override;
 
  private:
   sensor::Lms100Client client_;

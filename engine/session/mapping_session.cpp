@@ -114,15 +114,29 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
   if (!running_ || finished_) return false;
   std::optional<LaserScan> scan;
   std::optional<Pose2D> odometry;
+  io::RecordedScan tapped;  // what the tap gets besides the scan (filled only when tapped)
   if (player_) {
     if (std::optional<io::RecordedScan> r = player_->nextRecord(timeout)) {
       scan = std::move(r->scan);
       odometry = r->odometry;
+      if (tap_) {
+        tapped = std::move(*r);
+        tapped.scan = LaserScan();
+      }
+    }
+  } else if (sensor_) {
+    if (std::optional<sensor::ReceivedScan> r = sensor_->nextReceived(timeout)) {
+      scan = std::move(r->scan);
+      tapped.raw_telegram = std::move(r->raw);
+      tapped.host_stamp = r->host_receive;
     }
   } else {
     scan = source_->next(timeout);
   }
-  if (scan && tap_) tap_(*scan);
+  if (scan && tap_) {
+    tapped.scan = *scan;
+    tap_(tapped);
+  }
   if (scan && mapper_) {
     const Pose2D pose = mapper_->process(*scan, odometry);
     trajectory_.push_back({scan->stamp, pose});

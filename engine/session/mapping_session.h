@@ -15,6 +15,7 @@
 #include "detect/object_tracker.h"
 #include "geometry/pose2d.h"
 #include "io/map_file.h"
+#include "io/recording.h"
 #include "session/scan_source.h"
 #include "session/snapshot.h"
 #include "slam/hector_mapper.h"
@@ -93,8 +94,9 @@ class MappingSession {
   SensorControl* sensorControl() const { return sensor_; }
   const SessionOptions& options() const { return options_; }
   // Called by step() with every scan the source delivers, before it is mapped (e.g. to record
-  // the stream); on the session's thread, so it must not block. Empty: none.
-  void setScanTap(std::function<void(const LaserScan&)> tap) { tap_ = std::move(tap); }
+  // the stream): with the raw telegram and host receive time from an LMS100 source, with the
+  // whole record from a recording. On the session's thread, so it must not block. Empty: none.
+  void setScanTap(std::function<void(const io::RecordedScan&)> tap) { tap_ = std::move(tap); }
 
   // Forgets the map and the trajectory and starts mapping afresh from the next scan (whose pose
   // becomes the new origin). The source goes on.
@@ -138,7 +140,7 @@ class MappingSession {
   std::unique_ptr<ScanSource> source_;
   RecordingPlayer* player_ = nullptr;  // source_ when it is a recording player
   SensorControl* sensor_ = nullptr;    // source_ when it is a configurable LMS100
-  std::function<void(const LaserScan&)> tap_;
+  std::function<void(const io::RecordedScan&)> tap_;
   bool running_ = false;
   bool finished_ = false;
   uint64_t total_scans_ = 0;

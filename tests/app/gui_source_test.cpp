@@ -186,6 +186,13 @@ class GuiSourceTest : public QObject {
     QVERIFY2(rec.ok(), rec.ok() ? "" : rec.error().c_str());
     QVERIFY2(rec->scans.size() >= 50, qPrintable(QString::number(rec->scans.size())));
     QCOMPARE(rec->scans.front().scan.ranges.size(), std::size_t{541});
+    // Byte-exact: each scan with its CoLa-A telegram and host receive time, and the device's
+    // configuration, as lidarmap-cli record writes them.
+    QVERIFY(QString::fromStdString(rec->scans.front().raw_telegram)
+                .startsWith(QStringLiteral("sSN LMDscandata")));
+    QVERIFY(rec->scans.back().host_stamp > 1.7e9);
+    QVERIFY2(QString::fromStdString(rec->device_config).contains(QStringLiteral("LMS10x_FieldEval")),
+             rec->device_config.c_str());
     QVERIFY(w.lastRecordingMessage().contains(QString::number(rec->scans.size())));
 
     // The window replays it.

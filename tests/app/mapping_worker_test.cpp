@@ -109,6 +109,15 @@ class FakeSensorSource : public FakeSource, public lidarmap::session::SensorCont
     shared_->pending = std::promise<Status>();
     return shared_->pending.get_future();
   }
+  std::optional<lidarmap::sensor::ReceivedScan> nextReceived(
+      std::chrono::milliseconds timeout) override {
+    std::optional<LaserScan> s = next(timeout);
+    if (!s) return std::nullopt;
+    lidarmap::sensor::ReceivedScan r;
+    r.scan = std::move(*s);
+    r.raw = "sSN LMDscandata fake";
+    return r;
+  }
   lidarmap::sensor::ClientStatus clientStatus() const override {
     lidarmap::sensor::ClientStatus c;
     c.state = lidarmap::sensor::ClientState::kStreaming;

@@ -229,7 +229,7 @@ TEST(MappingSession, ScanTapSeesEveryScanInOrderUntilRemoved) {
   auto rec = labRecording(1.0);
   MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0), o);
   std::vector<double> stamps;
-  session.setScanTap([&stamps](const LaserScan& s) { stamps.push_back(s.stamp); });
+  session.setScanTap([&stamps](const io::RecordedScan& r) { stamps.push_back(r.scan.stamp); });
   ASSERT_TRUE(session.start());
   while (stamps.size() < 20) ASSERT_TRUE(session.step(std::chrono::milliseconds(100)));
   session.setScanTap({});
