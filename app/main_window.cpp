@@ -20,6 +20,8 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPainter>
+#include <QPixmap>
 #include <QProgressBar>
 #include <QScreen>
 #include <QScrollArea>
@@ -89,6 +91,22 @@ QString replayTime(double s, double duration) {
   if (duration < 60.0) return QStringLiteral("%1 s").arg(s, 0, 'f', 1);
   const int total = static_cast<int>(s);
   return QStringLiteral("%1:%2").arg(total / 60).arg(total % 60, 2, 10, QLatin1Char('0'));
+}
+
+// A red dot (record) or a red square (stop recording), drawn so that it needs no image file.
+QIcon recordingIcon(bool stop) {
+  QPixmap pm(32, 32);
+  pm.fill(Qt::transparent);
+  QPainter p(&pm);
+  p.setRenderHint(QPainter::Antialiasing);
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(0xe0, 0x3c, 0x3c));
+  if (stop) {
+    p.drawRoundedRect(QRectF(8, 8, 16, 16), 2, 2);
+  } else {
+    p.drawEllipse(QRectF(7, 7, 18, 18));
+  }
+  return QIcon(pm);
 }
 
 }  // namespace
@@ -187,11 +205,13 @@ void MainWindow::createActions() {
   reset_map_action_->setToolTip(tr("Forget the map and the path and start mapping afresh"));
   connect(reset_map_action_, &QAction::triggered, this, &MainWindow::confirmResetMap);
 
-  record_action_ = new QAction(tr("Re&cord\u2026"), this);
+  record_action_ = new QAction(recordingIcon(false), tr("Re&cord\u2026"), this);
+  record_action_->setIconText(tr("Record"));
   record_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_R));
   record_action_->setToolTip(tr("Record the scans of the live source to a ROS bag"));
   connect(record_action_, &QAction::triggered, this, &MainWindow::recordDialog);
-  stop_record_action_ = new QAction(tr("S&top Recording"), this);
+  stop_record_action_ = new QAction(recordingIcon(true), tr("S&top Recording"), this);
+  stop_record_action_->setIconText(tr("Stop"));
   stop_record_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_T));
   connect(stop_record_action_, &QAction::triggered, this, &MainWindow::stopRecording);
 
@@ -364,6 +384,8 @@ void MainWindow::createConnectionBar() {
   setReplaySpeed(options_.replay_speed);
   connect(speed_box_, QOverload<int>::of(&QComboBox::activated), this, &MainWindow::onSpeedChosen);
   bar->addSeparator();
+  bar->addAction(record_action_);
+  bar->addAction(stop_record_action_);
   bar->addAction(save_map_action_);
   bar->addAction(fit_action_);
 
@@ -1178,7 +1200,9 @@ void MainWindow::updateConnectionUi() {
   if (!source_open_ && replay_bar_->isVisible()) replay_bar_->setVisible(false);
   const bool replaying = snapshot_ && snapshot_->replay.active;
   record_action_->setEnabled(source_open_ && !recording_ && !replaying);
+  record_action_->setVisible(!recording_);
   stop_record_action_->setEnabled(recording_);
+  stop_record_action_->setVisible(recording_);
 }
 
 void MainWindow::saveScreenshot() {
