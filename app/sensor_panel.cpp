@@ -145,7 +145,6 @@ SensorPanel::SensorPanel(QWidget* parent) : QWidget(parent) {
   auto* buttons = new QHBoxLayout;
   apply_button_ = new QPushButton(tr("&Apply"), this);
   apply_button_->setObjectName(QStringLiteral("sensorApply"));
-  apply_button_->setToolTip(tr("Send the configuration to the device (it is lost at power-off)"));
   save_button_ = new QPushButton(tr("Save to device\u2026"), this);
   save_button_->setObjectName(QStringLiteral("sensorSave"));
   save_button_->setToolTip(
@@ -240,6 +239,10 @@ QString SensorPanel::validationMessage() const {
 
 bool SensorPanel::apply() {
   if (!available_ || pending_) return false;
+  if (!status_ || status_->state != sensor::ClientState::kStreaming) {
+    setMessage(tr("Not sent: the device is not streaming yet."), kWarn);
+    return false;
+  }
   const QString why = validationMessage();
   if (!why.isEmpty()) {
     setMessage(tr("Not sent: %1").arg(why), kBad);
@@ -254,6 +257,10 @@ bool SensorPanel::apply() {
 
 bool SensorPanel::saveToDevice() {
   if (!available_ || pending_) return false;
+  if (!status_ || status_->state != sensor::ClientState::kStreaming) {
+    setMessage(tr("Not sent: the device is not streaming yet."), kWarn);
+    return false;
+  }
   const QString why = validationMessage();
   if (!why.isEmpty()) {
     setMessage(tr("Not sent: %1").arg(why), kBad);
@@ -406,9 +413,17 @@ void SensorPanel::formEdited() {
 }
 
 void SensorPanel::updateButtons() {
-  const bool ok = available_ && !pending_ && validationMessage().isEmpty();
+  // The client applies changes between scans of a running stream: not while it connects.
+  const bool streaming = status_ && status_->state == sensor::ClientState::kStreaming;
+  const bool ok = available_ && !pending_ && streaming && validationMessage().isEmpty();
   apply_button_->setEnabled(ok);
   save_button_->setEnabled(ok);
+  const QString why = !available_   ? QString()
+                      : !streaming  ? tr("Wait until the device streams scans")
+                      : QString();
+  apply_button_->setToolTip(why.isEmpty() ? tr("Send the configuration to the device (it is "
+                                               "lost at power-off)")
+                                          : why);
 }
 
 void SensorPanel::setMessage(const QString& text, const QString& colour) {

@@ -8,6 +8,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QLabel>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -171,6 +172,65 @@ class GuiSensorTest : public QObject {
     w.disconnectSource();
     QTRY_VERIFY_WITH_TIMEOUT(!panel->available(), 5000);
     g_emulated = nullptr;
+  }
+
+  // The panel on its own, fed a client status: what the form lets through.
+  void validationRefusesWhatTheLms100DoesNot() {
+    SensorPanel panel;
+    panel.setAvailable(true);
+    auto st = std::make_shared<lidarmap::sensor::ClientStatus>();
+    st->state = lidarmap::sensor::ClientState::kConnecting;
+    panel.setSensorStatus(st);
+    QSignalSpy requests(&panel, &SensorPanel::applyRequested);
+    QVERIFY(panel.validationMessage().isEmpty());  // the device's 50 Hz, 0.5 deg
+    QVERIFY(!panel.apply());  // not streaming yet
+    auto streaming = std::make_shared<lidarmap::sensor::ClientStatus>(*st);
+    streaming->state = lidarmap::sensor::ClientState::kStreaming;
+    panel.setSensorStatus(streaming);
+
+    auto* freq = panel.findChild<QComboBox*>(QStringLiteral("sensorFrequency"));
+    auto* res = panel.findChild<QComboBox*>(QStringLiteral("sensorResolution"));
+    auto* start = panel.findChild<QDoubleSpinBox*>(QStringLiteral("sensorStartAngle"));
+    auto* stop = panel.findChild<QDoubleSpinBox*>(QStringLiteral("sensorStopAngle"));
+    auto* mean = panel.findChild<QCheckBox*>(QStringLiteral("sensorMeanFilter"));
+    auto* mean_n = panel.findChild<QSpinBox*>(QStringLiteral("sensorMeanScans"));
+    QVERIFY(freq && res && start && stop && mean && mean_n);
+    selectData(freq, 2500);
+    selectData(res, 2500);
+    QVERIFY(panel.validationMessage().isEmpty());
+    // A sector: on the resolution's grid it is fine, off it not; start must be below stop.
+    start->setValue(0.0);
+    stop->setValue(180.0);
+    QVERIFY(panel.validationMessage().isEmpty());
+    QCOMPARE(panel.formSettings().scan->beamCount(), 721);
+    start->setValue(0.1);
+    QVERIFY(panel.validationMessage().contains(QStringLiteral("multiples")));
+    start->setValue(180.0);
+    QVERIFY(panel.validationMessage().contains(QStringLiteral("below")));
+    start->setValue(-45.0);
+    stop->setValue(225.0);
+    // The device mean filter: N up to half the frequency (a scan at least every 0.5 s).
+    mean->setChecked(true);
+    mean_n->setValue(12);
+    QVERIFY(panel.validationMessage().isEmpty());
+    mean_n->setValue(13);
+    QVERIFY(panel.validationMessage().contains(QStringLiteral("N \u2264 12")));
+    QVERIFY(!panel.apply());
+    selectData(res, 5000);
+    selectData(freq, 5000);
+    QVERIFY(panel.validationMessage().isEmpty());  // at 50 Hz, N = 13 is fine
+    QVERIFY(panel.apply());
+    QCOMPARE(requests.count(), 1);
+    const auto sent = requests.at(0).at(0).value<lidarmap::sensor::DeviceSettings>();
+    QCOMPARE(sent.scan->frequency, 5000u);
+    QCOMPARE(sent.mean_filter->scans, 13u);
+    QVERIFY(sent.mean_filter->enabled);
+    QVERIFY(!sent.save_to_eeprom);
+    QVERIFY(panel.applyPending());
+    QVERIFY(!panel.apply());  // one change at a time
+    panel.showApplyResult(false, QStringLiteral("invalid scan area"), false);
+    QVERIFY(!panel.applyPending());
+    QVERIFY(panel.messageText().contains(QStringLiteral("invalid scan area")));
   }
 
   void disabledWithAHintForARecording() {
