@@ -113,4 +113,24 @@ std::optional<sensor::EmulatorStats> EmulatedLms100Source::emulatorStats() const
   return emulator_->stats();
 }
 
+std::future<Status> EmulatedLms100Source::applySettings(const sensor::DeviceSettings& settings) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (client_) return client_->applySettings(settings);
+  std::promise<Status> failed;
+  failed.set_value(Status::failure("the built-in emulator is not running"));
+  return failed.get_future();
+}
+
+std::optional<sensor::ReceivedScan> EmulatedLms100Source::nextReceived(
+    std::chrono::milliseconds timeout) {
+  if (!client_) return std::nullopt;  // owning thread only, as next()
+  return client_->nextReceived(timeout);
+}
+
+sensor::ClientStatus EmulatedLms100Source::clientStatus() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (client_) return client_->clientStatus();
+  return {};
+}
+
 }  // namespace lidarmap::session

@@ -7,6 +7,7 @@
 #include "costmap/static_layer.h"
 #include "detect/min_detectable_size.h"
 #include "session/recording_player.h"
+#include "session/sensor_control.h"
 
 namespace lidarmap::session {
 
@@ -23,6 +24,7 @@ bool sameStatus(const SourceStatus& a, const SourceStatus& b) {
 MappingSession::MappingSession(std::unique_ptr<ScanSource> source, SessionOptions options)
     : options_(std::move(options)), source_(std::move(source)) {
   player_ = dynamic_cast<RecordingPlayer*>(source_.get());
+  sensor_ = dynamic_cast<SensorControl*>(source_.get());
   map_interval_ = options_.publish_interval;
   if (options_.mapping) mapper_ = std::make_unique<slam::HectorMapper>(options_.hector);
   inflation_ = options_.costmap_params.inflation_layer;
@@ -113,13 +115,28 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
   if (!running_ || finished_) return false;
   std::optional<LaserScan> scan;
   std::optional<Pose2D> odometry;
+  io::RecordedScan tapped;  // what the tap gets besides the scan (filled only when tapped)
   if (player_) {
     if (std::optional<io::RecordedScan> r = player_->nextRecord(timeout)) {
       scan = std::move(r->scan);
       odometry = r->odometry;
+      if (tap_) {
+        tapped = std::move(*r);
+        tapped.scan = LaserScan();
+      }
+    }
+  } else if (sensor_) {
+    if (std::optional<sensor::ReceivedScan> r = sensor_->nextReceived(timeout)) {
+      scan = std::move(r->scan);
+      tapped.raw_telegram = std::move(r->raw);
+      tapped.host_stamp = r->host_receive;
     }
   } else {
     scan = source_->next(timeout);
+  }
+  if (scan && tap_) {
+    tapped.scan = *scan;
+    tap_(tapped);
   }
   if (scan && mapper_) {
     const Pose2D pose = mapper_->process(*scan, odometry);
