@@ -241,7 +241,19 @@ std::vector<Pose2D> ParticleFilterMapper::trajectory() const {
   for (std::size_t s = 0; s < odometry_log_.size(); ++s) {
     while (k + 1 < nodes.size() && nodes[k + 1]->scan <= s) ++k;
     const RbpfTrajectoryNode* n = nodes[k];
-    out.push_back(n->pose.compose(n->odometry.inverse().compose(odometry_log_[s])));
+    Pose2D pose = n->pose.compose(n->odometry.inverse().compose(odometry_log_[s]));
+    if (k + 1 < nodes.size() && s > n->scan) {
+      // Between two updates: the odometry from the earlier one, plus the share of the correction
+      // that the later one found (the odometry's increment against the filter's), spread over the
+      // scans in between, so that the trajectory has no jump at the update.
+      const RbpfTrajectoryNode* m = nodes[k + 1];
+      const Pose2D odo_step = n->odometry.inverse().compose(m->odometry);
+      const Pose2D pf_step = n->pose.inverse().compose(m->pose);
+      const Pose2D e = odo_step.inverse().compose(pf_step);
+      const double f = static_cast<double>(s - n->scan) / static_cast<double>(m->scan - n->scan);
+      pose = pose.compose(Pose2D{f * e.x, f * e.y, f * e.theta});
+    }
+    out.push_back(pose);
   }
   return out;
 }

@@ -77,8 +77,9 @@ class ParticleFilterMapper {
   int bestIndex() const { return best_; }
   const RbpfParticle& best() const { return particles_[best_]; }
   const TiledGrid& map() const { return particles_[best_].map; }
-  // The best particle's laser pose at every processed scan (map frame): its update poses, and
-  // between updates those moved by the odometry.
+  // The best particle's laser pose at every processed scan (map frame), from its ancestry: its
+  // update poses, and between two updates the odometry from the earlier one with the correction
+  // that the later one found spread evenly over the scans in between (no jumps).
   std::vector<Pose2D> trajectory() const;
   // Memory the particles' maps hold, shared tiles counted once.
   std::size_t memoryBytes() const;

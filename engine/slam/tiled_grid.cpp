@@ -26,6 +26,14 @@ TiledGrid::TiledGrid(double resolution, GridUpdateOptions options)
   occ_delta_ = logit(options_.update_factor_occupied);
 }
 
+void TiledGrid::hitPoint(int i, int j, double& wx, double& wy) const {
+  const Tile* t = tile(i >> kTileBits, j >> kTileBits);
+  const int k = (j & (kTileSize - 1)) * kTileSize + (i & (kTileSize - 1));
+  const double dx = t ? t->hit_dx[k] / 254.0 : 0.0, dy = t ? t->hit_dy[k] / 254.0 : 0.0;
+  wx = (i + 0.5 + dx) * resolution_;
+  wy = (j + 0.5 + dy) * resolution_;
+}
+
 double TiledGrid::probability(int i, int j) const {
   const double l = logOdds(i, j);
   return 1.0 - 1.0 / (1.0 + std::exp(l));
@@ -144,6 +152,27 @@ void TiledGrid::update(const LaserScan& scan, const Pose2D& pose, double min_ran
     t->state[cell] = signOf(c);
     scratch.mark[k] = 0;
   }
+  // Every endpoint moves its cell's mean hit point (those tiles are this grid's alone now).
+  last_tx = INT32_MIN, last_ty = INT32_MIN;
+  for (std::size_t b = 0; b < ex.size(); ++b) {
+    const int i = static_cast<int>(std::floor(ex[b])), j = static_cast<int>(std::floor(ey[b]));
+    const int tx = i >> kTileBits, ty = j >> kTileBits;
+    if (tx != last_tx || ty != last_ty) {
+      t = writableTile(tx, ty);
+      last_tx = tx, last_ty = ty;
+    }
+    const int cell = (j & (kTileSize - 1)) * kTileSize + (i & (kTileSize - 1));
+    constexpr int kMaxHits = 32;
+    const int n = std::min<int>(t->hits[cell] + 1, kMaxHits);
+    t->hits[cell] = static_cast<uint8_t>(n);
+    auto blend = [n](int8_t& q, double offset) {  // offset in cells, in [-0.5, 0.5)
+      const double m = q / 254.0;
+      const double v = std::clamp(m + (offset - m) / n, -0.5, 0.5);
+      q = static_cast<int8_t>(std::lround(v * 254.0));
+    };
+    blend(t->hit_dx[cell], ex[b] - i - 0.5);
+    blend(t->hit_dy[cell], ey[b] - j - 0.5);
+  }
 }
 
 double TiledGrid::nearestOccupiedDistanceSq(double ex, double ey, double fx, double fy,
@@ -163,13 +192,17 @@ double TiledGrid::nearestOccupiedDistanceSq(double ex, double ey, double fx, dou
     if (!tf) return -1.0;  // nothing free
     const int8_t* e = te->state.data();
     const int8_t* f = tf->state.data();
+    const int8_t* hx = te->hit_dx.data();
+    const int8_t* hy = te->hit_dy.data();
+    constexpr double kOffset = 1.0 / 254.0;
     for (int dj = -kernel; dj <= kernel; ++dj) {
       const int er = ((ej + dj) & kMask) * kTileSize, fr = ((fj + dj) & kMask) * kTileSize;
       for (int di = -kernel; di <= kernel; ++di) {
         if (!(e[er + ((ei + di) & kMask)] > 0.0f) || !(f[fr + ((fi + di) & kMask)] < 0.0f))
           continue;
-        const double cx = (ei + di + 0.5) * resolution_ - ex,
-                     cy = (ej + dj + 0.5) * resolution_ - ey;
+        const int c = er + ((ei + di) & kMask);
+        const double cx = (ei + di + 0.5 + hx[c] * kOffset) * resolution_ - ex,
+                     cy = (ej + dj + 0.5 + hy[c] * kOffset) * resolution_ - ey;
         const double d2 = cx * cx + cy * cy;
         if (best < 0 || d2 < best) best = d2;
       }
@@ -180,7 +213,9 @@ double TiledGrid::nearestOccupiedDistanceSq(double ex, double ey, double fx, dou
     for (int di = -kernel; di <= kernel; ++di) {
       if (!(logOdds(ei + di, ej + dj) > 0.0f)) continue;
       if (!(logOdds(fi + di, fj + dj) < 0.0f)) continue;
-      const double cx = (ei + di + 0.5) * resolution_ - ex, cy = (ej + dj + 0.5) * resolution_ - ey;
+      double hx, hy;
+      hitPoint(ei + di, ej + dj, hx, hy);
+      const double cx = hx - ex, cy = hy - ey;
       const double d2 = cx * cx + cy * cy;
       if (best < 0 || d2 < best) best = d2;
     }

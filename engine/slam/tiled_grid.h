@@ -31,6 +31,12 @@ class TiledGrid {
     // The sign of each log-odds (1 occupied, -1 free, 0 unknown), kept with it: the matching
     // query reads only these, a quarter of the bytes.
     std::array<int8_t, kTileCells> state{};
+    // The mean of the beam endpoints that hit each cell (gmapping's accumulated hit point), as an
+    // offset from the cell's centre in 1/254 of a cell per axis, and how many hits it averages
+    // (capped, so the mean keeps following a moved wall). No hits: the centre.
+    std::array<int8_t, kTileCells> hit_dx{};
+    std::array<int8_t, kTileCells> hit_dy{};
+    std::array<uint8_t, kTileCells> hits{};
   };
 
   // resolution in m/cell. Only the update factors and log_odds_limit of `options` are used.
@@ -47,6 +53,8 @@ class TiledGrid {
   }
   bool occupied(int i, int j) const { return logOdds(i, j) > 0.0f; }
   bool known(int i, int j) const { return logOdds(i, j) != 0.0f; }
+  // The mean hit point of a cell (world, m): its centre when no beam ended there.
+  void hitPoint(int i, int j, double& wx, double& wy) const;
   // Probability of occupancy, 0.5 for unknown.
   double probability(int i, int j) const;
   void setLogOdds(int i, int j, float v);
@@ -59,7 +67,8 @@ class TiledGrid {
   // The matching query (gmapping's): among the cells within `kernel` cells of the cell of the
   // endpoint (ex, ey), those occupied whose counterpart at the same offset from the cell of the
   // free point (fx, fy) (the endpoint moved back along the beam by about a cell) is free; returns
-  // the squared distance (m^2) from the endpoint to the nearest such cell's centre, or -1 if none.
+  // the squared distance (m^2) from the endpoint to the nearest such cell's mean hit point (its
+  // centre if it has none), or -1 if none. The mean hit points make the match sub-cell.
   double nearestOccupiedDistanceSq(double ex, double ey, double fx, double fy, int kernel) const;
 
   // Tiles allocated in this grid (shared or not), and their bytes plus the pointer table's.

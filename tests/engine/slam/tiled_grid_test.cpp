@@ -41,10 +41,20 @@ TEST(TiledGrid, UpdateMarksFreeRaysAndOccupiedEndpointsOncePerScan) {
   EXPECT_NEAR(g.logOdds(40, 0), occ, 1e-6);
   EXPECT_EQ(g.logOdds(41, 0), 0.0f);
   EXPECT_EQ(g.logOdds(10, 3), 0.0f);
-  // The query: an endpoint at the wall pairs with the wall cell, with the free side in front.
+  // The wall cell remembers the mean of the three endpoints (to 1/254 of a cell), not its centre.
+  double hx, hy;
+  const double mean_y = 0.01 + 2.0 * (std::sin(0.0) + std::sin(0.001f) + std::sin(0.002f)) / 3.0;
+  g.hitPoint(40, 0, hx, hy);
+  EXPECT_NEAR(hx, 2.01, 2e-4);
+  EXPECT_NEAR(hy, mean_y, 2e-4);
+  g.hitPoint(41, 0, hx, hy);  // no hit: the centre
+  EXPECT_NEAR(hx, 2.075, 1e-12);
+  EXPECT_NEAR(hy, 0.025, 1e-12);
+  // The query: an endpoint at the wall pairs with the wall cell's hit point, with the free side
+  // in front.
   const double d2 = g.nearestOccupiedDistanceSq(2.0, 0.01, 1.95, 0.01, 1);
   ASSERT_GE(d2, 0.0);
-  EXPECT_NEAR(std::sqrt(d2), std::hypot(2.025 - 2.0, 0.025 - 0.01), 1e-9);
+  EXPECT_NEAR(std::sqrt(d2), std::hypot(2.01 - 2.0, mean_y - 0.01), 3e-4);
   // Seen from behind the wall (free point on the unknown side), no pairing.
   EXPECT_LT(g.nearestOccupiedDistanceSq(2.1, 0.01, 2.15, 0.01, 1), 0.0);
 }
@@ -123,11 +133,11 @@ TEST(TiledGrid, ThirtyParticlesOnAHundredMetreBuildingFitWellUnderAGigabyte) {
   std::vector<const TiledGrid*> all;
   for (const auto& g : particles) all.push_back(&g);
   const double shared_mb = TiledGrid::uniqueMemoryBytes(all) / 1e6;
-  // Without sharing: 30 x 1024 tiles x 20 KiB (log-odds and state) = 629 MB, all diverged.
+  // Without sharing: 30 x 1024 tiles x 32 KiB (log-odds, state, mean hit point) = 1 GB.
   const double unshared_mb = 30.0 * tiles * sizeof(TiledGrid::Tile) / 1e6;
-  EXPECT_LT(unshared_mb, 700.0);
-  // Shared: the base once (21 MB) and each particle's ~200 rewritten tiles (~4 MB).
+  // Shared: the base once (34 MB) and each particle's ~200 rewritten tiles (~7 MB).
   EXPECT_LT(shared_mb, 0.25 * unshared_mb) << shared_mb;
+  EXPECT_LT(shared_mb, 300.0);
   EXPECT_EQ(base.tileCount(), tiles);
   EXPECT_EQ(base.logOdds(0, 0), -1.0f);  // the ancestor is unchanged
 }
