@@ -24,7 +24,7 @@ MappingSession::MappingSession(std::unique_ptr<ScanSource> source, SessionOption
     : options_(std::move(options)), source_(std::move(source)) {
   player_ = dynamic_cast<RecordingPlayer*>(source_.get());
   map_interval_ = options_.publish_interval;
-  if (options_.mapping) mapper_ = std::make_unique<slam::HectorMapper>(options_.hector);
+  makeMapper();
   inflation_ = options_.costmap_params.inflation_layer;
   if (options_.mapping && options_.detect_objects &&
       detect::ObjectDetector::validate(options_.detector).ok() &&
@@ -47,7 +47,11 @@ MappingSession::~MappingSession() { stop(); }
 Status MappingSession::start() {
   if (running_) return Status::success();
   if (options_.mapping) {
-    if (const Status valid = slam::validate(options_.hector); !valid) {
+    Status valid = options_.mapper == MapperKind::kRbpf ? slam::validate(options_.rbpf)
+                                                        : slam::validate(options_.hector);
+    if (valid && options_.mapper == MapperKind::kRbpf)
+      valid = slam::validate(options_.laser_odometry);
+    if (!valid) {
       auto next = std::make_shared<Snapshot>(*snapshot());
       next->source_status.state = "error";
       next->source_status.message = "mapper options: " + valid.error();
@@ -101,7 +105,7 @@ void MappingSession::stop() {
   next->replay = replayStatus();
   next->scans_per_second = 0;
   next->running = false;
-  if (mapper_) {
+  if (hasMapper()) {
     refreshMapping(*next, Clock::now(), true);
     refreshCostmap(*next, Clock::now(), true);
   }
@@ -120,8 +124,8 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
   } else {
     scan = source_->next(timeout);
   }
-  if (scan && mapper_) {
-    const Pose2D pose = mapper_->process(*scan, odometry);
+  if (scan && hasMapper()) {
+    const Pose2D pose = pf_ ? processRbpf(*scan, odometry) : mapper_->process(*scan, odometry);
     trajectory_.push_back({scan->stamp, pose});
   }
   const Clock::time_point now = Clock::now();
@@ -141,7 +145,7 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
 
   auto next = std::make_shared<Snapshot>(*last);
   if (scan) {
-    if (mapper_) perceive(*scan, trajectory_.back().pose, *next);
+    if (hasMapper()) perceive(*scan, trajectory_.back().pose, *next);
     next->scan = std::make_shared<const LaserScan>(std::move(*scan));
     next->scan_index = total_scans_;
   }
@@ -151,8 +155,17 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
   next->total_scans = total_scans_;
   next->running = running_ && !finished_;
   next->replay = replayStatus();
-  if (mapper_) {
-    next->mapper_stats = mapper_->stats();
+  if (pf_) {
+    next->mapper_stats = slam::HectorStats{};
+    next->mapper_stats.scans = pf_->stats().scans;
+    next->mapper_stats.map_updates = pf_->stats().updates;
+    auto particles = std::make_shared<std::vector<Pose2D>>();
+    for (const slam::RbpfParticle& p : pf_->particles()) particles->push_back(p.pose);
+    next->particles = std::move(particles);
+    next->best_particle = pf_->bestIndex();
+  }
+  if (hasMapper()) {
+    if (mapper_) next->mapper_stats = mapper_->stats();
     next->has_pose = !trajectory_.empty();
     if (next->has_pose) next->pose = trajectory_.back().pose;
     refreshMapping(*next, now, finished_);
@@ -163,22 +176,22 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
 }
 
 bool MappingSession::mappingDue(Clock::time_point now) const {
-  if (!mapper_) return false;
+  if (!hasMapper()) return false;
   const bool map_due =
-      mapper_->stats().map_updates != imaged_map_updates_ && now - last_map_image_ >= map_interval_;
+      mapUpdates() != imaged_map_updates_ && now - last_map_image_ >= map_interval_;
   const bool path_due =
       trajectory_.size() != published_poses_ && now - last_trajectory_ >= options_.publish_interval;
   return map_due || path_due;
 }
 
 void MappingSession::refreshMapping(Snapshot& next, Clock::time_point now, bool force) {
-  const uint64_t updates = mapper_->stats().map_updates;
+  const uint64_t updates = mapUpdates();
   bool map_rebuilt = false;
   if (updates != imaged_map_updates_ &&
       (force || imaged_map_updates_ == 0 || now - last_map_image_ >= map_interval_)) {
     const Clock::time_point t0 = Clock::now();
     next.map =
-        std::make_shared<const MapImage>(MapImage::fromGrid(mapper_->map(0), ++map_revision_));
+        std::make_shared<const MapImage>(MapImage::fromGrid(grid(), ++map_revision_));
     const Clock::duration took = Clock::now() - t0;
     // A zero interval means "every change" (tests, offline runs): no adaptive stretch, which would
     // make what is published depend on the machine's load.
@@ -194,8 +207,12 @@ void MappingSession::refreshMapping(Snapshot& next, Clock::time_point now, bool 
       (force || map_rebuilt || published_poses_ == 0 ||
        now - last_trajectory_ >= options_.publish_interval)) {
     auto poses = std::make_shared<std::vector<Pose2D>>();
-    poses->reserve(trajectory_.size());
-    for (const StampedPose& p : trajectory_) poses->push_back(p.pose);
+    if (pf_) {
+      *poses = pf_->trajectory();  // the best particle's history, corrected by later updates
+    } else {
+      poses->reserve(trajectory_.size());
+      for (const StampedPose& p : trajectory_) poses->push_back(p.pose);
+    }
     next.trajectory = std::move(poses);
     published_poses_ = trajectory_.size();
     last_trajectory_ = now;
@@ -204,7 +221,7 @@ void MappingSession::refreshMapping(Snapshot& next, Clock::time_point now, bool 
 
 void MappingSession::resetMap() {
   if (!options_.mapping) return;
-  mapper_ = std::make_unique<slam::HectorMapper>(options_.hector);
+  makeMapper();
   trajectory_.clear();
   trajectory_.shrink_to_fit();
   imaged_map_updates_ = 0;
@@ -216,12 +233,67 @@ void MappingSession::resetMap() {
   next->pose = Pose2D{};
   next->trajectory = emptyTrajectory();
   next->mapper_stats = slam::HectorStats{};
+  next->particles = nullptr;
+  next->best_particle = -1;
   next->costmap = nullptr;
   next->footprint = nullptr;
   next->objects = nullptr;
   if (costmap_) makeCostmap();
   if (tracker_) tracker_->reset();
   publish(std::move(next));
+}
+
+void MappingSession::makeMapper() {
+  mapper_.reset();
+  pf_.reset();
+  pf_laser_odometry_.reset();
+  pf_odometry_origin_.reset();
+  pf_started_ = false;
+  pf_last_odometry_ = Pose2D{};
+  pf_grid_.reset();
+  pf_grid_updates_ = 0;
+  if (!options_.mapping) return;
+  if (options_.mapper == MapperKind::kRbpf) {
+    pf_ = std::make_unique<slam::ParticleFilterMapper>(options_.rbpf);
+  } else {
+    mapper_ = std::make_unique<slam::HectorMapper>(options_.hector);
+  }
+}
+
+uint64_t MappingSession::mapUpdates() const {
+  if (pf_) return pf_->stats().updates;
+  return mapper_ ? mapper_->stats().map_updates : 0;
+}
+
+const slam::OccupancyGrid& MappingSession::grid() const {
+  if (!pf_) return mapper_->map(0);
+  if (!pf_grid_ || pf_grid_updates_ != pf_->stats().updates) {
+    pf_grid_ = std::make_unique<slam::OccupancyGrid>(pf_->map().toOccupancyGrid());
+    pf_grid_updates_ = pf_->stats().updates;
+  }
+  return *pf_grid_;
+}
+
+Pose2D MappingSession::processRbpf(const LaserScan& scan, const std::optional<Pose2D>& odometry) {
+  if (!pf_started_) {
+    // Wheel odometry when the first scan has it (relative to it, so that the first scan's pose is
+    // the origin as with Hector), else laser odometry for the whole run.
+    pf_started_ = true;
+    if (odometry) {
+      pf_odometry_origin_ = odometry;
+    } else {
+      pf_laser_odometry_ = std::make_unique<slam::ScanMatcherOdometry>(options_.laser_odometry);
+    }
+  }
+  Pose2D odom;
+  if (pf_laser_odometry_) {
+    odom = pf_laser_odometry_->process(scan, std::nullopt);
+  } else {
+    // A scan without odometry in a recording that has some: the last odometry pose stands.
+    if (odometry) pf_last_odometry_ = pf_odometry_origin_->inverse().compose(*odometry);
+    odom = pf_last_odometry_;
+  }
+  return pf_->process(scan, odom);
 }
 
 void MappingSession::makeCostmap() {
@@ -306,7 +378,7 @@ bool MappingSession::costmapDue(Clock::time_point now) const {
 void MappingSession::refreshCostmap(Snapshot& next, Clock::time_point now, bool force) {
   if (!costmap_ || trajectory_.empty()) return;
   if (static_map_pending_ && static_layer_) {
-    if (static_layer_->setMap(costmap::occupancyMapFromGrid(mapper_->map(0))).ok())
+    if (static_layer_->setMap(costmap::occupancyMapFromGrid(grid())).ok())
       ++static_revision_;
     costmap_dirty_ = true;
   }
@@ -351,10 +423,9 @@ void MappingSession::refreshCostmap(Snapshot& next, Clock::time_point now, bool 
 }
 
 Result<io::OccupancyMap> MappingSession::currentMap() const {
-  if (!mapper_) return Result<io::OccupancyMap>::failure("mapping is off in this session");
-  if (mapper_->stats().map_updates == 0)
-    return Result<io::OccupancyMap>::failure("nothing has been mapped yet");
-  return cropToKnown(MapImage::fromGrid(mapper_->map(0), 0), kSavedMapMargin);
+  if (!hasMapper()) return Result<io::OccupancyMap>::failure("mapping is off in this session");
+  if (mapUpdates() == 0) return Result<io::OccupancyMap>::failure("nothing has been mapped yet");
+  return cropToKnown(MapImage::fromGrid(grid(), 0), kSavedMapMargin);
 }
 
 ReplayStatus MappingSession::replayStatus() const {

@@ -5,6 +5,7 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "common/result.h"
@@ -18,6 +19,10 @@
 #include "session/snapshot.h"
 #include "slam/hector_mapper.h"
 #include "slam/hector_options.h"
+#include "slam/occupancy_grid.h"
+#include "slam/particle_filter_mapper.h"
+#include "slam/rbpf_options.h"
+#include "slam/scan_matcher_odometry.h"
 
 namespace lidarmap::session {
 
@@ -26,10 +31,19 @@ class RecordingPlayer;
 // Unknown cells kept around the known part of a saved map.
 inline constexpr int kSavedMapMargin = 5;
 
+// Which mapper a session runs.
+enum class MapperKind { kHector, kRbpf };
+
 struct SessionOptions {
   std::chrono::milliseconds rate_window{1000};  // scans per second are counted over this window
   bool mapping = true;                          // run the mapper on every scan
   slam::HectorOptions hector;  // the mapper's options (use_odometry: a recording's odometry)
+  // kRbpf: the particle filter (options `rbpf`) on the recording's wheel odometry when the first
+  // scan has some, else on laser odometry (options `laser_odometry`). The snapshot then has the
+  // best particle's map and trajectory and every particle's pose.
+  MapperKind mapper = MapperKind::kHector;
+  slam::RbpfOptions rbpf;
+  slam::ScanMatcherOdometryOptions laser_odometry;
   // The snapshot's map image and trajectory are rebuilt at most this often (wall time), since
   // building them copies the grid. The interval stretches to 5x the time the last image took to
   // build, so that a huge map never takes more than a sixth of the mapping thread.
@@ -98,8 +112,10 @@ class MappingSession {
   Result<io::OccupancyMap> currentMap() const;
   // Every scan's pose so far, oldest first.
   const std::vector<StampedPose>& trajectory() const { return trajectory_; }
-  // The mapper (nullptr when mapping is off).
+  // The mapper (nullptr when mapping is off or the particle filter runs).
   const slam::HectorMapper* mapper() const { return mapper_.get(); }
+  // The particle filter (nullptr unless options().mapper is kRbpf and mapping is on).
+  const slam::ParticleFilterMapper* particleFilter() const { return pf_.get(); }
 
   // New inflation_radius (m) and cost_scaling_factor (1/m) for the inflation layer, applied at
   // the next costmap update (which is then due at once; no restart, the layers keep their
@@ -120,6 +136,13 @@ class MappingSession {
   // Renews the map image and trajectory of `next` when they are due (or `force`d and changed).
   void refreshMapping(Snapshot& next, Clock::time_point now, bool force);
   ReplayStatus replayStatus() const;
+  void makeMapper();
+  bool hasMapper() const { return mapper_ || pf_; }
+  uint64_t mapUpdates() const;
+  // The mapper's (finest) grid; for the particle filter the best particle's, rebuilt when changed.
+  const slam::OccupancyGrid& grid() const;
+  // Runs the particle filter on one scan; returns its pose.
+  Pose2D processRbpf(const LaserScan& scan, const std::optional<Pose2D>& odometry);
   void makeCostmap();
   // Scan work besides the mapper: obstacle layer, detection and tracking, D_min.
   void perceive(const LaserScan& scan, const Pose2D& pose, Snapshot& next);
@@ -138,6 +161,13 @@ class MappingSession {
 
   // Mapping state (worker thread).
   std::unique_ptr<slam::HectorMapper> mapper_;
+  std::unique_ptr<slam::ParticleFilterMapper> pf_;
+  std::unique_ptr<slam::ScanMatcherOdometry> pf_laser_odometry_;  // when there is no wheel odometry
+  std::optional<Pose2D> pf_odometry_origin_;  // the first scan's wheel odometry
+  bool pf_started_ = false;
+  Pose2D pf_last_odometry_;  // relative to pf_odometry_origin_
+  mutable std::unique_ptr<slam::OccupancyGrid> pf_grid_;  // the best particle's map, as of
+  mutable uint64_t pf_grid_updates_ = 0;                  // this many filter updates
   std::vector<StampedPose> trajectory_;
   uint64_t map_revision_ = 0;        // revisions of the map image handed out
   uint64_t imaged_map_updates_ = 0;  // the mapper's map_updates when the image was built

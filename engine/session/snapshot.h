@@ -66,7 +66,12 @@ struct Snapshot {
   Pose2D pose;                          // the laser's pose at the latest scan
   // The laser's pose at every scan mapped so far, oldest first (never null).
   std::shared_ptr<const std::vector<Pose2D>> trajectory = emptyTrajectory();
-  slam::HectorStats mapper_stats;  // counters as of the latest scan
+  slam::HectorStats mapper_stats;  // counters as of the latest scan (the particle filter's: scans
+                                   // and map_updates, its filter updates)
+  // With the particle filter: every particle's pose at the latest scan (map frame) and the index
+  // of the best one, whose map is `map`; null / -1 with Hector.
+  std::shared_ptr<const std::vector<Pose2D>> particles;
+  int best_particle = -1;
 
   // Costmap (when SessionOptions::costmap and a map exists), map frame. Renewed at most every
   // SessionOptions::costmap_interval; null before the first costmap update.

@@ -34,6 +34,65 @@ std::size_t knownCells(const io::OccupancyMap& m) {
       std::count_if(m.data.begin(), m.data.end(), [](int8_t v) { return v >= 0; }));
 }
 
+TEST(MappingSession, ParticleFilterMapsTheLabAndPublishesItsParticles) {
+  const auto rec = labRecording(30.0);
+  SessionOptions o;
+  o.mapper = MapperKind::kRbpf;
+  o.rbpf.particles = 12;
+  o.rbpf.linearUpdate = 0.5;
+  o.rbpf.angularUpdate = 0.25;
+  o.publish_interval = milliseconds(0);
+  MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0), o);
+  EXPECT_EQ(session.mapper(), nullptr);
+  ASSERT_NE(session.particleFilter(), nullptr);
+  ASSERT_TRUE(session.start());
+  bool saw_particles = false;
+  for (int i = 0; i < 100000 && !session.finished(); ++i) {
+    session.step(milliseconds(50));
+    const auto snap = session.snapshot();
+    if (snap->particles && snap->particles->size() == 12u) saw_particles = true;
+  }
+  ASSERT_TRUE(session.finished());
+  EXPECT_TRUE(saw_particles);
+  const auto snap = session.snapshot();
+  const auto* pf = session.particleFilter();
+  ASSERT_TRUE(snap->particles);
+  ASSERT_EQ(snap->particles->size(), 12u);
+  ASSERT_GE(snap->best_particle, 0);
+  EXPECT_EQ(snap->best_particle, pf->bestIndex());
+  EXPECT_EQ((*snap->particles)[snap->best_particle].x, pf->best().pose.x);
+  EXPECT_EQ(snap->mapper_stats.scans, rec->scans.size());
+  EXPECT_EQ(snap->mapper_stats.map_updates, pf->stats().updates);
+  EXPECT_GT(pf->stats().updates, 10u);
+  // The map is the best particle's; the trajectory its history, in the first scan's frame.
+  ASSERT_TRUE(snap->map);
+  EXPECT_EQ(snap->map->known_cells, MapImage::fromGrid(pf->map().toOccupancyGrid(), 0).known_cells);
+  EXPECT_GT(snap->map->occupied_cells, 500u);
+  ASSERT_EQ(snap->trajectory->size(), rec->scans.size());
+  const Pose2D truth = rec->scans.front().truth->inverse().compose(*rec->scans.back().truth);
+  const Pose2D& est = snap->trajectory->back();
+  EXPECT_GT(std::hypot(truth.x, truth.y), 2.0);
+  EXPECT_LT(std::hypot(est.x - truth.x, est.y - truth.y), 0.1)
+      << "estimate " << est.x << ", " << est.y << " truth " << truth.x << ", " << truth.y;
+  // Every particle is near the best one.
+  for (const Pose2D& p : *snap->particles) EXPECT_LT(std::hypot(p.x - est.x, p.y - est.y), 0.5);
+  EXPECT_TRUE(session.currentMap().ok());
+  // A reset starts the filter afresh: no particles until the next scan.
+  session.resetMap();
+  EXPECT_FALSE(session.snapshot()->particles);
+  EXPECT_EQ(session.particleFilter()->stats().scans, 0u);
+}
+
+TEST(MappingSession, RejectsBadParticleFilterOptionsAtStart) {
+  SessionOptions o;
+  o.mapper = MapperKind::kRbpf;
+  o.rbpf.particles = 0;
+  MappingSession session(std::make_unique<RecordingPlayer>(labRecording(1.0), 0.0), o);
+  const Status st = session.start();
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().find("particles"), std::string::npos) << st.error();
+}
+
 TEST(MappingSession, MapsAReplayedLabRecordingOntoTheGroundTruth) {
   const auto rec = labRecording(20.0);
   MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0));
