@@ -308,6 +308,19 @@ void MainWindow::createConnectionBar() {
   world_box_->setCurrentText(options_.world);
   world_box_->setToolTip(tr("The simulated world the built-in emulator scans"));
   bar->addWidget(world_box_);
+  bar->addWidget(new QLabel(tr("Mapper"), bar));
+  mapper_box_ = new QComboBox(bar);
+  mapper_box_->setObjectName(QStringLiteral("mapperBox"));
+  mapper_box_->addItem(tr("Hector"), static_cast<int>(session::MapperKind::kHector));
+  mapper_box_->addItem(tr("Particle filter"), static_cast<int>(session::MapperKind::kRbpf));
+  mapper_box_->setCurrentIndex(
+      mapper_box_->findData(static_cast<int>(options_.session.mapper)));
+  mapper_box_->setToolTip(
+      tr("Hector (scan matching) or the gmapping-style particle filter; changing it restarts "
+         "mapping"));
+  bar->addWidget(mapper_box_);
+  connect(mapper_box_, QOverload<int>::of(&QComboBox::activated), this,
+          &MainWindow::onMapperChosen);
 
   bar->addSeparator();
   bar->addAction(connect_action_);
@@ -611,6 +624,19 @@ void MainWindow::onMapSaved(const QString& yaml_path, bool ok, const QString& me
   emit mapSaved(yaml_path, ok, message);
 }
 
+void MainWindow::onMapperChosen(int index) {
+  const auto kind = static_cast<session::MapperKind>(mapper_box_->itemData(index).toInt());
+  if (kind == options_.session.mapper) return;
+  options_.session.mapper = kind;
+  MappingWorker* worker = worker_;
+  QMetaObject::invokeMethod(
+      worker_, [worker, kind] { worker->setMapper(kind); }, Qt::QueuedConnection);
+  map_view_->fit();
+  statusBar()->showMessage(tr("Mapper: %1. Mapping restarts from the next scan")
+                               .arg(mapper_box_->itemText(index)),
+                           5000);
+}
+
 void MainWindow::resetMap() {
   MappingWorker* worker = worker_;
   QMetaObject::invokeMethod(
@@ -681,6 +707,7 @@ void MainWindow::onSnapshot(std::shared_ptr<const session::Snapshot> snapshot) {
   }
   map_view_->setFootprint(s.footprint);
   map_view_->setObjects(s.objects);
+  map_view_->setParticles(s.particles, s.best_particle);
   costmap_panel_->showSnapshot(s);
   if (s.has_pose) {
     const Pose2D& shown = map_view_->pose();

@@ -110,6 +110,7 @@ class MainWindow : public QMainWindow {
   void onMapSaved(const QString& yaml_path, bool ok, const QString& message, QSize cells,
                   double resolution);
   void onSpeedChosen(int index);
+  void onMapperChosen(int index);
   void openRecordingDialog();
   void saveMapDialog();
   void confirmResetMap();
@@ -142,6 +143,7 @@ class MainWindow : public QMainWindow {
   QComboBox* source_box_ = nullptr;
   QComboBox* world_box_ = nullptr;
   QComboBox* speed_box_ = nullptr;
+  QComboBox* mapper_box_ = nullptr;  // Hector | particle filter
   QLabel* state_label_ = nullptr;
   ElidedLabel* source_label_ = nullptr;
   QProgressBar* progress_bar_ = nullptr;  // reading or replaying a recording (in the toolbar)

@@ -156,9 +156,19 @@ void MappingWorker::resetMap() {
   cleared->has_pose = false;
   cleared->trajectory = session::emptyTrajectory();
   cleared->mapper_stats = slam::HectorStats{};
+  cleared->particles = nullptr;
+  cleared->best_particle = -1;
   last_published_ = cleared;
   since_publish_.start();
   emit snapshotReady(std::move(cleared));
+}
+
+void MappingWorker::setMapper(session::MapperKind kind) {
+  session_options_.mapper = kind;
+  if (!session_) return;
+  retained_map_.reset();
+  session_->setMapper(kind);
+  publish(true);
 }
 
 void MappingWorker::setInflation(double inflation_radius, double cost_scaling_factor) {

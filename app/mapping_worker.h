@@ -74,6 +74,8 @@ class MappingWorker : public QObject {
   void saveMap(const QString& yaml_path);
   // Forgets the map and the trajectory; the source goes on and mapping starts afresh.
   void resetMap();
+  // Runs `kind` from now on; a running session forgets its map and maps afresh with it.
+  void setMapper(session::MapperKind kind);
   // New inflation_radius (m) and cost_scaling_factor (1/m): the current session applies them at
   // its next costmap update, and the sessions opened later start with them. Invalid values
   // (the inflation layer's validate) are ignored.

@@ -256,7 +256,38 @@ void MapView::setTrajectory(std::shared_ptr<const std::vector<Pose2D>> trajector
   update();
 }
 
+void MapView::setParticles(std::shared_ptr<const std::vector<Pose2D>> particles, int best) {
+  if (particles == particles_ && best == best_particle_) return;
+  particles_ = std::move(particles);
+  best_particle_ = best;
+  update();
+}
+
+void MapView::paintParticles(QPainter& p) const {
+  if (!particles_ || particles_->empty()) return;
+  // Small arrows in a colour the robot, the walls and the costmap do not use, with a dark rim;
+  // the best particle in white.
+  const QColor other(170, 255, 60), best(255, 255, 255), rim(0, 0, 0, 170);
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t k = 0; k < particles_->size(); ++k) {
+      const Pose2D& q = (*particles_)[k];
+      const bool is_best = static_cast<int>(k) == best_particle_;
+      const QPointF o = toWidget(q.x, q.y);
+      const double c = std::cos(q.theta), s = std::sin(q.theta);
+      const QPointF tip = o + QPointF(11 * c, -11 * s);
+      const QColor col = pass == 0 ? rim : (is_best ? best : other);
+      p.setPen(QPen(col, pass == 0 ? 3.6 : 1.6, Qt::SolidLine, Qt::RoundCap));
+      p.drawLine(o, tip);
+      p.setBrush(col);
+      p.drawEllipse(o, pass == 0 ? 3.2 : 2.2, pass == 0 ? 3.2 : 2.2);
+    }
+  }
+  p.setBrush(Qt::NoBrush);
+}
+
 void MapView::clear() {
+  particles_.reset();
+  best_particle_ = -1;
   setMap(nullptr);
   costmap_.reset();
   for (CostOverlay& o : layers_) {
@@ -544,6 +575,7 @@ void MapView::paintEvent(QPaintEvent*) {
   if (show_objects_) paintObjects(p);
   if (show_footprint_) paintFootprint(p);
   if (has_pose_) paintRobot(p);
+  paintParticles(p);  // over the robot, which they surround
   paintOverlay(p);
 }
 

@@ -69,6 +69,10 @@ class MapView : public QWidget {
   std::shared_ptr<const std::vector<costmap::Point2D>> footprint() const { return footprint_; }
   void setShowFootprint(bool on);
   bool showFootprint() const { return show_footprint_; }
+  // The particle filter's particle poses and the best one's index (nullptr: none), drawn as
+  // small arrows.
+  void setParticles(std::shared_ptr<const std::vector<Pose2D>> particles, int best);
+  std::shared_ptr<const std::vector<Pose2D>> particles() const { return particles_; }
   // Tracked objects (nullptr: none).
   void setObjects(std::shared_ptr<const std::vector<session::SeenObject>> objects);
   std::shared_ptr<const std::vector<session::SeenObject>> objects() const { return objects_; }
@@ -180,6 +184,9 @@ class MapView : public QWidget {
   uint64_t cost_image_builds_ = 0;
   std::shared_ptr<const std::vector<costmap::Point2D>> footprint_;
   std::shared_ptr<const std::vector<session::SeenObject>> objects_;
+  std::shared_ptr<const std::vector<Pose2D>> particles_;
+  int best_particle_ = -1;
+  void paintParticles(QPainter& p) const;
   bool show_footprint_ = true;
   bool show_objects_ = true;
 

@@ -21,7 +21,7 @@ bool sameStatus(const SourceStatus& a, const SourceStatus& b) {
 }  // namespace
 
 MappingSession::MappingSession(std::unique_ptr<ScanSource> source, SessionOptions options)
-    : options_(std::move(options)), source_(std::move(source)) {
+    : options_(std::move(options)), source_(std::move(source)), mapper_kind_(options_.mapper) {
   player_ = dynamic_cast<RecordingPlayer*>(source_.get());
   map_interval_ = options_.publish_interval;
   makeMapper();
@@ -47,9 +47,9 @@ MappingSession::~MappingSession() { stop(); }
 Status MappingSession::start() {
   if (running_) return Status::success();
   if (options_.mapping) {
-    Status valid = options_.mapper == MapperKind::kRbpf ? slam::validate(options_.rbpf)
+    Status valid = mapper_kind_ == MapperKind::kRbpf ? slam::validate(options_.rbpf)
                                                         : slam::validate(options_.hector);
-    if (valid && options_.mapper == MapperKind::kRbpf)
+    if (valid && mapper_kind_ == MapperKind::kRbpf)
       valid = slam::validate(options_.laser_odometry);
     if (!valid) {
       auto next = std::make_shared<Snapshot>(*snapshot());
@@ -243,6 +243,12 @@ void MappingSession::resetMap() {
   publish(std::move(next));
 }
 
+void MappingSession::setMapper(MapperKind kind) {
+  if (kind == mapper_kind_) return;
+  mapper_kind_ = kind;
+  resetMap();
+}
+
 void MappingSession::makeMapper() {
   mapper_.reset();
   pf_.reset();
@@ -253,7 +259,7 @@ void MappingSession::makeMapper() {
   pf_grid_.reset();
   pf_grid_updates_ = 0;
   if (!options_.mapping) return;
-  if (options_.mapper == MapperKind::kRbpf) {
+  if (mapper_kind_ == MapperKind::kRbpf) {
     pf_ = std::make_unique<slam::ParticleFilterMapper>(options_.rbpf);
   } else {
     mapper_ = std::make_unique<slam::HectorMapper>(options_.hector);

@@ -106,6 +106,10 @@ class MappingSession {
   // Forgets the map and the trajectory and starts mapping afresh from the next scan (whose pose
   // becomes the new origin). The source goes on.
   void resetMap();
+  // Switches the mapper (the particle filter or Hector, with the session's options for it) and
+  // starts mapping afresh as resetMap() does. Nothing happens when it is the one running.
+  void setMapper(MapperKind kind);
+  MapperKind mapperKind() const { return mapper_kind_; }
   // The map so far for saving: the known cells of the finest grid plus a margin of 5 cells.
   // Fails when mapping is off or nothing has been mapped yet. Copies the grid: call it on
   // request, not per scan.
@@ -160,6 +164,7 @@ class MappingSession {
   Clock::time_point started_at_{};
 
   // Mapping state (worker thread).
+  MapperKind mapper_kind_;
   std::unique_ptr<slam::HectorMapper> mapper_;
   std::unique_ptr<slam::ParticleFilterMapper> pf_;
   std::unique_ptr<slam::ScanMatcherOdometry> pf_laser_odometry_;  // when there is no wheel odometry

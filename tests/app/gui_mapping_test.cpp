@@ -7,6 +7,7 @@
 #include <QFileInfo>
 #include <QMessageBox>
 #include <QSignalSpy>
+#include <QStatusBar>
 #include <QTemporaryDir>
 #include <QtTest>
 #include <cmath>
@@ -57,6 +58,52 @@ class GuiMappingTest : public QObject {
     QVERIFY(dir_.isValid());
     bag_ = dir_.filePath(QStringLiteral("lab60.bag"));
     QVERIFY(writeLabBag(bag_, 60.0));
+  }
+
+  // The Mapper box switches a running replay to the particle filter: mapping restarts (with a
+  // note), the view then shows the best particle's map and every particle's pose.
+  void switchesToTheParticleFilterAndShowsItsParticles() {
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    o.session.publish_interval = std::chrono::milliseconds(50);
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    auto* box = w.findChild<QComboBox*>(QStringLiteral("mapperBox"));
+    QVERIFY(box);
+    QCOMPARE(box->currentText(), QStringLiteral("Hector"));
+    w.setReplaySpeed(2.0);
+    QVERIFY(w.openRecording(bag_));
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot() && w.lastSnapshot()->map, 20000);
+    QVERIFY(!w.lastSnapshot()->particles);  // Hector has none
+    const uint64_t scans_before = w.lastSnapshot()->total_scans;
+    const int index = box->findText(QStringLiteral("Particle filter"));
+    QVERIFY(index >= 0);
+    box->setCurrentIndex(index);
+    emit box->activated(index);
+    QVERIFY2(w.statusBar()->currentMessage().contains(QStringLiteral("restarts")),
+             qPrintable(w.statusBar()->currentMessage()));
+    const auto ready = [&w] {
+      const auto s = w.lastSnapshot();
+      return s && s->particles && s->particles->size() == 30u && s->map &&
+             s->mapper_stats.map_updates >= 8 && w.mapView()->particles() == s->particles;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(ready(), 30000);
+    const auto s = w.lastSnapshot();
+    QVERIFY(s->total_scans > scans_before);  // the same replay went on
+    // Mapping restarted: the filter has seen fewer scans than the session.
+    QVERIFY(s->mapper_stats.scans < s->total_scans);
+    QVERIFY(s->best_particle >= 0 && s->best_particle < 30);
+    for (const auto& p : *s->particles)
+      QVERIFY2(std::hypot(p.x - s->pose.x, p.y - s->pose.y) < 0.5,
+               qPrintable(QStringLiteral("particle at %1, %2; pose %3, %4")
+                              .arg(p.x).arg(p.y).arg(s->pose.x).arg(s->pose.y)));
+    QTRY_VERIFY_WITH_TIMEOUT(w.mapView()->map() == w.lastSnapshot()->map, 2000);
+    const QString path = lidarmap::testing::screenshotPath(QStringLiteral("main_window_rbpf.png"));
+    QVERIFY2(w.grab().save(path, "PNG"), qPrintable(path));
+    qInfo("screenshot: %s", qPrintable(path));
+    w.disconnectSource();
+    QTRY_VERIFY_WITH_TIMEOUT(!w.sourceOpen(), 5000);
   }
 
   // (a) + (b): replay at max speed, watch the map grow, then save it and read it back.
