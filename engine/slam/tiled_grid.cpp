@@ -10,7 +10,11 @@ namespace {
 
 float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
 
-int8_t signOf(float v) { return static_cast<int8_t>(v > 0.0f ? 1 : (v < 0.0f ? -1 : 0)); }
+// The packed cell with the state of log-odds v.
+uint16_t withState(uint16_t c, float v) {
+  const uint16_t s = v > 0.0f ? TiledGrid::kOccupied : (v < 0.0f ? TiledGrid::kFree : 0);
+  return static_cast<uint16_t>((c & 0x3FFF) | (s << 14));
+}
 
 // Per-thread scratch of one update pass: what each cell of the scan's bounding box received.
 struct UpdateScratch {
@@ -29,7 +33,8 @@ TiledGrid::TiledGrid(double resolution, GridUpdateOptions options)
 void TiledGrid::hitPoint(int i, int j, double& wx, double& wy) const {
   const Tile* t = tile(i >> kTileBits, j >> kTileBits);
   const int k = (j & (kTileSize - 1)) * kTileSize + (i & (kTileSize - 1));
-  const double dx = t ? t->hit_dx[k] / 254.0 : 0.0, dy = t ? t->hit_dy[k] / 254.0 : 0.0;
+  const double dx = t ? offsetX(t->cell[k]) / kOffsetScale : 0.0;
+  const double dy = t ? offsetY(t->cell[k]) / kOffsetScale : 0.0;
   wx = (i + 0.5 + dx) * resolution_;
   wy = (j + 0.5 + dy) * resolution_;
 }
@@ -85,7 +90,7 @@ void TiledGrid::setLogOdds(int i, int j, float v) {
   Tile* t = writableTile(tx, ty);
   const int k = (j & (kTileSize - 1)) * kTileSize + (i & (kTileSize - 1));
   t->log_odds[k] = v;
-  t->state[k] = signOf(v);
+  t->cell[k] = withState(t->cell[k], v);
 }
 
 void TiledGrid::update(const LaserScan& scan, const Pose2D& pose, double min_range,
@@ -149,7 +154,7 @@ void TiledGrid::update(const LaserScan& scan, const Pose2D& pose, double min_ran
     const int cell = (j & (kTileSize - 1)) * kTileSize + (i & (kTileSize - 1));
     float& c = t->log_odds[cell];
     c = std::clamp(c + (scratch.mark[k] == 2 ? occ_delta_ : free_delta_), -lim, lim);
-    t->state[cell] = signOf(c);
+    t->cell[cell] = withState(t->cell[cell], c);
     scratch.mark[k] = 0;
   }
   // Every endpoint moves its cell's mean hit point (those tiles are this grid's alone now).
@@ -165,13 +170,14 @@ void TiledGrid::update(const LaserScan& scan, const Pose2D& pose, double min_ran
     constexpr int kMaxHits = 32;
     const int n = std::min<int>(t->hits[cell] + 1, kMaxHits);
     t->hits[cell] = static_cast<uint8_t>(n);
-    auto blend = [n](int8_t& q, double offset) {  // offset in cells, in [-0.5, 0.5)
-      const double m = q / 254.0;
+    auto blend = [n](int q, double offset) {  // offset in cells, in [-0.5, 0.5)
+      const double m = q / kOffsetScale;
       const double v = std::clamp(m + (offset - m) / n, -0.5, 0.5);
-      q = static_cast<int8_t>(std::lround(v * 254.0));
+      return static_cast<int>(std::lround(v * kOffsetScale)) & 127;
     };
-    blend(t->hit_dx[cell], ex[b] - i - 0.5);
-    blend(t->hit_dy[cell], ey[b] - j - 0.5);
+    uint16_t& c = t->cell[cell];
+    const int qx = blend(offsetX(c), ex[b] - i - 0.5), qy = blend(offsetY(c), ey[b] - j - 0.5);
+    c = static_cast<uint16_t>((c & 0xC000) | (qx << 7) | qy);
   }
 }
 
@@ -190,19 +196,17 @@ double TiledGrid::nearestOccupiedDistanceSq(double ex, double ey, double fx, dou
     if (!te) return -1.0;  // nothing occupied
     const Tile* tf = tile(fti, ftj);
     if (!tf) return -1.0;  // nothing free
-    const int8_t* e = te->state.data();
-    const int8_t* f = tf->state.data();
-    const int8_t* hx = te->hit_dx.data();
-    const int8_t* hy = te->hit_dy.data();
-    constexpr double kOffset = 1.0 / 254.0;
+    const uint16_t* e = te->cell.data();
+    const uint16_t* f = tf->cell.data();
+    constexpr double kOffset = 1.0 / kOffsetScale;
     for (int dj = -kernel; dj <= kernel; ++dj) {
       const int er = ((ej + dj) & kMask) * kTileSize, fr = ((fj + dj) & kMask) * kTileSize;
       for (int di = -kernel; di <= kernel; ++di) {
-        if (!(e[er + ((ei + di) & kMask)] > 0.0f) || !(f[fr + ((fi + di) & kMask)] < 0.0f))
+        const uint16_t c = e[er + ((ei + di) & kMask)];
+        if (cellState(c) != kOccupied || cellState(f[fr + ((fi + di) & kMask)]) != kFree)
           continue;
-        const int c = er + ((ei + di) & kMask);
-        const double cx = (ei + di + 0.5 + hx[c] * kOffset) * resolution_ - ex,
-                     cy = (ej + dj + 0.5 + hy[c] * kOffset) * resolution_ - ey;
+        const double cx = (ei + di + 0.5 + offsetX(c) * kOffset) * resolution_ - ex,
+                     cy = (ej + dj + 0.5 + offsetY(c) * kOffset) * resolution_ - ey;
         const double d2 = cx * cx + cy * cy;
         if (best < 0 || d2 < best) best = d2;
       }

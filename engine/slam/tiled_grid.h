@@ -28,16 +28,20 @@ class TiledGrid {
   static constexpr int kTileCells = kTileSize * kTileSize;
   struct Tile {
     std::array<float, kTileCells> log_odds{};  // row-major, (i, j) at j * kTileSize + i
-    // The sign of each log-odds (1 occupied, -1 free, 0 unknown), kept with it: the matching
-    // query reads only these, a quarter of the bytes.
-    std::array<int8_t, kTileCells> state{};
-    // The mean of the beam endpoints that hit each cell (gmapping's accumulated hit point), as an
-    // offset from the cell's centre in 1/254 of a cell per axis, and how many hits it averages
-    // (capped, so the mean keeps following a moved wall). No hits: the centre.
-    std::array<int8_t, kTileCells> hit_dx{};
-    std::array<int8_t, kTileCells> hit_dy{};
+    // What the matching query reads, packed in 16 bits per cell (half the bytes of the
+    // log-odds): the sign of the log-odds in bits 14-15 (kFree, kOccupied, 0 unknown) and the mean
+    // of the beam endpoints that hit the cell (gmapping's accumulated hit point) as an offset
+    // from the cell's centre, x in bits 7-13 and y in bits 0-6, each a 7-bit two's complement
+    // count of 1/kOffsetScale cells. No hits: the centre.
+    std::array<uint16_t, kTileCells> cell{};
+    // How many hits the mean averages (capped, so that it keeps following a moved wall).
     std::array<uint8_t, kTileCells> hits{};
   };
+  static constexpr uint16_t kFree = 1, kOccupied = 2;
+  static constexpr double kOffsetScale = 126.0;  // offsets -63..63: +-0.5 cell
+  static int cellState(uint16_t c) { return c >> 14; }
+  static int offsetX(uint16_t c) { return (((c >> 7) & 127) ^ 64) - 64; }
+  static int offsetY(uint16_t c) { return ((c & 127) ^ 64) - 64; }
 
   // resolution in m/cell. Only the update factors and log_odds_limit of `options` are used.
   explicit TiledGrid(double resolution = 0.05, GridUpdateOptions options = {});

@@ -41,12 +41,12 @@ TEST(TiledGrid, UpdateMarksFreeRaysAndOccupiedEndpointsOncePerScan) {
   EXPECT_NEAR(g.logOdds(40, 0), occ, 1e-6);
   EXPECT_EQ(g.logOdds(41, 0), 0.0f);
   EXPECT_EQ(g.logOdds(10, 3), 0.0f);
-  // The wall cell remembers the mean of the three endpoints (to 1/254 of a cell), not its centre.
+  // The wall cell remembers the mean of the three endpoints (to 1/126 of a cell), not its centre.
   double hx, hy;
   const double mean_y = 0.01 + 2.0 * (std::sin(0.0) + std::sin(0.001f) + std::sin(0.002f)) / 3.0;
   g.hitPoint(40, 0, hx, hy);
-  EXPECT_NEAR(hx, 2.01, 2e-4);
-  EXPECT_NEAR(hy, mean_y, 2e-4);
+  EXPECT_NEAR(hx, 2.01, 3e-4);
+  EXPECT_NEAR(hy, mean_y, 3e-4);
   g.hitPoint(41, 0, hx, hy);  // no hit: the centre
   EXPECT_NEAR(hx, 2.075, 1e-12);
   EXPECT_NEAR(hy, 0.025, 1e-12);
@@ -54,7 +54,7 @@ TEST(TiledGrid, UpdateMarksFreeRaysAndOccupiedEndpointsOncePerScan) {
   // in front.
   const double d2 = g.nearestOccupiedDistanceSq(2.0, 0.01, 1.95, 0.01, 1);
   ASSERT_GE(d2, 0.0);
-  EXPECT_NEAR(std::sqrt(d2), std::hypot(2.01 - 2.0, mean_y - 0.01), 3e-4);
+  EXPECT_NEAR(std::sqrt(d2), std::hypot(2.01 - 2.0, mean_y - 0.01), 5e-4);
   // Seen from behind the wall (free point on the unknown side), no pairing.
   EXPECT_LT(g.nearestOccupiedDistanceSq(2.1, 0.01, 2.15, 0.01, 1), 0.0);
 }
@@ -133,9 +133,9 @@ TEST(TiledGrid, ThirtyParticlesOnAHundredMetreBuildingFitWellUnderAGigabyte) {
   std::vector<const TiledGrid*> all;
   for (const auto& g : particles) all.push_back(&g);
   const double shared_mb = TiledGrid::uniqueMemoryBytes(all) / 1e6;
-  // Without sharing: 30 x 1024 tiles x 32 KiB (log-odds, state, mean hit point) = 1 GB.
+  // Without sharing: 30 x 1024 tiles x 28 KiB (log-odds, state and mean hit point, hit count) = 880 MB.
   const double unshared_mb = 30.0 * tiles * sizeof(TiledGrid::Tile) / 1e6;
-  // Shared: the base once (34 MB) and each particle's ~200 rewritten tiles (~7 MB).
+  // Shared: the base once (29 MB) and each particle's ~200 rewritten tiles (~7 MB).
   EXPECT_LT(shared_mb, 0.25 * unshared_mb) << shared_mb;
   EXPECT_LT(shared_mb, 300.0);
   EXPECT_EQ(base.tileCount(), tiles);
