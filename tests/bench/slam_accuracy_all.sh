@@ -20,11 +20,13 @@ mm() {  # mean translational error (mm) of trajectory $1 against relations $2
   python3 "$score" "$1" "$2" --json |
     python3 -c 'import json, sys; print("%.1f" % (json.load(sys.stdin)["trans_abs_m"]["mean"] * 1000))'
 }
-printf "%-22s %5s %6s | %-11s %-11s %-11s %-11s  (mean trans. error mm, 1-s / 20-s relations)\n" \
+printf "%-26s %5s %6s | %-11s %-11s %-11s %-11s  (mean trans. error mm, 1-s / 20-s relations)\n" \
   world slip dur_s wheel laser_odo rbpf hector
 for world in "${worlds[@]}"; do
   for slip in 0.02 0.1; do
-    name=$(basename "$world" .yaml)_$slip
+    label=$(basename "$world" .yaml)
+    [ "$label" = map ] && label=$(basename "$(dirname "$world")")  # turtlebot3_navigation2_map
+    name=${label}_$slip
     bag=$out/$name.bag
     [ -f "$bag" ] || "$cli" simulate --world "$world" --duration "$duration" --odom-slip "$slip" \
       --no-telegrams --out "$bag" > /dev/null
@@ -39,6 +41,6 @@ for world in "${worlds[@]}"; do
     for est in wheel odo rbpf hector; do
       row="$row $(printf "%-11s" "$(mm "$out/$name.$est.txt" "$out/$name.rel1")/$(mm "$out/$name.$est.txt" "$out/$name.rel20")")"
     done
-    printf "%-22s %5s %6s |%s\n" "$(basename "$world" .yaml)" "$slip" "$duration" "$row"
+    printf "%-26s %5s %6s |%s\n" "$label" "$slip" "$duration" "$row"
   done
 done
