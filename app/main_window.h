@@ -187,6 +187,7 @@ class MainWindow : public QMainWindow {
   void onRecordingProgress(quint64 scans, quint64 dropped);
   void onRecordingStopped(const QString& path, bool ok, const QString& message);
   void recordDialog();
+  void onMapperChosen(int index);
   void openRecordingDialog();
   void saveMapDialog();
   void confirmResetMap();
@@ -243,6 +244,7 @@ class MainWindow : public QMainWindow {
   QComboBox* source_box_ = nullptr;
   QComboBox* world_box_ = nullptr;
   QComboBox* speed_box_ = nullptr;
+  QComboBox* mapper_box_ = nullptr;  // Hector | particle filter
   QLabel* state_label_ = nullptr;
   ElidedLabel* source_label_ = nullptr;
   QProgressBar* progress_bar_ = nullptr;  // reading or replaying a recording (in the toolbar)

@@ -28,10 +28,20 @@ class TiledGrid {
   static constexpr int kTileCells = kTileSize * kTileSize;
   struct Tile {
     std::array<float, kTileCells> log_odds{};  // row-major, (i, j) at j * kTileSize + i
-    // The sign of each log-odds (1 occupied, -1 free, 0 unknown), kept with it: the matching
-    // query reads only these, a quarter of the bytes.
-    std::array<int8_t, kTileCells> state{};
+    // What the matching query reads, packed in 16 bits per cell (half the bytes of the
+    // log-odds): the sign of the log-odds in bits 14-15 (kFree, kOccupied, 0 unknown) and the mean
+    // of the beam endpoints that hit the cell (gmapping's accumulated hit point) as an offset
+    // from the cell's centre, x in bits 7-13 and y in bits 0-6, each a 7-bit two's complement
+    // count of 1/kOffsetScale cells. No hits: the centre.
+    std::array<uint16_t, kTileCells> cell{};
+    // How many hits the mean averages (capped, so that it keeps following a moved wall).
+    std::array<uint8_t, kTileCells> hits{};
   };
+  static constexpr uint16_t kFree = 1, kOccupied = 2;
+  static constexpr double kOffsetScale = 126.0;  // offsets -63..63: +-0.5 cell
+  static int cellState(uint16_t c) { return c >> 14; }
+  static int offsetX(uint16_t c) { return (((c >> 7) & 127) ^ 64) - 64; }
+  static int offsetY(uint16_t c) { return ((c & 127) ^ 64) - 64; }
 
   // resolution in m/cell. Only the update factors and log_odds_limit of `options` are used.
   explicit TiledGrid(double resolution = 0.05, GridUpdateOptions options = {});
@@ -47,6 +57,8 @@ class TiledGrid {
   }
   bool occupied(int i, int j) const { return logOdds(i, j) > 0.0f; }
   bool known(int i, int j) const { return logOdds(i, j) != 0.0f; }
+  // The mean hit point of a cell (world, m): its centre when no beam ended there.
+  void hitPoint(int i, int j, double& wx, double& wy) const;
   // Probability of occupancy, 0.5 for unknown.
   double probability(int i, int j) const;
   void setLogOdds(int i, int j, float v);
@@ -59,7 +71,8 @@ class TiledGrid {
   // The matching query (gmapping's): among the cells within `kernel` cells of the cell of the
   // endpoint (ex, ey), those occupied whose counterpart at the same offset from the cell of the
   // free point (fx, fy) (the endpoint moved back along the beam by about a cell) is free; returns
-  // the squared distance (m^2) from the endpoint to the nearest such cell's centre, or -1 if none.
+  // the squared distance (m^2) from the endpoint to the nearest such cell's mean hit point (its
+  // centre if it has none), or -1 if none. The mean hit points make the match sub-cell.
   double nearestOccupiedDistanceSq(double ex, double ey, double fx, double fy, int kernel) const;
 
   // Tiles allocated in this grid (shared or not), and their bytes plus the pointer table's.
