@@ -1,0 +1,276 @@
+#include "session/compare_run.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <regex>
+#include <string>
+#include <thread>
+
+#include "io/recording_io.h"
+#include "slam/relation_error.h"
+#include "testing/sim_recording.h"
+#include "testing/temp_dir.h"
+#include "testing/test_data.h"
+
+namespace lidarmap::session {
+namespace {
+
+using testing::labRecording;
+
+CompareOptions twoConfigs(MapperKind a, MapperKind b) {
+  CompareOptions o;
+  o.configs[0].label = "A";
+  o.configs[0].kind = a;
+  o.configs[1].label = "B";
+  o.configs[1].kind = b;
+  return o;
+}
+
+// The lab tour's first 8 s (401 scans at 50 Hz, ground truth and wheel odometry), shared.
+const io::Recording& lab() {
+  static const auto rec = labRecording(8.0);
+  return *rec;
+}
+
+TEST(CompareRun, IdenticalConfigurationsGiveNoDifference) {
+  auto r = compareMappers(lab(), twoConfigs(MapperKind::kHector, MapperKind::kHector));
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_FALSE(r->cancelled);
+  ASSERT_EQ(r->runs[0].scans, lab().scans.size());
+  ASSERT_EQ(r->runs[1].scans, lab().scans.size());
+  ASSERT_EQ(r->difference.size(), lab().scans.size());
+  EXPECT_EQ(r->max_translation_difference, 0.0);
+  EXPECT_EQ(r->max_rotation_difference, 0.0);
+  // Two threads, the same deterministic mapper: the same map, cell for cell.
+  ASSERT_TRUE(r->runs[0].map && r->runs[1].map);
+  EXPECT_EQ(r->runs[0].map->cells, r->runs[1].map->cells);
+  EXPECT_GT(r->runs[0].map->known_cells, 1000u);
+  ASSERT_TRUE(r->has_ground_truth);
+  ASSERT_TRUE(r->runs[0].error && r->runs[1].error);
+  EXPECT_EQ(r->runs[0].error->trans_mean, r->runs[1].error->trans_mean);
+}
+
+TEST(CompareRun, HectorAndLaserOdometryDiffer) {
+  auto r = compareMappers(lab(), twoConfigs(MapperKind::kHector, MapperKind::kOdometry));
+  ASSERT_TRUE(r) << r.error();
+  ASSERT_EQ(r->difference.size(), lab().scans.size());
+  // Aligned at the first pose, both start at the origin.
+  EXPECT_EQ(r->difference.front().translation, 0.0);
+  EXPECT_GT(r->max_translation_difference, 1e-3);
+  EXPECT_GT(r->mean_translation_difference, 0.0);
+  EXPECT_LT(r->max_translation_difference, 1.0);  // both follow the robot through the lab
+  EXPECT_NEAR(r->difference.back().stamp, lab().duration(), 1e-9);
+  // Both scored against the ground truth on every relation (8 s: 8 relations 1 s apart).
+  ASSERT_TRUE(r->has_ground_truth);
+  EXPECT_EQ(r->relations.size(), 8u);
+  for (const auto& run : r->runs) {
+    ASSERT_TRUE(run.error);
+    EXPECT_EQ(run.error->matched, r->relations.size());
+    EXPECT_GT(run.error->trans_mean, 0.0);
+    EXPECT_LT(run.error->trans_mean, 0.1);
+    EXPECT_GE(run.error->trans_max, run.error->trans_mean);
+    EXPECT_FALSE(run.stats.empty());
+    EXPECT_GT(run.scans_per_second, 0.0);
+    ASSERT_TRUE(run.map);
+    EXPECT_GT(run.map->occupied_cells, 100u);
+  }
+  EXPECT_NE(r->runs[0].error->trans_mean, r->runs[1].error->trans_mean);
+}
+
+// slam_score.py's figure for the files; nullopt when python3 or the script is missing.
+std::optional<std::pair<double, double>> pythonScore(const std::string& traj,
+                                                     const std::string& rel, std::size_t* matched) {
+  const std::string script = testing::sharedPath("tools/slam_score.py");
+  if (std::FILE* f = std::fopen(script.c_str(), "r")) {
+    std::fclose(f);
+  } else {
+    return std::nullopt;
+  }
+  const std::string cmd = "python3 " + script + " " + traj + " " + rel + " --json 2>&1";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return std::nullopt;
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  if (pclose(p) != 0) return std::nullopt;
+  std::smatch m;
+  const std::regex tr("\"trans_abs_m\": \\{\"mean\": ([-0-9.eE+]+)");
+  const std::regex rt("\"rot_abs_deg\": \\{\"mean\": ([-0-9.eE+]+)");
+  const std::regex mt("\"matched\": ([0-9]+)");
+  double t = 0, r = 0;
+  if (!std::regex_search(out, m, tr)) return std::nullopt;
+  t = std::stod(m[1]);
+  if (!std::regex_search(out, m, rt)) return std::nullopt;
+  r = std::stod(m[1]);
+  if (std::regex_search(out, m, mt)) *matched = std::stoul(m[1]);
+  return std::make_pair(t, r);
+}
+
+TEST(CompareRun, RelationErrorMatchesSlamScorePy) {
+  auto r = compareMappers(lab(), twoConfigs(MapperKind::kHector, MapperKind::kOdometry));
+  ASSERT_TRUE(r) << r.error();
+  testing::TempDir dir;
+  ASSERT_TRUE(saveRelations(r->relations, dir.file("rel.txt")));
+  int scored = 0;
+  for (int i = 0; i < 2; ++i) {
+    const std::string traj = dir.file("traj" + std::to_string(i) + ".txt");
+    ASSERT_TRUE(saveTrajectory(r->runs[i].trajectory, traj));
+    std::size_t matched = 0;
+    const auto py = pythonScore(traj, dir.file("rel.txt"), &matched);
+    if (!py) continue;
+    ++scored;
+    EXPECT_EQ(matched, r->runs[i].error->matched);
+    // The files round poses to 1e-6 m / rad.
+    EXPECT_NEAR(py->first, r->runs[i].error->trans_mean, 1e-5) << "run " << i;
+    EXPECT_NEAR(py->second, r->runs[i].error->rot_mean, 1e-3) << "run " << i;
+  }
+  if (scored == 0) GTEST_SKIP() << "python3 or ../shared/tools/slam_score.py not available";
+}
+
+// From first principles: an estimate whose positions are the truth's scaled by (1 + s) about the
+// origin, headings exact, has relation errors s * |p_j - p_i| and no rotational error.
+TEST(RelationError, ScaledTrajectoryFromFirstPrinciples) {
+  std::vector<slam::TimedPose> truth, est;
+  for (const auto& s : lab().scans) truth.push_back({s.scan.stamp, *s.truth});
+  const double scale = 0.03;
+  for (auto p : truth) {
+    p.pose.x *= 1 + scale;
+    p.pose.y *= 1 + scale;
+    est.push_back(p);
+  }
+  const auto rel = slam::makeRelations(truth, 1.0);
+  ASSERT_EQ(rel.size(), 8u);
+  double sum = 0, mx = 0;
+  for (const auto& q : rel) {
+    EXPECT_NEAR(q.t2 - q.t1, 1.0, 0.011);
+    const double d = scale * std::hypot(q.delta.x, q.delta.y);
+    sum += d;
+    mx = std::max(mx, d);
+  }
+  const slam::RelationError e = slam::scoreRelations(est, rel);
+  EXPECT_EQ(e.matched, rel.size());
+  EXPECT_NEAR(e.trans_mean, sum / rel.size(), 1e-12);
+  EXPECT_NEAR(e.trans_max, mx, 1e-12);
+  EXPECT_NEAR(e.rot_mean, 0.0, 1e-9);
+  // A stamp 6 ms from the nearest pose (scans 20 ms apart) matches with tol 7 ms, not with 5 ms.
+  std::vector<slam::PoseRelation> off = rel;
+  for (auto& q : off) q.t1 += 0.006;
+  EXPECT_EQ(slam::scoreRelations(est, off, 0.005).matched, 0u);
+  EXPECT_EQ(slam::scoreRelations(est, off, 0.007).matched, rel.size());
+}
+
+TEST(CompareRun, ProgressReturningFalseStopsBothRunsEarly) {
+  CompareOptions o = twoConfigs(MapperKind::kHector, MapperKind::kOdometry);
+  o.progress_every = 10;
+  // Run 1 waits in its first callback until run 0 has asked to stop at 40 scans, so that both
+  // are stopped early whatever the threads' speeds; run 1 must then see the stop.
+  std::atomic<bool> asked{false};
+  o.progress = [&](int run, std::size_t done, std::size_t) {
+    if (run == 0 && done >= 40) {
+      asked = true;
+      return false;
+    }
+    if (run == 1 && done == 10) {
+      for (int i = 0; i < 20000 && !asked; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return true;
+  };
+  auto r = compareMappers(lab(), o);
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_TRUE(asked.load());
+  EXPECT_TRUE(r->cancelled);
+  EXPECT_EQ(r->runs[0].scans, 40u);
+  EXPECT_EQ(r->runs[1].scans, 10u);
+  EXPECT_EQ(r->difference.size(), 10u);
+}
+
+TEST(CompareRun, BackgroundRunOnABagMatchesTheBlockingOne) {
+  testing::TempDir dir;
+  const std::string bag = dir.file("lab.bag");
+  io::Recording rec = lab();
+  for (auto& s : rec.scans) s.scan.stamp += 1.7e9;  // a host clock, as recorded
+  ASSERT_TRUE(io::writeRosBag(rec, bag));
+  CompareOptions o = twoConfigs(MapperKind::kHector, MapperKind::kOdometry);
+  std::atomic<int> finished{0};
+  CompareRun run(bag, o);
+  run.start([&] { ++finished; });
+  run.wait();
+  ASSERT_TRUE(run.finished());
+  EXPECT_EQ(finished.load(), 1);
+  ASSERT_TRUE(run.result()) << run.result().error();
+  const CompareResult& bg = *run.result();
+  EXPECT_EQ(run.progress(0).done, rec.scans.size());
+  EXPECT_EQ(run.progress(1).total, rec.scans.size());
+  auto direct = compareMappers(*io::openRecording(bag), o);
+  ASSERT_TRUE(direct);
+  ASSERT_EQ(bg.difference.size(), direct->difference.size());
+  EXPECT_EQ(bg.max_translation_difference, direct->max_translation_difference);
+  ASSERT_TRUE(bg.runs[0].error && direct->runs[0].error);
+  EXPECT_EQ(bg.runs[0].error->trans_mean, direct->runs[0].error->trans_mean);
+  EXPECT_TRUE(bg.has_ground_truth);
+}
+
+TEST(CompareRun, CancelStopsABackgroundRun) {
+  CompareOptions o = twoConfigs(MapperKind::kHector, MapperKind::kHector);
+  auto rec = labRecording(30.0);  // 1501 scans
+  std::atomic<bool> seen{false};
+  o.progress_every = 5;
+  o.progress = [&](int, std::size_t done, std::size_t) {
+    if (done >= 20) seen = true;
+    return true;
+  };
+  CompareRun run(rec, o);
+  run.start();
+  while (!seen && !run.finished()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  run.cancel();
+  run.wait();
+  ASSERT_TRUE(run.result()) << run.result().error();
+  EXPECT_TRUE(run.result()->cancelled);
+  EXPECT_LT(run.result()->runs[0].scans, rec->scans.size());
+  EXPECT_LT(run.result()->runs[1].scans, rec->scans.size());
+}
+
+TEST(CompareRun, AnUnreadableRecordingIsAClearError) {
+  testing::TempDir dir;
+  const std::string path = dir.file("missing.bag");
+  CompareRun run(path, twoConfigs(MapperKind::kHector, MapperKind::kOdometry));
+  run.start();
+  run.wait();
+  ASSERT_FALSE(run.result());
+  EXPECT_NE(run.result().error().find("missing.bag"), std::string::npos) << run.result().error();
+}
+
+TEST(CompareRun, InvalidOptionsNameTheSide) {
+  CompareOptions o = twoConfigs(MapperKind::kHector, MapperKind::kHector);
+  o.configs[1].hector.map_resolution = 5.0;
+  auto r = compareMappers(lab(), o);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().rfind("B: ", 0), 0u) << r.error();
+  EXPECT_NE(r.error().find("map_resolution"), std::string::npos) << r.error();
+}
+
+TEST(CompareRun, LoadsTheOptionsFileOfTheMapperKind) {
+  testing::TempDir dir;
+  {
+    std::FILE* f = std::fopen(dir.file("h.yaml").c_str(), "w");
+    std::fputs("map_resolution: 0.1\n", f);
+    std::fclose(f);
+  }
+  MapperConfig c;
+  ASSERT_TRUE(loadMapperOptions(c, dir.file("h.yaml")));
+  EXPECT_EQ(c.hector.map_resolution, 0.1);
+  c.kind = MapperKind::kOdometry;
+  const Status s = loadMapperOptions(c, dir.file("h.yaml"));  // not a laser_scan_matcher key
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().find("map_resolution"), std::string::npos) << s.error();
+  EXPECT_FALSE(parseMapperKind("gmapping"));
+  EXPECT_EQ(*parseMapperKind("rbpf"), MapperKind::kRbpf);
+}
+
+}  // namespace
+}  // namespace lidarmap::session
