@@ -23,6 +23,7 @@
 #include <cmath>
 
 #include "app_info.h"
+#include "compare_window.h"
 #include "costmap_panel.h"
 #include "elided_label.h"
 #include "map_view.h"
@@ -274,6 +275,26 @@ void MainWindow::createMenus() {
   scan->addAction(fov_action_);
   scan->addAction(contour_action_);
   view->addSeparator();  // the dock's and the toolbar's toggles are added when they exist
+
+  // Tools > Compare Mappers: a window of its own, on the recording open (when one is).
+  QMenu* tools = menuBar()->findChild<QMenu*>(QStringLiteral("toolsMenu"));
+  if (!tools) {
+    tools = menuBar()->addMenu(tr("&Tools"));
+    tools->setObjectName(QStringLiteral("toolsMenu"));
+  }
+  QAction* compare = tools->addAction(tr("&Compare Mappers\u2026"));
+  compare->setObjectName(QStringLiteral("compareMappersAction"));
+  connect(compare, &QAction::triggered, this, [this] {
+    auto* w = findChild<CompareWindow*>();
+    if (!w) w = new CompareWindow(this);
+    const auto spec = session::parseSourceSpec(source_box_->currentText().toStdString());
+    if (spec && spec->kind == session::SourceSpec::Kind::kRecording && w->recordingPath().isEmpty()) {
+      w->setRecordingPath(QString::fromStdString(spec->path));
+    }
+    w->show();
+    w->raise();
+    w->activateWindow();
+  });
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(about_action_);

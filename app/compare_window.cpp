@@ -1,0 +1,592 @@
+#include "compare_window.h"
+
+#include <QComboBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QSplitter>
+#include <QTableWidget>
+#include <QTimer>
+#include <QToolButton>
+#include <QVBoxLayout>
+#include <QtCharts/QChart>
+#include <QtCharts/QChartView>
+#include <QtCharts/QLineSeries>
+#include <QtCharts/QValueAxis>
+#include <algorithm>
+#include <cmath>
+
+#include "map_view.h"
+
+namespace lidarmap::app {
+
+using QtCharts::QChart;
+using QtCharts::QChartView;
+using QtCharts::QLineSeries;
+using QtCharts::QValueAxis;
+
+namespace {
+
+const QColor kText(0xc8, 0xd0, 0xd8);
+const QColor kGrid(0x3a, 0x42, 0x4c);
+const QColor kTranslation(0x4f, 0xc3, 0xf7);
+const QColor kRotation(0xff, 0xb7, 0x4d);
+const QColor kError(0xe0, 0x5d, 0x5d);
+
+QString sideName(int side) { return side == 0 ? QStringLiteral("A") : QStringLiteral("B"); }
+
+QString kindTitle(session::MapperKind k) {
+  switch (k) {
+    case session::MapperKind::kHector:
+      return QObject::tr("Hector (scan matching)");
+    case session::MapperKind::kRbpf:
+      return QObject::tr("Particle filter (rbpf)");
+    case session::MapperKind::kOdometry:
+      return QObject::tr("Laser odometry (ICP)");
+  }
+  return {};
+}
+
+QValueAxis* makeAxis(QChart* chart, Qt::Alignment where, const QString& title,
+                     const QColor& colour) {
+  auto* a = new QValueAxis(chart);
+  a->setLabelFormat(QStringLiteral("%.3g"));
+  a->setTitleText(title);
+  a->setTitleBrush(colour);
+  QFont f = a->labelsFont();
+  f.setPointSizeF(7.5);
+  a->setLabelsFont(f);
+  a->setTitleFont(f);
+  a->setLabelsColor(kText);
+  a->setGridLineColor(kGrid);
+  a->setLinePenColor(kGrid);
+  chart->addAxis(a, where);
+  return a;
+}
+
+// 1, 2 or 5 times a power of ten, at least v (an axis' upper bound).
+double niceCeil(double v) {
+  if (!(v > 0.0)) return 1.0;
+  const double p = std::pow(10.0, std::floor(std::log10(v)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * p >= v * 1.0000001) return m * p;
+  }
+  return 10.0 * p;
+}
+
+QTableWidgetItem* cell(const QString& text) {
+  auto* it = new QTableWidgetItem(text);
+  it->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+  return it;
+}
+
+}  // namespace
+
+CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
+  setObjectName(QStringLiteral("compareWindow"));
+  setWindowTitle(tr("Compare Mappers"));
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(8, 8, 8, 8);
+
+  // Recording.
+  auto* rec_row = new QHBoxLayout;
+  rec_row->addWidget(new QLabel(tr("Recording"), this));
+  recording_ = new QLineEdit(this);
+  recording_->setObjectName(QStringLiteral("compareRecording"));
+  recording_->setPlaceholderText(
+      tr("a ROS 1 bag or a CARMEN log (simulator bags carry ground truth)"));
+  rec_row->addWidget(recording_, 1);
+  auto* browse = new QPushButton(tr("Browse\u2026"), this);
+  connect(browse, &QPushButton::clicked, this, &CompareWindow::browseRecording);
+  rec_row->addWidget(browse);
+  layout->addLayout(rec_row);
+
+  // The two configurations, Run / Cancel and progress.
+  auto* config_row = new QHBoxLayout;
+  config_row->addWidget(createSide(0), 1);
+  config_row->addWidget(createSide(1), 1);
+  auto* run_box = new QVBoxLayout;
+  run_button_ = new QPushButton(tr("&Run"), this);
+  run_button_->setObjectName(QStringLiteral("compareRun"));
+  run_button_->setDefault(true);
+  connect(run_button_, &QPushButton::clicked, this, &CompareWindow::run);
+  cancel_button_ = new QPushButton(tr("Cancel"), this);
+  cancel_button_->setObjectName(QStringLiteral("compareCancel"));
+  cancel_button_->setEnabled(false);
+  connect(cancel_button_, &QPushButton::clicked, this, &CompareWindow::cancel);
+  run_box->addWidget(run_button_);
+  run_box->addWidget(cancel_button_);
+  for (int i = 0; i < 2; ++i) {
+    auto* bar = new QProgressBar(this);
+    bar->setObjectName(QStringLiteral("compareProgress%1").arg(sideName(i)));
+    bar->setFormat(sideName(i) + QStringLiteral(": %p%"));
+    bar->setRange(0, 1);
+    bar->setValue(0);
+    bar->setMinimumWidth(160);
+    bars_[static_cast<std::size_t>(i)] = bar;
+    run_box->addWidget(bar);
+  }
+  run_box->addStretch(1);
+  config_row->addLayout(run_box);
+  layout->addLayout(config_row);
+
+  status_ = new QLabel(tr("Choose a recording and two configurations, then Run."), this);
+  status_->setObjectName(QStringLiteral("compareStatus"));
+  status_->setWordWrap(true);
+  status_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  layout->addWidget(status_);
+
+  // Results: the maps side by side over the chart and the table.
+  auto* vsplit = new QSplitter(Qt::Vertical, this);
+  auto* maps = new QSplitter(Qt::Horizontal, vsplit);
+  for (int i = 0; i < 2; ++i) {
+    auto* box = new QWidget(maps);
+    auto* v = new QVBoxLayout(box);
+    v->setContentsMargins(0, 0, 0, 0);
+    v->setSpacing(2);
+    Side& s = sides_[static_cast<std::size_t>(i)];
+    s.caption = new QLabel(sideName(i), box);
+    s.caption->setObjectName(QStringLiteral("compareCaption%1").arg(sideName(i)));
+    v->addWidget(s.caption);
+    auto* view = new widgets::MapView(box);
+    view->setObjectName(QStringLiteral("compareMap%1").arg(sideName(i)));
+    view->setPlaceholderText(tr("Map %1 appears here after Run").arg(sideName(i)));
+    view->setMinimumSize(300, 240);
+    views_[static_cast<std::size_t>(i)] = view;
+    v->addWidget(view, 1);
+  }
+  auto* bottom = new QSplitter(Qt::Horizontal, vsplit);
+  auto* chart_box = new QWidget(bottom);
+  auto* cv = new QVBoxLayout(chart_box);
+  cv->setContentsMargins(0, 0, 0, 0);
+  auto* chart = new QChart;
+  chart->setTitle(
+      tr("Trajectory difference A \u2212 B (both aligned at their first pose) over time (s)"));
+  chart->setBackgroundBrush(QColor(0x1d, 0x22, 0x2a));
+  chart->setTitleBrush(kText);
+  chart->legend()->setLabelColor(kText);
+  chart->legend()->setAlignment(Qt::AlignBottom);
+  chart->setMargins(QMargins(2, 2, 2, 2));
+  chart->setBackgroundRoundness(0);
+  QFont tf = chart->titleFont();
+  tf.setPointSizeF(8.5);
+  chart->setTitleFont(tf);
+  time_axis_ = makeAxis(chart, Qt::AlignBottom, tr("time (s)"), kText);
+  translation_axis_ = makeAxis(chart, Qt::AlignLeft, tr("translation (mm)"), kTranslation);
+  rotation_axis_ = makeAxis(chart, Qt::AlignRight, tr("rotation (\u00b0)"), kRotation);
+  translation_series_ = new QLineSeries(chart);
+  translation_series_->setName(tr("translation (mm)"));
+  translation_series_->setPen(QPen(kTranslation, 1.5));
+  rotation_series_ = new QLineSeries(chart);
+  rotation_series_->setName(tr("rotation (\u00b0)"));
+  rotation_series_->setPen(QPen(kRotation, 1.2));
+  chart->addSeries(translation_series_);
+  chart->addSeries(rotation_series_);
+  translation_series_->attachAxis(time_axis_);
+  translation_series_->attachAxis(translation_axis_);
+  rotation_series_->attachAxis(time_axis_);
+  rotation_series_->attachAxis(rotation_axis_);
+  chart_view_ = new QChartView(chart, chart_box);
+  chart_view_->setObjectName(QStringLiteral("compareDifferenceChart"));
+  chart_view_->setRenderHint(QPainter::Antialiasing);
+  chart_view_->setMinimumSize(360, 220);
+  cv->addWidget(chart_view_, 1);
+  difference_label_ = new QLabel(chart_box);
+  difference_label_->setObjectName(QStringLiteral("compareDifferenceSummary"));
+  cv->addWidget(difference_label_);
+
+  table_ = new QTableWidget(0, 2, bottom);
+  table_->setObjectName(QStringLiteral("compareFigures"));
+  table_->setHorizontalHeaderLabels({sideName(0), sideName(1)});
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  table_->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setWordWrap(false);
+  table_->setMinimumWidth(440);
+  bottom->addWidget(chart_box);
+  bottom->addWidget(table_);
+  bottom->setStretchFactor(0, 1);
+  bottom->setStretchFactor(1, 1);
+  vsplit->addWidget(maps);
+  vsplit->addWidget(bottom);
+  vsplit->setStretchFactor(0, 3);
+  vsplit->setStretchFactor(1, 2);
+  layout->addWidget(vsplit, 1);
+
+  poll_ = new QTimer(this);
+  poll_->setInterval(100);
+  connect(poll_, &QTimer::timeout, this, &CompareWindow::pollProgress);
+
+  setConfiguration(0, session::MapperKind::kHector);
+  setConfiguration(1, session::MapperKind::kOdometry);
+  resize(1280, 900);
+}
+
+CompareWindow::~CompareWindow() {
+  if (run_) run_->cancel();
+  run_.reset();  // joins its threads; a queued finish for this window is dropped with it
+}
+
+QWidget* CompareWindow::createSide(int side) {
+  Side& s = sides_[static_cast<std::size_t>(side)];
+  auto* box = new QGroupBox(tr("Configuration %1").arg(sideName(side)), this);
+  auto* form = new QFormLayout(box);
+  s.mapper = new QComboBox(box);
+  s.mapper->setObjectName(QStringLiteral("compareMapper%1").arg(sideName(side)));
+  for (auto k :
+       {session::MapperKind::kHector, session::MapperKind::kRbpf, session::MapperKind::kOdometry}) {
+    s.mapper->addItem(kindTitle(k), static_cast<int>(k));
+  }
+  connect(s.mapper, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this, side] { mapperChanged(side); });
+  form->addRow(tr("Mapper"), s.mapper);
+  auto* file_row = new QHBoxLayout;
+  s.options = new QLineEdit(box);
+  s.options->setObjectName(QStringLiteral("compareOptions%1").arg(sideName(side)));
+  s.options->setPlaceholderText(tr("defaults (or an options .yaml)"));
+  s.options->setClearButtonEnabled(true);
+  connect(s.options, &QLineEdit::editingFinished, this, [this, side] { optionsFileChosen(side); });
+  file_row->addWidget(s.options, 1);
+  auto* browse = new QToolButton(box);
+  browse->setText(QStringLiteral("\u2026"));
+  browse->setToolTip(
+      tr("Choose an options file (hector_mapping, gmapping or laser_scan_matcher names)"));
+  connect(browse, &QToolButton::clicked, this, [this, side] { browseOptions(side); });
+  file_row->addWidget(browse);
+  form->addRow(tr("Options file"), file_row);
+  s.resolution = new QDoubleSpinBox(box);
+  s.resolution->setObjectName(QStringLiteral("compareResolution%1").arg(sideName(side)));
+  s.resolution->setRange(0.02, 0.2);
+  s.resolution->setDecimals(3);
+  s.resolution->setSingleStep(0.01);
+  s.resolution->setSuffix(tr(" m"));
+  s.resolution->setValue(0.05);
+  form->addRow(tr("Map resolution"), s.resolution);
+  s.particles = new QSpinBox(box);
+  s.particles->setObjectName(QStringLiteral("compareParticles%1").arg(sideName(side)));
+  s.particles->setRange(1, 1000);
+  s.particles->setValue(session::MapperConfig{}.rbpf.particles);
+  form->addRow(tr("Particles"), s.particles);
+  return box;
+}
+
+void CompareWindow::setRecordingPath(const QString& path) { recording_->setText(path); }
+
+QString CompareWindow::recordingPath() const { return recording_->text().trimmed(); }
+
+void CompareWindow::setConfiguration(int side, session::MapperKind kind,
+                                     const QString& options_path, double resolution) {
+  Side& s = sides_[static_cast<std::size_t>(side)];
+  s.mapper->setCurrentIndex(s.mapper->findData(static_cast<int>(kind)));
+  s.options->setText(options_path);
+  s.resolution->setValue(resolution);
+  if (!options_path.isEmpty()) optionsFileChosen(side);
+  mapperChanged(side);
+}
+
+session::MapperKind CompareWindow::mapperKind(int side) const {
+  return static_cast<session::MapperKind>(
+      sides_[static_cast<std::size_t>(side)].mapper->currentData().toInt());
+}
+
+void CompareWindow::mapperChanged(int side) {
+  Side& s = sides_[static_cast<std::size_t>(side)];
+  s.particles->setEnabled(mapperKind(side) == session::MapperKind::kRbpf);
+}
+
+void CompareWindow::browseRecording() {
+  const QString start =
+      recordingPath().isEmpty() ? QDir::homePath() : QFileInfo(recordingPath()).absolutePath();
+  const QString path = QFileDialog::getOpenFileName(
+      this, tr("Recording to Compare"), start,
+      tr("Recordings (*.bag *.bag.active *.log *.clf *.txt *.gfs);;All files (*)"));
+  if (!path.isEmpty()) setRecordingPath(path);
+}
+
+void CompareWindow::browseOptions(int side) {
+  const QString path =
+      QFileDialog::getOpenFileName(this, tr("Options for %1").arg(sideName(side)), QDir::homePath(),
+                                   tr("YAML (*.yaml *.yml);;All files (*)"));
+  if (path.isEmpty()) return;
+  sides_[static_cast<std::size_t>(side)].options->setText(path);
+  optionsFileChosen(side);
+}
+
+void CompareWindow::optionsFileChosen(int side) {
+  Side& s = sides_[static_cast<std::size_t>(side)];
+  const QString path = s.options->text().trimmed();
+  if (path.isEmpty()) return;
+  session::MapperConfig c;
+  c.kind = mapperKind(side);
+  if (Status st = session::loadMapperOptions(c, path.toStdString()); !st) {
+    showError(tr("%1: %2").arg(sideName(side), QString::fromStdString(st.error())));
+    return;
+  }
+  if (c.kind != session::MapperKind::kOdometry) s.resolution->setValue(session::mapResolution(c));
+  s.particles->setValue(c.rbpf.particles);
+}
+
+Result<session::MapperConfig> CompareWindow::configuration(int side) const {
+  const Side& s = sides_[static_cast<std::size_t>(side)];
+  session::MapperConfig c;
+  c.kind = mapperKind(side);
+  if (Status st = session::loadMapperOptions(c, s.options->text().trimmed().toStdString()); !st) {
+    return Result<session::MapperConfig>::failure(sideName(side).toStdString() + ": " + st.error());
+  }
+  session::setMapResolution(c, s.resolution->value());
+  c.rbpf.particles = s.particles->value();
+  c.label = sideName(side).toStdString() + ": " + session::mapperKindName(c.kind);
+  return c;
+}
+
+bool CompareWindow::run() {
+  if (running()) return false;
+  const QString path = recordingPath();
+  if (path.isEmpty()) {
+    showError(tr("Choose a recording to compare the mappers on."));
+    return false;
+  }
+  session::CompareOptions o;
+  for (int i = 0; i < 2; ++i) {
+    auto c = configuration(i);
+    if (!c) {
+      showError(QString::fromStdString(c.error()));
+      return false;
+    }
+    o.configs[static_cast<std::size_t>(i)] = std::move(c).value();
+  }
+  if (Status v = session::validate(o); !v) {
+    showError(QString::fromStdString(v.error()));
+    return false;
+  }
+  error_text_.clear();
+  result_.reset();
+  run_ = std::make_unique<session::CompareRun>(path.toStdString(), o);
+  finished_ = false;
+  setRunning(true);
+  status_->setStyleSheet(QString());
+  status_->setText(tr("Reading %1\u2026").arg(QFileInfo(path).fileName()));
+  session::CompareRun* r = run_.get();
+  run_->start([this, r] {
+    // On the run's thread: hand the end over to the GUI thread.
+    QMetaObject::invokeMethod(
+        this,
+        [this, r] {
+          if (run_.get() == r) onRunFinished();
+        },
+        Qt::QueuedConnection);
+  });
+  poll_->start();
+  return true;
+}
+
+void CompareWindow::cancel() {
+  if (!running()) return;
+  run_->cancel();
+  status_->setText(tr("Cancelling\u2026"));
+}
+
+void CompareWindow::setRunning(bool on) {
+  run_button_->setEnabled(!on);
+  cancel_button_->setEnabled(on);
+  recording_->setEnabled(!on);
+  for (Side& s : sides_) {
+    s.mapper->setEnabled(!on);
+    s.options->setEnabled(!on);
+    s.resolution->setEnabled(!on);
+    s.particles->setEnabled(!on && s.mapper->currentData().toInt() ==
+                                       static_cast<int>(session::MapperKind::kRbpf));
+  }
+}
+
+void CompareWindow::pollProgress() {
+  if (!run_) return;
+  for (int i = 0; i < 2; ++i) {
+    const auto p = run_->progress(i);
+    QProgressBar* bar = bars_[static_cast<std::size_t>(i)];
+    if (p.total == 0) {
+      bar->setRange(0, 0);  // reading the recording
+    } else {
+      bar->setRange(0, static_cast<int>(p.total));
+      bar->setValue(static_cast<int>(p.done));
+    }
+  }
+  const auto a = run_->progress(0), b = run_->progress(1);
+  if (a.total > 0 && !run_->cancelRequested()) {
+    status_->setText(tr("Mapping %1 scans: A %2, B %3\u2026").arg(a.total).arg(a.done).arg(b.done));
+  }
+}
+
+void CompareWindow::onRunFinished() {
+  poll_->stop();
+  pollProgress();
+  finished_ = true;
+  setRunning(false);
+  const Result<session::CompareResult>& r = run_->result();
+  if (!r) {
+    for (QProgressBar* bar : bars_) bar->setRange(0, 1), bar->setValue(0);
+    showError(QString::fromStdString(r.error()));
+    emit finished(false);
+    return;
+  }
+  result_ = std::make_unique<session::CompareResult>(*r);
+  showResult(*result_);
+  emit finished(true);
+}
+
+void CompareWindow::showError(const QString& text) {
+  error_text_ = text;
+  status_->setStyleSheet(QStringLiteral("color: %1;").arg(kError.name()));
+  status_->setText(text);
+}
+
+QString CompareWindow::statusText() const { return status_->text(); }
+
+void CompareWindow::showResult(const session::CompareResult& r) {
+  for (int i = 0; i < 2; ++i) {
+    const session::MapperRunResult& run = r.runs[static_cast<std::size_t>(i)];
+    widgets::MapView* view = views_[static_cast<std::size_t>(i)];
+    view->clear();
+    view->setMap(run.map);
+    auto traj = std::make_shared<std::vector<Pose2D>>();
+    traj->reserve(run.trajectory.size());
+    for (const auto& p : run.trajectory) traj->push_back(p.pose);
+    if (!traj->empty()) view->setPose(traj->back());
+    view->setTrajectory(std::move(traj));
+    view->fit();
+    sides_[static_cast<std::size_t>(i)].caption->setText(
+        QStringLiteral("<b>%1</b> \u2014 %2")
+            .arg(QString::fromStdString(run.label), QString::fromStdString(run.stats)));
+  }
+
+  QVector<QPointF> tr_points, rot_points;
+  tr_points.reserve(static_cast<int>(r.difference.size()));
+  rot_points.reserve(static_cast<int>(r.difference.size()));
+  for (const auto& d : r.difference) {
+    tr_points.append(QPointF(d.stamp, d.translation * 1000.0));
+    rot_points.append(QPointF(d.stamp, radToDeg(d.rotation)));
+  }
+  translation_series_->replace(tr_points);
+  rotation_series_->replace(rot_points);
+  const double t_end = r.difference.empty() ? 1.0 : std::max(r.difference.back().stamp, 1e-3);
+  time_axis_->setRange(0.0, t_end);
+  translation_axis_->setRange(0.0, niceCeil(r.max_translation_difference * 1000.0));
+  rotation_axis_->setRange(0.0, niceCeil(radToDeg(r.max_rotation_difference)));
+  difference_label_->setText(tr("Difference over %1 scans: translation mean %2 mm, max %3 mm; "
+                                "rotation mean %4\u00b0, max %5\u00b0")
+                                 .arg(r.difference.size())
+                                 .arg(r.mean_translation_difference * 1000.0, 0, 'f', 1)
+                                 .arg(r.max_translation_difference * 1000.0, 0, 'f', 1)
+                                 .arg(radToDeg(r.mean_rotation_difference), 0, 'f', 2)
+                                 .arg(radToDeg(r.max_rotation_difference), 0, 'f', 2));
+  fillTable(r);
+
+  status_->setStyleSheet(QString());
+  QString text =
+      r.cancelled
+          ? tr("Cancelled: the figures are of the scans mapped until then (A %1, B %2 of %3).")
+                .arg(r.runs[0].scans)
+                .arg(r.runs[1].scans)
+                .arg(r.recording_scans)
+          : tr("Mapped %1 scans of %2 with both configurations.")
+                .arg(r.recording_scans)
+                .arg(QFileInfo(QString::fromStdString(r.recording)).fileName());
+  text +=
+      r.has_ground_truth
+          ? tr(" Errors against the ground truth: %1 relations %2 s apart (Kuemmerle et al. 2009).")
+                .arg(r.relations.size())
+                .arg(1.0, 0, 'f', 1)
+          : tr(" The recording has no ground truth: no errors to show.");
+  status_->setText(text);
+}
+
+void CompareWindow::fillTable(const session::CompareResult& r) {
+  struct Row {
+    QString name;
+    std::array<QString, 2> values;
+  };
+  std::vector<Row> rows;
+  auto add = [&rows](const QString& name, auto fn) {
+    Row row{name, {fn(0), fn(1)}};
+    rows.push_back(row);
+  };
+  const auto& runs = r.runs;
+  // The ground-truth errors first: they are what a comparison is usually for.
+  auto err = [&](int i, auto fn) -> QString {
+    if (!r.has_ground_truth) return tr("no ground truth");
+    if (!runs[i].error || runs[i].error->matched == 0) return tr("no relation matched");
+    return fn(*runs[i].error);
+  };
+  add(tr("Translation error (mean \u00b1 std)"), [&](int i) {
+    return err(i, [](const slam::RelationError& e) {
+      return tr("%1 \u00b1 %2 mm")
+          .arg(e.trans_mean * 1000.0, 0, 'f', 1)
+          .arg(e.trans_std * 1000.0, 0, 'f', 1);
+    });
+  });
+  add(tr("Translation error (max)"), [&](int i) {
+    return err(i, [](const slam::RelationError& e) {
+      return tr("%1 mm").arg(e.trans_max * 1000.0, 0, 'f', 1);
+    });
+  });
+  add(tr("Rotation error (mean \u00b1 std)"), [&](int i) {
+    return err(i, [](const slam::RelationError& e) {
+      return tr("%1 \u00b1 %2\u00b0").arg(e.rot_mean, 0, 'f', 3).arg(e.rot_std, 0, 'f', 3);
+    });
+  });
+  add(tr("Rotation error (max)"), [&](int i) {
+    return err(
+        i, [](const slam::RelationError& e) { return tr("%1\u00b0").arg(e.rot_max, 0, 'f', 3); });
+  });
+  add(tr("Relations matched"), [&](int i) {
+    return err(
+        i, [](const slam::RelationError& e) { return tr("%1 of %2").arg(e.matched).arg(e.total); });
+  });
+  add(tr("Scans"), [&](int i) { return QString::number(runs[i].scans); });
+  add(tr("Scans per second"),
+      [&](int i) { return QString::number(runs[i].scans_per_second, 'f', 0); });
+  add(tr("Mapping time"), [&](int i) { return tr("%1 s").arg(runs[i].seconds, 0, 'f', 2); });
+  add(tr("Map size"), [&](int i) {
+    const auto& m = runs[i].map;
+    if (!m || m->known.empty()) return tr("empty");
+    return tr("%1 \u00d7 %2 cells").arg(m->known.width()).arg(m->known.height());
+  });
+  add(tr("Map extent"), [&](int i) {
+    const auto& m = runs[i].map;
+    if (!m || m->known.empty()) return tr("empty");
+    return tr("%1 \u00d7 %2 m")
+        .arg(m->known.width() * m->resolution, 0, 'f', 1)
+        .arg(m->known.height() * m->resolution, 0, 'f', 1);
+  });
+  add(tr("Known / occupied cells"), [&](int i) {
+    const auto& m = runs[i].map;
+    return m ? tr("%1 / %2").arg(m->known_cells).arg(m->occupied_cells) : QString();
+  });
+  add(tr("Resolution"), [&](int i) {
+    return runs[i].map ? tr("%1 m").arg(runs[i].map->resolution, 0, 'f', 3) : QString();
+  });
+
+  table_->setRowCount(static_cast<int>(rows.size()));
+  QStringList names;
+  for (int k = 0; k < static_cast<int>(rows.size()); ++k) {
+    names << rows[static_cast<std::size_t>(k)].name;
+    for (int i = 0; i < 2; ++i)
+      table_->setItem(k, i,
+                      cell(rows[static_cast<std::size_t>(k)].values[static_cast<std::size_t>(i)]));
+  }
+  table_->setVerticalHeaderLabels(names);
+  table_->setHorizontalHeaderLabels(
+      {QString::fromStdString(runs[0].label), QString::fromStdString(runs[1].label)});
+}
+
+}  // namespace lidarmap::app

@@ -1,0 +1,266 @@
+// Tools > Compare Mappers from the real main window: a simulated lab recording (ground truth and
+// odometry) is opened in the window, then compared with Hector against laser odometry. Both maps
+// must show with their trajectories, the difference chart must hold a point per scan, and the
+// ground-truth errors in the table must be the engine's figures (session::compareMappers run
+// here on the same file). Also: Cancel stops a run, an unreadable recording is a clear error,
+// and a recording without ground truth says so.
+
+#include <QAction>
+#include <QApplication>
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QtCharts/QChartView>
+#include <QtCharts/QLineSeries>
+#include <QtTest>
+#include <cmath>
+
+#include "compare_window.h"
+#include "io/recording_io.h"
+#include "main_window.h"
+#include "map_view.h"
+#include "session/compare_run.h"
+#include "sim/simulated_scanner.h"
+#include "test_support.h"
+#include "theme.h"
+
+using lidarmap::app::CompareWindow;
+using lidarmap::app::MainWindow;
+using lidarmap::app::MainWindowOptions;
+using lidarmap::session::MapperKind;
+
+namespace {
+
+constexpr double kSeconds = 20.0;  // 1001 scans at 50 Hz
+
+// `seconds` of the simulated lab tour as a ROS bag, with ground truth unless `truth` is false.
+bool writeLabBag(const QString& path, double seconds, bool truth = true) {
+  lidarmap::sim::SimulatedScanner scanner(lidarmap::sim::World::builtin("lab"),
+                                          lidarmap::sim::RobotPath::builtinFor("lab"));
+  const lidarmap::sim::BeamGeometry g;
+  lidarmap::io::Recording rec;
+  const auto n = static_cast<uint64_t>(seconds / g.scan_period) + 1;
+  for (uint64_t k = 0; k < n; ++k) {
+    lidarmap::sim::SimulatedScan s = scanner.scan(k, g);
+    lidarmap::io::RecordedScan r;
+    r.scan = std::move(s.scan);
+    r.scan.stamp += 1.7e9;  // a host clock
+    if (truth) r.truth = s.truth;
+    r.odometry = s.odometry;
+    rec.scans.push_back(std::move(r));
+  }
+  return lidarmap::io::writeRosBag(rec, path.toStdString()).ok();
+}
+
+// The table's text in row `name`, column `col`; empty when there is no such row.
+QString figure(QTableWidget* t, const QString& name, int col) {
+  for (int r = 0; r < t->rowCount(); ++r) {
+    if (t->verticalHeaderItem(r) && t->verticalHeaderItem(r)->text() == name) {
+      return t->item(r, col) ? t->item(r, col)->text() : QString();
+    }
+  }
+  return {};
+}
+
+// The leading number of a table text ("12.3 ± 4.5 mm" -> 12.3).
+double leadingNumber(const QString& s) { return s.section(QLatin1Char(' '), 0, 0).toDouble(); }
+
+CompareWindow* openCompareWindow(MainWindow& w) {
+  auto* action = w.findChild<QAction*>(QStringLiteral("compareMappersAction"));
+  if (!action) return nullptr;
+  action->trigger();
+  return w.findChild<CompareWindow*>();
+}
+
+}  // namespace
+
+class GuiCompareTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() {
+    lidarmap::app::applyDarkTheme(*qApp);
+    QVERIFY(dir_.isValid());
+    bag_ = dir_.filePath(QStringLiteral("lab.bag"));
+    QVERIFY(writeLabBag(bag_, kSeconds));
+  }
+
+  void hectorAgainstLaserOdometryOnTheOpenRecording() {
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    o.replay_speed = 0.0;
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.openRecording(bag_));
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot() && w.lastSnapshot()->source_status.finished, 30000);
+
+    CompareWindow* c = openCompareWindow(w);
+    QVERIFY(c);
+    QVERIFY(QTest::qWaitForWindowExposed(c));
+    QCOMPARE(c->recordingPath(), bag_);  // the recording open in the main window
+    c->setConfiguration(0, MapperKind::kHector);
+    c->setConfiguration(1, MapperKind::kOdometry);
+    QSignalSpy done(c, &CompareWindow::finished);
+    auto* run = c->findChild<QPushButton*>(QStringLiteral("compareRun"));
+    QVERIFY(run && run->isEnabled());
+    QTest::mouseClick(run, Qt::LeftButton);
+    QVERIFY(c->running());
+    QVERIFY(!run->isEnabled());
+    QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 90000);
+    QCOMPARE(done.at(0).at(0).toBool(), true);
+    QVERIFY2(c->errorText().isEmpty(), qPrintable(c->errorText()));
+    const lidarmap::session::CompareResult* r = c->result();
+    QVERIFY(r);
+    QVERIFY(!r->cancelled);
+    QCOMPARE(r->recording_scans, std::size_t(1001));
+    QCOMPARE(c->progressBar(0)->value(), 1001);
+    QCOMPARE(c->progressBar(1)->value(), 1001);
+
+    // Both maps show, with the trajectory of every scan.
+    for (int i = 0; i < 2; ++i) {
+      lidarmap::widgets::MapView* v = c->mapView(i);
+      QVERIFY(v->map());
+      QVERIFY(v->map()->known_cells > 5000);
+      QVERIFY(v->map()->occupied_cells > 500);
+      QVERIFY(v->trajectory());
+      QCOMPARE(v->trajectory()->size(), std::size_t(1001));
+      QVERIFY(v->hasPose());
+    }
+    QVERIFY(c->mapView(0)->map() != c->mapView(1)->map());
+
+    // The difference chart: a point per scan, not all zero, the last at the recording's end.
+    QCOMPARE(c->translationSeries()->count(), 1001);
+    QCOMPARE(c->rotationSeries()->count(), 1001);
+    double max_mm = 0;
+    for (const QPointF& p : c->translationSeries()->pointsVector())
+      max_mm = std::max(max_mm, p.y());
+    QVERIFY(max_mm > 1.0);
+    QCOMPARE(max_mm, r->max_translation_difference * 1000.0);
+    QVERIFY(std::abs(c->translationSeries()->at(1000).x() - kSeconds) < 1e-6);
+
+    // The engine on the same file gives the same figures; the table shows them.
+    lidarmap::session::CompareOptions eo;
+    eo.configs[0].kind = MapperKind::kHector;
+    eo.configs[1].kind = MapperKind::kOdometry;
+    auto rec = lidarmap::io::openRecording(bag_.toStdString());
+    QVERIFY(rec);
+    auto engine = lidarmap::session::compareMappers(*rec, eo);
+    QVERIFY(engine);
+    QVERIFY(engine->has_ground_truth);
+    QCOMPARE(engine->relations.size(), std::size_t(20));
+    QTableWidget* t = c->figuresTable();
+    for (int i = 0; i < 2; ++i) {
+      const auto& e = *engine->runs[static_cast<std::size_t>(i)].error;
+      const auto& g = *r->runs[static_cast<std::size_t>(i)].error;
+      QCOMPARE(g.matched, e.matched);
+      QCOMPARE(g.trans_mean, e.trans_mean);
+      QCOMPARE(g.rot_max, e.rot_max);
+      QCOMPARE(figure(t, QStringLiteral("Relations matched"), i), QStringLiteral("20 of 20"));
+      const QString tr = figure(t, QStringLiteral("Translation error (mean \u00b1 std)"), i);
+      QVERIFY2(std::abs(leadingNumber(tr) - e.trans_mean * 1000.0) <= 0.05 + 1e-9, qPrintable(tr));
+      const QString rm = figure(t, QStringLiteral("Rotation error (max)"), i);
+      QVERIFY2(std::abs(rm.chopped(1).toDouble() - e.rot_max) <= 0.0005 + 1e-9, qPrintable(rm));
+      QVERIFY(leadingNumber(figure(t, QStringLiteral("Scans per second"), i)) > 0);
+      QVERIFY(figure(t, QStringLiteral("Map size"), i).contains(QStringLiteral("cells")));
+      qInfo(
+          "%s: %zu scans, %.0f scans/s, relation error %.1f mm / %.3f deg (max %.1f mm / %.3f deg)",
+          r->runs[static_cast<std::size_t>(i)].label.c_str(),
+          r->runs[static_cast<std::size_t>(i)].scans,
+          r->runs[static_cast<std::size_t>(i)].scans_per_second, g.trans_mean * 1000, g.rot_mean,
+          g.trans_max * 1000, g.rot_max);
+    }
+    QCOMPARE(r->max_translation_difference, engine->max_translation_difference);
+    qInfo("difference A-B: mean %.1f mm, max %.1f mm", r->mean_translation_difference * 1000,
+          r->max_translation_difference * 1000);
+    QVERIFY(c->statusText().contains(QStringLiteral("ground truth")));
+
+    QTest::qWait(300);
+    QVERIFY(c->grab().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("compare_hector_vs_odometry.png"))));
+  }
+
+  void cancelStopsARun() {
+    CompareWindow c;
+    c.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&c));
+    c.setRecordingPath(bag_);
+    c.setConfiguration(0, MapperKind::kRbpf);  // slow enough to be caught under way
+    c.setConfiguration(1, MapperKind::kHector);
+    QSignalSpy done(&c, &CompareWindow::finished);
+    QVERIFY(c.run());
+    QTRY_VERIFY_WITH_TIMEOUT(c.progressBar(0)->maximum() > 0 && c.progressBar(0)->value() > 0,
+                             30000);
+    auto* cancel = c.findChild<QPushButton*>(QStringLiteral("compareCancel"));
+    QVERIFY(cancel && cancel->isEnabled());
+    QTest::mouseClick(cancel, Qt::LeftButton);
+    QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 30000);
+    QVERIFY(c.result());
+    QVERIFY(c.result()->cancelled);
+    QVERIFY(c.result()->runs[0].scans < 1001);
+    QVERIFY(c.statusText().startsWith(QStringLiteral("Cancelled")));
+    QVERIFY(c.findChild<QPushButton*>(QStringLiteral("compareRun"))->isEnabled());
+  }
+
+  void anUnreadableRecordingIsAClearError() {
+    CompareWindow c;
+    c.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&c));
+    const QString missing = dir_.filePath(QStringLiteral("no-such.bag"));
+    c.setRecordingPath(missing);
+    QSignalSpy done(&c, &CompareWindow::finished);
+    QVERIFY(c.run());
+    QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 10000);
+    QCOMPARE(done.at(0).at(0).toBool(), false);
+    QVERIFY(!c.result());
+    QVERIFY2(c.errorText().contains(QStringLiteral("no-such.bag")), qPrintable(c.errorText()));
+    QCOMPARE(c.statusText(), c.errorText());
+
+    // A bad options file is refused before anything runs, naming the side and the key.
+    const QString bad = dir_.filePath(QStringLiteral("bad.yaml"));
+    QFile f(bad);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write("map_resolutoin: 0.1\n");
+    f.close();
+    c.setRecordingPath(bag_);
+    c.setConfiguration(1, MapperKind::kHector, bad);
+    QVERIFY(!c.run());
+    QVERIFY2(c.errorText().startsWith(QStringLiteral("B: ")) &&
+                 c.errorText().contains(QStringLiteral("map_resolutoin")),
+             qPrintable(c.errorText()));
+    QVERIFY(!c.running());
+    QVERIFY(c.grab().save(lidarmap::testing::screenshotPath(QStringLiteral("compare_error.png"))));
+  }
+
+  void withoutGroundTruthTheTableSaysSo() {
+    const QString plain = dir_.filePath(QStringLiteral("no-truth.bag"));
+    QVERIFY(writeLabBag(plain, 4.0, false));
+    CompareWindow c;
+    c.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&c));
+    c.setRecordingPath(plain);
+    c.setConfiguration(0, MapperKind::kHector, {}, 0.05);
+    c.setConfiguration(1, MapperKind::kHector, {}, 0.1);  // two option sets of one mapper
+    QSignalSpy done(&c, &CompareWindow::finished);
+    QVERIFY(c.run());
+    QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 60000);
+    QVERIFY(c.result());
+    QVERIFY(!c.result()->has_ground_truth);
+    QCOMPARE(c.mapView(0)->map()->resolution, 0.05);
+    QCOMPARE(c.mapView(1)->map()->resolution, 0.1);
+    QCOMPARE(figure(c.figuresTable(), QStringLiteral("Translation error (max)"), 0),
+             QStringLiteral("no ground truth"));
+    QVERIFY(c.statusText().contains(QStringLiteral("no ground truth")));
+    QCOMPARE(c.translationSeries()->count(), 201);
+  }
+
+ private:
+  QTemporaryDir dir_;
+  QString bag_;
+};
+
+QTEST_MAIN(GuiCompareTest)
+#include "gui_compare_test.moc"
