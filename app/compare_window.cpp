@@ -371,6 +371,13 @@ bool CompareWindow::run() {
   }
   error_text_.clear();
   result_.reset();
+  // The last comparison's figures go: nothing shown may belong to another run.
+  for (widgets::MapView* v : views_) v->clear();
+  for (int i = 0; i < 2; ++i) sides_[static_cast<std::size_t>(i)].caption->setText(sideName(i));
+  translation_series_->clear();
+  rotation_series_->clear();
+  difference_label_->clear();
+  table_->setRowCount(0);
   run_ = std::make_unique<session::CompareRun>(path.toStdString(), o);
   finished_ = false;
   setRunning(true);

@@ -16,6 +16,7 @@ int runSimulate(const std::vector<std::string>& args);
 int runRmse(const std::vector<std::string>& args);
 int runMap(const std::vector<std::string>& args);
 int runTruth(const std::vector<std::string>& args);
+int runCompare(const std::vector<std::string>& args);
 int runCostmap(const std::vector<std::string>& args);
 
 // Shared by the commands: Ctrl-C / SIGTERM set this flag.

@@ -23,6 +23,7 @@ const char* kUsage =
     "  rmse      the wall RMSE test of the scanner's statistical error, raw and mean-filtered\n"
     "  map       map a recording (Hector-style scan matching) to a map_server map + trajectory\n"
     "  truth     write a simulated recording's ground truth (trajectory, relations for slam_score)\n"
+    "  compare   map a recording with two mappers / option sets; their difference and errors\n"
     "  costmap   layered costmap (static, obstacle, inflation, master) from a map and scans\n"
     "\n"
     "'lidarmap-cli <command> --help' describes each command.\n";
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
     if (cmd == "rmse") return lidarmap::cli::runRmse(args);
     if (cmd == "map") return lidarmap::cli::runMap(args);
     if (cmd == "truth") return lidarmap::cli::runTruth(args);
+    if (cmd == "compare") return lidarmap::cli::runCompare(args);
     if (cmd == "costmap") return lidarmap::cli::runCostmap(args);
     std::fprintf(stderr, "lidarmap-cli: unknown command '%s'\n\n%s", cmd.c_str(), kUsage);
     return 2;

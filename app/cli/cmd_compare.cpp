@@ -1,0 +1,138 @@
+// lidarmap-cli compare: the GUI's Tools > Compare Mappers, headless.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "cli_args.h"
+#include "commands.h"
+#include "common/pending_file.h"
+#include "io/recording_io.h"
+#include "session/compare_run.h"
+
+namespace lidarmap::cli {
+namespace {
+
+session::MapperConfig configFrom(const Args& a, const std::string& side, const std::string& def) {
+  session::MapperConfig c;
+  auto kind = session::parseMapperKind(a.get(side, def));
+  if (!kind) throw UsageError("--" + side + ": " + kind.error());
+  c.kind = *kind;
+  c.label = side == "a" ? "A" : "B";
+  c.label += std::string(": ") + session::mapperKindName(c.kind);
+  if (auto s = session::loadMapperOptions(c, a.get(side + "-options")); !s)
+    throw UsageError(s.error());
+  if (a.has(side + "-resolution")) {
+    session::setMapResolution(c, a.getDouble(side + "-resolution", 0.05, 0.02, 0.2));
+  }
+  if (a.has(side + "-particles"))
+    c.rbpf.particles = static_cast<int>(a.getInt(side + "-particles", 30, 1, 1000));
+  return c;
+}
+
+}  // namespace
+
+int runCompare(const std::vector<std::string>& argv) {
+  Args a(argv,
+         {"input", "a", "b", "a-options", "b-options", "a-resolution", "b-resolution",
+          "a-particles", "b-particles", "out", "step", "topic"},
+         {});
+  if (a.help() || !a.has("input")) {
+    std::printf(
+        "usage: lidarmap-cli compare --input REC [--a hector|rbpf|odometry] [--b "
+        "hector|rbpf|odometry]\n"
+        "                            [--a-options A.yaml] [--b-options B.yaml] [--a-resolution R] "
+        "[--b-resolution R]\n"
+        "                            [--a-particles N] [--b-particles N] [--step S] [--out DIR]\n"
+        "Maps one recording with two configurations (default: hector against odometry), each on "
+        "its\n"
+        "own thread, as 'lidarmap-cli map' would, and prints their trajectory difference (both "
+        "aligned\n"
+        "at their first pose) and, for a recording with ground truth, each one's Kuemmerle "
+        "relation\n"
+        "error (relations S s apart, default 1; computed as ../shared/tools/slam_score.py does).\n"
+        "--out DIR writes trajectory_a.txt, trajectory_b.txt, relations.txt (for slam_score.py) "
+        "and\n"
+        "difference.txt ('t translation_m rotation_rad' per scan).\n"
+        "Ends with a line 'RESULT diff_mean_m=... diff_max_m=... a_trans_mean_m=... "
+        "b_trans_mean_m=...'.\n");
+    if (!a.help()) throw UsageError("--input is required");
+    return 0;
+  }
+  session::CompareOptions o;
+  o.configs[0] = configFrom(a, "a", "hector");
+  o.configs[1] = configFrom(a, "b", "odometry");
+  o.relation_step = a.getDouble("step", 1.0, 0.01, 1e6);
+  if (auto v = session::validate(o); !v) throw UsageError(v.error());
+  io::OpenOptions oo;
+  oo.scan_topic = a.get("topic");
+  auto rec = io::openRecording(a.get("input"), oo);
+  if (!rec) {
+    std::fprintf(stderr, "lidarmap-cli compare: %s\n", rec.error().c_str());
+    return 1;
+  }
+  installSignalHandlers();
+  o.progress = [](int, std::size_t, std::size_t) { return !interrupted(); };
+  auto r = session::compareMappers(*rec, o);
+  if (!r) {
+    std::fprintf(stderr, "lidarmap-cli compare: %s\n", r.error().c_str());
+    return 1;
+  }
+  for (const auto& run : r->runs) {
+    std::printf("%s: %zu scans in %.2f s (%.0f scans/s), map %dx%d cells known, %s\n",
+                run.label.c_str(), run.scans, run.seconds, run.scans_per_second,
+                run.map ? run.map->known.width() : 0, run.map ? run.map->known.height() : 0,
+                run.stats.c_str());
+    if (run.error && run.error->matched > 0) {
+      const auto& e = *run.error;
+      std::printf(
+          "  vs ground truth: %zu/%zu relations, trans %.4f +/- %.4f m (max %.4f), rot %.4f +/- "
+          "%.4f deg (max %.4f)\n",
+          e.matched, e.total, e.trans_mean, e.trans_std, e.trans_max, e.rot_mean, e.rot_std,
+          e.rot_max);
+    }
+  }
+  std::printf(
+      "difference over %zu scans: translation mean %.4f m, max %.4f m; rotation mean %.3f deg, max "
+      "%.3f deg\n",
+      r->difference.size(), r->mean_translation_difference, r->max_translation_difference,
+      radToDeg(r->mean_rotation_difference), radToDeg(r->max_rotation_difference));
+  if (!r->has_ground_truth) std::printf("the recording has no ground truth\n");
+  if (a.has("out")) {
+    const std::filesystem::path dir = a.get("out");
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    Status s = session::saveTrajectory(r->runs[0].trajectory, (dir / "trajectory_a.txt").string());
+    if (s) s = session::saveTrajectory(r->runs[1].trajectory, (dir / "trajectory_b.txt").string());
+    if (s && r->has_ground_truth)
+      s = session::saveRelations(r->relations, (dir / "relations.txt").string());
+    if (s) {
+      std::string text;
+      char buf[96];
+      for (const auto& d : r->difference) {
+        std::snprintf(buf, sizeof buf, "%.6f %.6f %.6f\n", d.stamp, d.translation, d.rotation);
+        text += buf;
+      }
+      PendingFile f;
+      s = f.write((dir / "difference.txt").string(), text);
+      if (s) s = f.commit();
+    }
+    if (!s) {
+      std::fprintf(stderr, "lidarmap-cli compare: %s\n", s.error().c_str());
+      return 1;
+    }
+  }
+  auto trans = [](const session::MapperRunResult& run) {
+    return run.error && run.error->matched ? run.error->trans_mean : std::nan("");
+  };
+  std::printf(
+      "RESULT scans=%zu diff_mean_m=%.6f diff_max_m=%.6f a_trans_mean_m=%.6f b_trans_mean_m=%.6f "
+      "a_scans_per_s=%.0f "
+      "b_scans_per_s=%.0f cancelled=%d\n",
+      r->recording_scans, r->mean_translation_difference, r->max_translation_difference,
+      trans(r->runs[0]), trans(r->runs[1]), r->runs[0].scans_per_second,
+      r->runs[1].scans_per_second, r->cancelled ? 1 : 0);
+  return r->cancelled ? 130 : 0;
+}
+
+}  // namespace lidarmap::cli
