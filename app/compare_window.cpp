@@ -1,5 +1,6 @@
 #include "compare_window.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
 #include <QDoubleSpinBox>
@@ -277,6 +278,9 @@ QWidget* CompareWindow::createSide(int side) {
   s.particles->setRange(1, 1000);
   s.particles->setValue(session::MapperConfig{}.rbpf.particles);
   form->addRow(tr("Particles"), s.particles);
+  s.use_odometry = new QCheckBox(tr("Use the recording's odometry as the prior"), box);
+  s.use_odometry->setObjectName(QStringLiteral("compareUseOdometry%1").arg(sideName(side)));
+  form->addRow(QString(), s.use_odometry);
   return box;
 }
 
@@ -285,12 +289,14 @@ void CompareWindow::setRecordingPath(const QString& path) { recording_->setText(
 QString CompareWindow::recordingPath() const { return recording_->text().trimmed(); }
 
 void CompareWindow::setConfiguration(int side, session::MapperKind kind,
-                                     const QString& options_path, double resolution) {
+                                     const QString& options_path, double resolution,
+                                     bool use_odometry) {
   Side& s = sides_[static_cast<std::size_t>(side)];
   s.mapper->setCurrentIndex(s.mapper->findData(static_cast<int>(kind)));
   s.options->setText(options_path);
   s.resolution->setValue(resolution);
-  if (!options_path.isEmpty()) optionsFileChosen(side);
+  s.use_odometry->setChecked(use_odometry);
+  if (!options_path.isEmpty()) optionsFileChosen(side);  // the file's values replace the arguments
   mapperChanged(side);
 }
 
@@ -302,6 +308,7 @@ session::MapperKind CompareWindow::mapperKind(int side) const {
 void CompareWindow::mapperChanged(int side) {
   Side& s = sides_[static_cast<std::size_t>(side)];
   s.particles->setEnabled(mapperKind(side) == session::MapperKind::kRbpf);
+  s.use_odometry->setEnabled(mapperKind(side) != session::MapperKind::kRbpf);
 }
 
 void CompareWindow::browseRecording() {
@@ -334,6 +341,7 @@ void CompareWindow::optionsFileChosen(int side) {
   }
   if (c.kind != session::MapperKind::kOdometry) s.resolution->setValue(session::mapResolution(c));
   s.particles->setValue(c.rbpf.particles);
+  if (c.kind == session::MapperKind::kHector) s.use_odometry->setChecked(c.hector.use_odometry);
 }
 
 Result<session::MapperConfig> CompareWindow::configuration(int side) const {
@@ -345,7 +353,15 @@ Result<session::MapperConfig> CompareWindow::configuration(int side) const {
   }
   session::setMapResolution(c, s.resolution->value());
   c.rbpf.particles = s.particles->value();
-  c.label = sideName(side).toStdString() + ": " + session::mapperKindName(c.kind);
+  if (c.kind != session::MapperKind::kRbpf) c.hector.use_odometry = s.use_odometry->isChecked();
+  // "A: hector 0.05 m +odom": tells two option sets of one mapper apart in the table's header.
+  c.label = QStringLiteral("%1: %2 %3 m%4")
+                .arg(sideName(side), QString::fromLatin1(session::mapperKindName(c.kind)))
+                .arg(session::mapResolution(c), 0, 'g', 3)
+                .arg(c.kind != session::MapperKind::kRbpf && c.hector.use_odometry
+                         ? QStringLiteral(" +odom")
+                         : QString())
+                .toStdString();
   return c;
 }
 
@@ -411,8 +427,9 @@ void CompareWindow::setRunning(bool on) {
     s.mapper->setEnabled(!on);
     s.options->setEnabled(!on);
     s.resolution->setEnabled(!on);
-    s.particles->setEnabled(!on && s.mapper->currentData().toInt() ==
-                                       static_cast<int>(session::MapperKind::kRbpf));
+    const bool pf = s.mapper->currentData().toInt() == static_cast<int>(session::MapperKind::kRbpf);
+    s.particles->setEnabled(!on && pf);
+    s.use_odometry->setEnabled(!on && !pf);
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include "session/compare_run.h"
 
+class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -46,9 +47,10 @@ class CompareWindow : public QWidget {
 
   void setRecordingPath(const QString& path);
   QString recordingPath() const;
-  // Configuration of side 0 (A) or 1 (B): mapper, options file (empty: defaults), map resolution.
+  // Configuration of side 0 (A) or 1 (B): mapper, options file (empty: defaults), map resolution
+  // and use_odometry; the values an options file gives replace the last two.
   void setConfiguration(int side, session::MapperKind kind, const QString& options_path = {},
-                        double resolution = 0.05);
+                        double resolution = 0.05, bool use_odometry = false);
   session::MapperKind mapperKind(int side) const;
 
   bool running() const { return static_cast<bool>(run_) && !finished_; }
@@ -81,6 +83,7 @@ class CompareWindow : public QWidget {
     QLineEdit* options = nullptr;
     QDoubleSpinBox* resolution = nullptr;
     QSpinBox* particles = nullptr;
+    QCheckBox* use_odometry = nullptr;  // hector_mapping's use_odometry (Hector, laser odometry)
     QLabel* caption = nullptr;
   };
 

@@ -243,7 +243,7 @@ class GuiCompareTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&c));
     c.setRecordingPath(plain);
     c.setConfiguration(0, MapperKind::kHector, {}, 0.05);
-    c.setConfiguration(1, MapperKind::kHector, {}, 0.1);  // two option sets of one mapper
+    c.setConfiguration(1, MapperKind::kHector, {}, 0.1, true);  // two option sets of one mapper
     QSignalSpy done(&c, &CompareWindow::finished);
     QVERIFY(c.run());
     QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 60000);
@@ -255,6 +255,10 @@ class GuiCompareTest : public QObject {
              QStringLiteral("no ground truth"));
     QVERIFY(c.statusText().contains(QStringLiteral("no ground truth")));
     QCOMPARE(c.translationSeries()->count(), 201);
+    // B (a coarser map, the odometry prior) does not follow A exactly.
+    QVERIFY(c.result()->max_translation_difference > 0.0);
+    QVERIFY(
+        c.grab().save(lidarmap::testing::screenshotPath(QStringLiteral("compare_no_truth.png"))));
   }
 
  private:
