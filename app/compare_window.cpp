@@ -43,6 +43,26 @@ const QColor kGrid(0x3a, 0x42, 0x4c);
 const QColor kTranslation(0x4f, 0xc3, 0xf7);
 const QColor kRotation(0xff, 0xb7, 0x4d);
 const QColor kError(0xe0, 0x5d, 0x5d);
+const QColor kSideA(0x81, 0xc7, 0x84);
+const QColor kSideB(0xf0, 0x62, 0x92);
+
+QChart* darkChart(const QString& title) {
+  auto* chart = new QChart;
+  chart->setTitle(title);
+  chart->setBackgroundBrush(QColor(0x1d, 0x22, 0x2a));
+  chart->setTitleBrush(kText);
+  chart->legend()->setLabelColor(kText);
+  chart->legend()->setAlignment(Qt::AlignRight);
+  chart->setMargins(QMargins(2, 2, 2, 2));
+  chart->setBackgroundRoundness(0);
+  QFont tf = chart->titleFont();
+  tf.setPointSizeF(8.5);
+  chart->setTitleFont(tf);
+  QFont small = chart->legend()->font();
+  small.setPointSizeF(7.5);
+  chart->legend()->setFont(small);
+  return chart;
+}
 
 QString sideName(int side) { return side == 0 ? QStringLiteral("A") : QStringLiteral("B"); }
 
@@ -170,21 +190,11 @@ CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
   auto* chart_box = new QWidget(bottom);
   auto* cv = new QVBoxLayout(chart_box);
   cv->setContentsMargins(0, 0, 0, 0);
-  auto* chart = new QChart;
-  chart->setTitle(
-      tr("Trajectory difference A \u2212 B (both aligned at their first pose) over time (s)"));
-  chart->setBackgroundBrush(QColor(0x1d, 0x22, 0x2a));
-  chart->setTitleBrush(kText);
-  chart->legend()->setLabelColor(kText);
-  chart->legend()->setAlignment(Qt::AlignBottom);
-  chart->setMargins(QMargins(2, 2, 2, 2));
-  chart->setBackgroundRoundness(0);
-  QFont tf = chart->titleFont();
-  tf.setPointSizeF(8.5);
-  chart->setTitleFont(tf);
+  QChart* chart =
+      darkChart(tr("Trajectory difference A \u2212 B (both aligned at their first pose)"));
   time_axis_ = makeAxis(chart, Qt::AlignBottom, tr("time (s)"), kText);
-  translation_axis_ = makeAxis(chart, Qt::AlignLeft, tr("translation (mm)"), kTranslation);
-  rotation_axis_ = makeAxis(chart, Qt::AlignRight, tr("rotation (\u00b0)"), kRotation);
+  translation_axis_ = makeAxis(chart, Qt::AlignLeft, tr("mm"), kTranslation);
+  rotation_axis_ = makeAxis(chart, Qt::AlignRight, tr("\u00b0"), kRotation);
   translation_series_ = new QLineSeries(chart);
   translation_series_->setName(tr("translation (mm)"));
   translation_series_->setPen(QPen(kTranslation, 1.5));
@@ -200,8 +210,28 @@ CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
   chart_view_ = new QChartView(chart, chart_box);
   chart_view_->setObjectName(QStringLiteral("compareDifferenceChart"));
   chart_view_->setRenderHint(QPainter::Antialiasing);
-  chart_view_->setMinimumSize(360, 220);
+  chart_view_->setMinimumSize(360, 160);
   cv->addWidget(chart_view_, 1);
+
+  // Each one's error against the ground truth, per relation (at the relation's end).
+  QChart* errors = darkChart(tr("Error against the ground truth per relation"));
+  error_time_axis_ = makeAxis(errors, Qt::AlignBottom, tr("time (s)"), kText);
+  error_axis_ = makeAxis(errors, Qt::AlignLeft, tr("mm"), kText);
+  for (int i = 0; i < 2; ++i) {
+    auto* series = new QLineSeries(errors);
+    series->setName(sideName(i));
+    series->setPen(QPen(i == 0 ? kSideA : kSideB, 1.5));
+    series->setPointsVisible(true);
+    errors->addSeries(series);
+    series->attachAxis(error_time_axis_);
+    series->attachAxis(error_axis_);
+    error_series_[static_cast<std::size_t>(i)] = series;
+  }
+  error_chart_view_ = new QChartView(errors, chart_box);
+  error_chart_view_->setObjectName(QStringLiteral("compareErrorChart"));
+  error_chart_view_->setRenderHint(QPainter::Antialiasing);
+  error_chart_view_->setMinimumSize(360, 160);
+  cv->addWidget(error_chart_view_, 1);
   difference_label_ = new QLabel(chart_box);
   difference_label_->setObjectName(QStringLiteral("compareDifferenceSummary"));
   cv->addWidget(difference_label_);
@@ -220,8 +250,8 @@ CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
   bottom->setStretchFactor(1, 1);
   vsplit->addWidget(maps);
   vsplit->addWidget(bottom);
-  vsplit->setStretchFactor(0, 3);
-  vsplit->setStretchFactor(1, 2);
+  vsplit->setStretchFactor(0, 1);
+  vsplit->setStretchFactor(1, 1);
   layout->addWidget(vsplit, 1);
 
   poll_ = new QTimer(this);
@@ -230,7 +260,7 @@ CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
 
   setConfiguration(0, session::MapperKind::kHector);
   setConfiguration(1, session::MapperKind::kOdometry);
-  resize(1280, 900);
+  resize(1280, 960);
 }
 
 CompareWindow::~CompareWindow() {
@@ -392,6 +422,7 @@ bool CompareWindow::run() {
   for (int i = 0; i < 2; ++i) sides_[static_cast<std::size_t>(i)].caption->setText(sideName(i));
   translation_series_->clear();
   rotation_series_->clear();
+  for (QLineSeries* e : error_series_) e->clear();
   difference_label_->clear();
   table_->setRowCount(0);
   run_ = std::make_unique<session::CompareRun>(path.toStdString(), o);
@@ -504,6 +535,27 @@ void CompareWindow::showResult(const session::CompareResult& r) {
   rotation_series_->replace(rot_points);
   const double t_end = r.difference.empty() ? 1.0 : std::max(r.difference.back().stamp, 1e-3);
   time_axis_->setRange(0.0, t_end);
+  error_time_axis_->setRange(0.0, t_end);
+  double max_error_mm = 0.0;
+  const double t0 = r.runs[0].trajectory.empty() ? 0.0 : r.runs[0].trajectory.front().stamp;
+  for (int i = 0; i < 2; ++i) {
+    QVector<QPointF> pts;
+    const auto& e = r.runs[static_cast<std::size_t>(i)].error;
+    if (e) {
+      for (const auto& sample : e->samples) {
+        pts.append(QPointF(sample.t2 - t0, sample.trans * 1000.0));
+        max_error_mm = std::max(max_error_mm, sample.trans * 1000.0);
+      }
+    }
+    error_series_[static_cast<std::size_t>(i)]->replace(pts);
+    error_series_[static_cast<std::size_t>(i)]->setName(
+        QString::fromStdString(r.runs[static_cast<std::size_t>(i)].label));
+  }
+  error_axis_->setRange(0.0, niceCeil(max_error_mm));
+  error_chart_view_->chart()->setTitle(
+      r.has_ground_truth
+          ? tr("Error against the ground truth per relation (%1 s apart)").arg(1.0, 0, 'f', 1)
+          : tr("Error against the ground truth: the recording has none"));
   translation_axis_->setRange(0.0, niceCeil(r.max_translation_difference * 1000.0));
   rotation_axis_->setRange(0.0, niceCeil(radToDeg(r.max_rotation_difference)));
   difference_label_->setText(tr("Difference over %1 scans: translation mean %2 mm, max %3 mm; "

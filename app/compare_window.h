@@ -64,6 +64,11 @@ class CompareWindow : public QWidget {
   QtCharts::QChartView* differenceChart() const { return chart_view_; }
   QtCharts::QLineSeries* translationSeries() const { return translation_series_; }
   QtCharts::QLineSeries* rotationSeries() const { return rotation_series_; }
+  // Side's translational error per relation (mm against the time of the relation's end).
+  QtCharts::QChartView* errorChart() const { return error_chart_view_; }
+  QtCharts::QLineSeries* errorSeries(int side) const {
+    return error_series_[static_cast<std::size_t>(side)];
+  }
   QTableWidget* figuresTable() const { return table_; }
   QProgressBar* progressBar(int side) const { return bars_[static_cast<std::size_t>(side)]; }
 
@@ -114,6 +119,10 @@ class CompareWindow : public QWidget {
   QtCharts::QValueAxis* time_axis_ = nullptr;
   QtCharts::QValueAxis* translation_axis_ = nullptr;
   QtCharts::QValueAxis* rotation_axis_ = nullptr;
+  QtCharts::QChartView* error_chart_view_ = nullptr;
+  std::array<QtCharts::QLineSeries*, 2> error_series_{};
+  QtCharts::QValueAxis* error_time_axis_ = nullptr;
+  QtCharts::QValueAxis* error_axis_ = nullptr;
   QLabel* difference_label_ = nullptr;
   QTableWidget* table_ = nullptr;
   QTimer* poll_ = nullptr;

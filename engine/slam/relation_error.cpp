@@ -57,6 +57,7 @@ RelationError scoreRelations(const std::vector<TimedPose>& trajectory,
     const Pose2D e = rel.delta.inverse().compose(est);
     et.push_back(std::hypot(e.x, e.y));
     er.push_back(std::abs(radToDeg(normalizeAngle(e.theta))));
+    r.samples.push_back({rel.t1, rel.t2, et.back(), er.back()});
   }
   r.matched = et.size();
   if (et.empty()) return r;

@@ -26,11 +26,19 @@ struct PoseRelation {
 // for each relation the trajectory poses nearest in time to t1 and t2 (none farther than `tol`
 // s), e = delta* (-) delta_est, trans = |e.xy| (m), rot = |wrap(e.theta)| (deg); mean, population
 // std and max over the matched relations.
+// One matched relation's error (slam_score.py --per-relation's line).
+struct RelationSample {
+  double t1 = 0.0, t2 = 0.0;  // s
+  double trans = 0.0;         // m
+  double rot = 0.0;           // deg
+};
+
 struct RelationError {
   std::size_t total = 0;    // relations given
   std::size_t matched = 0;  // relations whose both stamps found a pose within tol
   double trans_mean = 0.0, trans_std = 0.0, trans_max = 0.0;  // m
   double rot_mean = 0.0, rot_std = 0.0, rot_max = 0.0;        // deg
+  std::vector<RelationSample> samples;                        // the matched ones, in order
 };
 
 // Relations between ground-truth poses about `step` s apart, non-overlapping (the next relation

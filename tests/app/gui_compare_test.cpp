@@ -174,6 +174,15 @@ class GuiCompareTest : public QObject {
           g.trans_max * 1000, g.rot_max);
     }
     QCOMPARE(r->max_translation_difference, engine->max_translation_difference);
+    // The error chart: a point per relation and side, each the engine's relation error.
+    for (int i = 0; i < 2; ++i) {
+      const auto& e = *engine->runs[static_cast<std::size_t>(i)].error;
+      QtCharts::QLineSeries* s = c->errorSeries(i);
+      QCOMPARE(s->count(), 20);
+      for (int k = 0; k < 20; ++k) {
+        QCOMPARE(s->at(k).y(), e.samples[static_cast<std::size_t>(k)].trans * 1000.0);
+      }
+    }
     qInfo("difference A-B: mean %.1f mm, max %.1f mm", r->mean_translation_difference * 1000,
           r->max_translation_difference * 1000);
     QVERIFY(c->statusText().contains(QStringLiteral("ground truth")));
@@ -255,6 +264,7 @@ class GuiCompareTest : public QObject {
              QStringLiteral("no ground truth"));
     QVERIFY(c.statusText().contains(QStringLiteral("no ground truth")));
     QCOMPARE(c.translationSeries()->count(), 201);
+    QCOMPARE(c.errorSeries(0)->count(), 0);
     // B (a coarser map, the odometry prior) does not follow A exactly.
     QVERIFY(c.result()->max_translation_difference > 0.0);
     QVERIFY(

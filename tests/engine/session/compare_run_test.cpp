@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -81,33 +82,52 @@ TEST(CompareRun, HectorAndLaserOdometryDiffer) {
   EXPECT_NE(r->runs[0].error->trans_mean, r->runs[1].error->trans_mean);
 }
 
-// slam_score.py's figure for the files; nullopt when python3 or the script is missing.
-std::optional<std::pair<double, double>> pythonScore(const std::string& traj,
-                                                     const std::string& rel, std::size_t* matched) {
+// What slam_score.py says about the files.
+struct PyScore {
+  std::size_t matched = 0;
+  double trans_mean = 0, trans_max = 0, rot_mean = 0, rot_max = 0;
+  std::vector<std::array<double, 4>> per_relation;  // t1 t2 trans_m rot_deg
+};
+
+std::optional<double> jsonNumber(const std::string& json, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(json, m, std::regex(pattern + "([-0-9.eE+]+)"))) return std::nullopt;
+  return std::stod(m[1]);
+}
+
+// nullopt when python3 or the script is missing.
+std::optional<PyScore> pythonScore(const std::string& traj, const std::string& rel,
+                                   const std::string& per_relation) {
   const std::string script = testing::sharedPath("tools/slam_score.py");
   if (std::FILE* f = std::fopen(script.c_str(), "r")) {
     std::fclose(f);
   } else {
     return std::nullopt;
   }
-  const std::string cmd = "python3 " + script + " " + traj + " " + rel + " --json 2>&1";
+  const std::string cmd = "python3 " + script + " " + traj + " " + rel + " --json --per-relation " +
+                          per_relation + " 2>&1";
   std::FILE* p = popen(cmd.c_str(), "r");
   if (!p) return std::nullopt;
   std::string out;
   char buf[4096];
   while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
   if (pclose(p) != 0) return std::nullopt;
-  std::smatch m;
-  const std::regex tr("\"trans_abs_m\": \\{\"mean\": ([-0-9.eE+]+)");
-  const std::regex rt("\"rot_abs_deg\": \\{\"mean\": ([-0-9.eE+]+)");
-  const std::regex mt("\"matched\": ([0-9]+)");
-  double t = 0, r = 0;
-  if (!std::regex_search(out, m, tr)) return std::nullopt;
-  t = std::stod(m[1]);
-  if (!std::regex_search(out, m, rt)) return std::nullopt;
-  r = std::stod(m[1]);
-  if (std::regex_search(out, m, mt)) *matched = std::stoul(m[1]);
-  return std::make_pair(t, r);
+  PyScore s;
+  const auto matched = jsonNumber(out, "\"matched\": ");
+  const auto tm = jsonNumber(out, "\"trans_abs_m\": \\{\"mean\": ");
+  const auto tx = jsonNumber(out, "\"trans_max_m\": ");
+  const auto rm = jsonNumber(out, "\"rot_abs_deg\": \\{\"mean\": ");
+  const auto rx = jsonNumber(out, "\"rot_max_deg\": ");
+  if (!matched || !tm || !tx || !rm || !rx) return std::nullopt;
+  s.matched = static_cast<std::size_t>(*matched);
+  s.trans_mean = *tm, s.trans_max = *tx, s.rot_mean = *rm, s.rot_max = *rx;
+  std::FILE* f = std::fopen(per_relation.c_str(), "r");
+  if (!f) return std::nullopt;
+  std::array<double, 4> v{};
+  while (std::fscanf(f, "%lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3]) == 4)
+    s.per_relation.push_back(v);
+  std::fclose(f);
+  return s;
 }
 
 TEST(CompareRun, RelationErrorMatchesSlamScorePy) {
@@ -119,14 +139,23 @@ TEST(CompareRun, RelationErrorMatchesSlamScorePy) {
   for (int i = 0; i < 2; ++i) {
     const std::string traj = dir.file("traj" + std::to_string(i) + ".txt");
     ASSERT_TRUE(saveTrajectory(r->runs[i].trajectory, traj));
-    std::size_t matched = 0;
-    const auto py = pythonScore(traj, dir.file("rel.txt"), &matched);
+    const auto py =
+        pythonScore(traj, dir.file("rel.txt"), dir.file("per" + std::to_string(i) + ".txt"));
     if (!py) continue;
     ++scored;
-    EXPECT_EQ(matched, r->runs[i].error->matched);
-    // The files round poses to 1e-6 m / rad.
-    EXPECT_NEAR(py->first, r->runs[i].error->trans_mean, 1e-5) << "run " << i;
-    EXPECT_NEAR(py->second, r->runs[i].error->rot_mean, 1e-3) << "run " << i;
+    const slam::RelationError& e = *r->runs[i].error;
+    EXPECT_EQ(py->matched, e.matched);
+    // The files round poses to 1e-6 m / rad (5.7e-5 deg).
+    EXPECT_NEAR(py->trans_mean, e.trans_mean, 1e-5) << "run " << i;
+    EXPECT_NEAR(py->trans_max, e.trans_max, 1e-5) << "run " << i;
+    EXPECT_NEAR(py->rot_mean, e.rot_mean, 1e-3) << "run " << i;
+    EXPECT_NEAR(py->rot_max, e.rot_max, 1e-3) << "run " << i;
+    ASSERT_EQ(py->per_relation.size(), e.samples.size());
+    for (std::size_t k = 0; k < e.samples.size(); ++k) {
+      EXPECT_NEAR(py->per_relation[k][0], e.samples[k].t1, 1e-6);
+      EXPECT_NEAR(py->per_relation[k][2], e.samples[k].trans, 1e-5) << "relation " << k;
+      EXPECT_NEAR(py->per_relation[k][3], e.samples[k].rot, 1e-3) << "relation " << k;
+    }
   }
   if (scored == 0) GTEST_SKIP() << "python3 or ../shared/tools/slam_score.py not available";
 }
