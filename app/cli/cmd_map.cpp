@@ -23,6 +23,7 @@
 #include "slam/occupancy_grid.h"
 #include "slam/particle_filter_mapper.h"
 #include "slam/rbpf_options.h"
+#include "slam/relation_error.h"
 #include "slam/scan_matcher_odometry.h"
 
 namespace lidarmap::cli {
@@ -363,22 +364,20 @@ int runTruth(const std::vector<std::string>& argv) {
       std::fprintf(stderr, "lidarmap-cli truth: cannot write %s\n", a.get("relations").c_str());
       return 1;
     }
-    std::size_t n = 0, j = 0;
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-      j = std::max(j, i + 1);
-      while (j < poses.size() && poses[j].first - poses[i].first < step - 1e-9) ++j;
-      if (j >= poses.size()) break;
-      const Pose2D d = poses[i].second.inverse().compose(poses[j].second);
-      writeStamp(f, *rec, poses[i].first);
+    // Non-overlapping relations, as in the Freiburg files; the GUI's Compare window scores with
+    // the same ones (slam::makeRelations).
+    std::vector<slam::TimedPose> truth;
+    truth.reserve(poses.size());
+    for (const auto& [t, p] : poses) truth.push_back({t, p});
+    const std::vector<slam::PoseRelation> relations = slam::makeRelations(truth, step);
+    for (const slam::PoseRelation& r : relations) {
+      writeStamp(f, *rec, r.t1);
       std::fputc(' ', f);
-      writeStamp(f, *rec, poses[j].first);
-      std::fprintf(f, " %.6f %.6f 0 0 0 %.6f\n", d.x, d.y, d.theta);
-      ++n;
-      // Next relation starts where this one ended: non-overlapping, as in the Freiburg files.
-      i = j - 1;
+      writeStamp(f, *rec, r.t2);
+      std::fprintf(f, " %.6f %.6f 0 0 0 %.6f\n", r.delta.x, r.delta.y, r.delta.theta);
     }
     std::fclose(f);
-    std::printf("wrote %zu relations %.2f s apart\n", n, step);
+    std::printf("wrote %zu relations %.2f s apart\n", relations.size(), step);
   }
   return 0;
 }
