@@ -145,8 +145,15 @@ CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
   cancel_button_->setObjectName(QStringLiteral("compareCancel"));
   cancel_button_->setEnabled(false);
   connect(cancel_button_, &QPushButton::clicked, this, &CompareWindow::cancel);
+  save_button_ = new QPushButton(tr("&Save Results\u2026"), this);
+  save_button_->setObjectName(QStringLiteral("compareSave"));
+  save_button_->setToolTip(
+      tr("Both trajectories, the ground-truth relations (for slam_score.py) and the difference"));
+  save_button_->setEnabled(false);
+  connect(save_button_, &QPushButton::clicked, this, &CompareWindow::saveResultsDialog);
   run_box->addWidget(run_button_);
   run_box->addWidget(cancel_button_);
+  run_box->addWidget(save_button_);
   for (int i = 0; i < 2; ++i) {
     auto* bar = new QProgressBar(this);
     bar->setObjectName(QStringLiteral("compareProgress%1").arg(sideName(i)));
@@ -444,6 +451,29 @@ bool CompareWindow::run() {
   return true;
 }
 
+void CompareWindow::saveResultsDialog() {
+  const QString dir =
+      QFileDialog::getExistingDirectory(this, tr("Save Comparison Into"), QDir::homePath());
+  if (!dir.isEmpty()) saveResultsTo(dir);
+}
+
+bool CompareWindow::saveResultsTo(const QString& directory) {
+  if (!result_) {
+    showError(tr("Nothing to save yet: run a comparison first."));
+    return false;
+  }
+  if (Status s = session::saveCompareResult(*result_, directory.toStdString()); !s) {
+    showError(tr("Cannot save the comparison: %1").arg(QString::fromStdString(s.error())));
+    return false;
+  }
+  error_text_.clear();
+  status_->setStyleSheet(QString());
+  status_->setText(tr("Saved trajectory_a.txt, trajectory_b.txt%1 and difference.txt to %2.")
+                       .arg(result_->has_ground_truth ? tr(", relations.txt") : QString(),
+                            QDir::toNativeSeparators(directory)));
+  return true;
+}
+
 void CompareWindow::cancel() {
   if (!running()) return;
   run_->cancel();
@@ -453,6 +483,7 @@ void CompareWindow::cancel() {
 void CompareWindow::setRunning(bool on) {
   run_button_->setEnabled(!on);
   cancel_button_->setEnabled(on);
+  save_button_->setEnabled(!on && result_);
   recording_->setEnabled(!on);
   for (Side& s : sides_) {
     s.mapper->setEnabled(!on);
@@ -495,6 +526,7 @@ void CompareWindow::onRunFinished() {
     return;
   }
   result_ = std::make_unique<session::CompareResult>(*r);
+  save_button_->setEnabled(true);
   showResult(*result_);
   emit finished(true);
 }
@@ -553,9 +585,9 @@ void CompareWindow::showResult(const session::CompareResult& r) {
   }
   error_axis_->setRange(0.0, niceCeil(max_error_mm));
   error_chart_view_->chart()->setTitle(
-      r.has_ground_truth
-          ? tr("Error against the ground truth per relation (%1 s apart)").arg(1.0, 0, 'f', 1)
-          : tr("Error against the ground truth: the recording has none"));
+      r.has_ground_truth ? tr("Error against the ground truth per relation (%1 s apart)")
+                               .arg(r.relation_step, 0, 'g', 3)
+                         : tr("Error against the ground truth: the recording has none"));
   translation_axis_->setRange(0.0, niceCeil(r.max_translation_difference * 1000.0));
   rotation_axis_->setRange(0.0, niceCeil(radToDeg(r.max_rotation_difference)));
   difference_label_->setText(tr("Difference over %1 scans: translation mean %2 mm, max %3 mm; "
@@ -581,7 +613,7 @@ void CompareWindow::showResult(const session::CompareResult& r) {
       r.has_ground_truth
           ? tr(" Errors against the ground truth: %1 relations %2 s apart (Kuemmerle et al. 2009).")
                 .arg(r.relations.size())
-                .arg(1.0, 0, 'f', 1)
+                .arg(r.relation_step, 0, 'g', 3)
           : tr(" The recording has no ground truth: no errors to show.");
   status_->setText(text);
 }

@@ -77,6 +77,9 @@ class CompareWindow : public QWidget {
   // an options file cannot be loaded or a run is going.
   bool run();
   void cancel();
+  // Writes the last comparison into `directory` (session::saveCompareResult: both trajectories,
+  // the relations for slam_score.py, the difference); false with the reason shown on failure.
+  bool saveResultsTo(const QString& directory);
 
  signals:
   // A run ended: ok with a result (also when cancelled), or failed with errorText().
@@ -94,6 +97,7 @@ class CompareWindow : public QWidget {
 
   QWidget* createSide(int side);
   void browseRecording();
+  void saveResultsDialog();
   void browseOptions(int side);
   // Loads side's options file into the spin boxes (so they show what is in force).
   void optionsFileChosen(int side);
@@ -110,6 +114,7 @@ class CompareWindow : public QWidget {
   std::array<Side, 2> sides_;
   QPushButton* run_button_ = nullptr;
   QPushButton* cancel_button_ = nullptr;
+  QPushButton* save_button_ = nullptr;
   std::array<QProgressBar*, 2> bars_{};
   QLabel* status_ = nullptr;
   std::array<widgets::MapView*, 2> views_{};

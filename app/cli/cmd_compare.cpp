@@ -1,12 +1,10 @@
 // lidarmap-cli compare: the GUI's Tools > Compare Mappers, headless.
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <string>
 
 #include "cli_args.h"
 #include "commands.h"
-#include "common/pending_file.h"
 #include "io/recording_io.h"
 #include "session/compare_run.h"
 
@@ -99,25 +97,7 @@ int runCompare(const std::vector<std::string>& argv) {
       radToDeg(r->mean_rotation_difference), radToDeg(r->max_rotation_difference));
   if (!r->has_ground_truth) std::printf("the recording has no ground truth\n");
   if (a.has("out")) {
-    const std::filesystem::path dir = a.get("out");
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    Status s = session::saveTrajectory(r->runs[0].trajectory, (dir / "trajectory_a.txt").string());
-    if (s) s = session::saveTrajectory(r->runs[1].trajectory, (dir / "trajectory_b.txt").string());
-    if (s && r->has_ground_truth)
-      s = session::saveRelations(r->relations, (dir / "relations.txt").string());
-    if (s) {
-      std::string text;
-      char buf[96];
-      for (const auto& d : r->difference) {
-        std::snprintf(buf, sizeof buf, "%.6f %.6f %.6f\n", d.stamp, d.translation, d.rotation);
-        text += buf;
-      }
-      PendingFile f;
-      s = f.write((dir / "difference.txt").string(), text);
-      if (s) s = f.commit();
-    }
-    if (!s) {
+    if (Status s = session::saveCompareResult(*r, a.get("out")); !s) {
       std::fprintf(stderr, "lidarmap-cli compare: %s\n", s.error().c_str());
       return 1;
     }

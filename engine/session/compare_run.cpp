@@ -257,6 +257,7 @@ Result<CompareResult> compareMappers(const io::Recording& rec, const CompareOpti
   CompareResult out;
   out.recording = rec.path;
   out.recording_scans = rec.scans.size();
+  out.relation_step = options.relation_step;
   out.runs[0] = std::move(outcomes[0].result);
   out.runs[1] = std::move(outcomes[1].result);
   out.cancelled = out.runs[0].scans < rec.scans.size() || out.runs[1].scans < rec.scans.size();
@@ -392,6 +393,28 @@ Status saveRelations(const std::vector<slam::PoseRelation>& relations, const std
     text += buf;
   }
   return writeLines(path, text);
+}
+
+Status saveCompareResult(const CompareResult& result, const std::string& directory) {
+  const std::filesystem::path dir(directory);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Status::failure("cannot create " + directory + ": " + ec.message());
+  Status s = saveTrajectory(result.runs[0].trajectory, (dir / "trajectory_a.txt").string());
+  if (s) s = saveTrajectory(result.runs[1].trajectory, (dir / "trajectory_b.txt").string());
+  if (s && result.has_ground_truth)
+    s = saveRelations(result.relations, (dir / "relations.txt").string());
+  if (s) {
+    std::string text;
+    text.reserve(result.difference.size() * 32);
+    char buf[96];
+    for (const auto& d : result.difference) {
+      std::snprintf(buf, sizeof buf, "%.6f %.6f %.6f\n", d.stamp, d.translation, d.rotation);
+      text += buf;
+    }
+    s = writeLines((dir / "difference.txt").string(), text);
+  }
+  return s;
 }
 
 }  // namespace lidarmap::session

@@ -79,6 +79,7 @@ struct CompareResult {
   bool has_ground_truth = false;
   std::vector<slam::TimedPose> ground_truth;  // per scan that has one
   std::vector<slam::PoseRelation> relations;  // from the ground truth, relation_step apart
+  double relation_step = 1.0;                 // s, CompareOptions::relation_step
 };
 
 struct CompareOptions {
@@ -153,5 +154,10 @@ class CompareRun {
 Status saveTrajectory(const std::vector<slam::TimedPose>& trajectory, const std::string& path);
 // Writes relations as "t1 t2 x y z roll pitch yaw" lines (slam_score.py's RELATIONS).
 Status saveRelations(const std::vector<slam::PoseRelation>& relations, const std::string& path);
+// Writes a comparison into `directory` (created if missing): trajectory_a.txt, trajectory_b.txt,
+// relations.txt (with ground truth; `slam_score.py trajectory_a.txt relations.txt` scores A as
+// the window does) and difference.txt ("t translation_m rotation_rad" per scan, t from the first
+// scan). Each file is written to a temporary name and renamed.
+Status saveCompareResult(const CompareResult& result, const std::string& directory);
 
 }  // namespace lidarmap::session

@@ -7,6 +7,8 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QDir>
+#include <QFile>
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
@@ -190,6 +192,20 @@ class GuiCompareTest : public QObject {
     QTest::qWait(300);
     QVERIFY(c->grab().save(
         lidarmap::testing::screenshotPath(QStringLiteral("compare_hector_vs_odometry.png"))));
+
+    // Save Results: the files slam_score.py reads, as the engine writes them.
+    auto* save = c->findChild<QPushButton*>(QStringLiteral("compareSave"));
+    QVERIFY(save && save->isEnabled());
+    const QString out = dir_.filePath(QStringLiteral("compare-out"));
+    QVERIFY2(c->saveResultsTo(out), qPrintable(c->errorText()));
+    for (const char* name :
+         {"trajectory_a.txt", "trajectory_b.txt", "relations.txt", "difference.txt"}) {
+      QFile f(QDir(out).filePath(QString::fromLatin1(name)));
+      QVERIFY2(f.open(QIODevice::ReadOnly), name);
+      const int lines = f.readAll().count('\n');
+      QCOMPARE(lines, std::string(name) == "relations.txt" ? 20 : 1001);
+    }
+    QVERIFY(c->statusText().startsWith(QStringLiteral("Saved")));
   }
 
   void cancelStopsARun() {

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <regex>
 #include <string>
 #include <thread>
@@ -272,6 +273,34 @@ TEST(CompareRun, AnUnreadableRecordingIsAClearError) {
   run.wait();
   ASSERT_FALSE(run.result());
   EXPECT_NE(run.result().error().find("missing.bag"), std::string::npos) << run.result().error();
+}
+
+TEST(CompareRun, SavesTheComparisonIntoADirectory) {
+  auto r = compareMappers(lab(), twoConfigs(MapperKind::kHector, MapperKind::kOdometry));
+  ASSERT_TRUE(r) << r.error();
+  testing::TempDir dir;
+  const std::string out = dir.file("out/nested");
+  ASSERT_TRUE(saveCompareResult(*r, out));
+  const auto a = testing::readLines(out + "/trajectory_a.txt");
+  const auto b = testing::readLines(out + "/trajectory_b.txt");
+  const auto rel = testing::readLines(out + "/relations.txt");
+  const auto diff = testing::readLines(out + "/difference.txt");
+  ASSERT_EQ(a.size(), lab().scans.size());
+  ASSERT_EQ(b.size(), lab().scans.size());
+  EXPECT_EQ(rel.size(), r->relations.size());
+  ASSERT_EQ(diff.size(), r->difference.size());
+  // The last difference line is the last sample.
+  double t = 0, tr = 0, rot = 0;
+  ASSERT_EQ(std::sscanf(diff.back().c_str(), "%lf %lf %lf", &t, &tr, &rot), 3);
+  EXPECT_NEAR(tr, r->difference.back().translation, 1e-6);
+  // No temporary files are left behind.
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(out)) files += e.is_regular_file();
+  EXPECT_EQ(files, 4u);
+  // A directory that cannot be made is an error with its name.
+  const Status bad = saveCompareResult(*r, out + "/trajectory_a.txt/x");
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().find("trajectory_a.txt"), std::string::npos) << bad.error();
 }
 
 TEST(CompareRun, InvalidOptionsNameTheSide) {
