@@ -56,6 +56,21 @@ TEST(CompareRun, IdenticalConfigurationsGiveNoDifference) {
   EXPECT_EQ(r->runs[0].error->trans_mean, r->runs[1].error->trans_mean);
 }
 
+// The particle filter runs its own worker threads inside each run: still the same result.
+TEST(CompareRun, TwoParticleFiltersOnTwoThreadsAgree) {
+  CompareOptions o = twoConfigs(MapperKind::kRbpf, MapperKind::kRbpf);
+  o.configs[0].rbpf.particles = o.configs[1].rbpf.particles = 10;
+  o.configs[1].rbpf.threads = 1;  // the result depends on the seed only
+  auto r = compareMappers(lab(), o);
+  ASSERT_TRUE(r) << r.error();
+  ASSERT_EQ(r->difference.size(), lab().scans.size());
+  EXPECT_EQ(r->max_translation_difference, 0.0);
+  EXPECT_EQ(r->max_rotation_difference, 0.0);
+  ASSERT_TRUE(r->runs[0].map && r->runs[1].map);
+  EXPECT_EQ(r->runs[0].map->cells, r->runs[1].map->cells);
+  EXPECT_NE(r->runs[0].stats.find("odometry=wheel"), std::string::npos) << r->runs[0].stats;
+}
+
 TEST(CompareRun, HectorAndLaserOdometryDiffer) {
   auto r = compareMappers(lab(), twoConfigs(MapperKind::kHector, MapperKind::kOdometry));
   ASSERT_TRUE(r) << r.error();
