@@ -24,6 +24,7 @@ MappingSession::MappingSession(std::unique_ptr<ScanSource> source, SessionOption
     : options_(std::move(options)), source_(std::move(source)) {
   player_ = dynamic_cast<RecordingPlayer*>(source_.get());
   map_interval_ = options_.publish_interval;
+  scan_filter_.setOptions(options_.scan_filter);  // invalid: start() fails and says why
   if (options_.mapping) mapper_ = std::make_unique<slam::HectorMapper>(options_.hector);
   inflation_ = options_.costmap_params.inflation_layer;
   static_map_ = options_.static_map;
@@ -56,7 +57,8 @@ Status MappingSession::start() {
       return Status::failure("mapper options: " + valid.error());
     }
     std::string invalid;
-    if (options_.costmap) {
+    if (const Status v = validate(options_.scan_filter); !v) invalid = v.error();
+    if (options_.costmap && invalid.empty()) {
       if (const Status v = costmap::validate(options_.costmap_params); !v)
         invalid = "costmap options: " + v.error();
     }
@@ -121,9 +123,15 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
   } else {
     scan = source_->next(timeout);
   }
+  const Clock::time_point arrival = Clock::now();
+  std::shared_ptr<const LaserScan> mapped;
   if (scan && mapper_) {
-    const Pose2D pose = mapper_->process(*scan, odometry);
-    trajectory_.push_back({scan->stamp, pose});
+    if (std::optional<LaserScan> f = scan_filter_.process(*scan)) {
+      mapped = std::make_shared<const LaserScan>(std::move(*f));
+      const Pose2D pose = mapper_->process(*mapped, odometry);
+      trajectory_.push_back({mapped->stamp, pose});
+      ++mapped_scans_;
+    }
   }
   const Clock::time_point now = Clock::now();
   if (scan) {
@@ -142,9 +150,17 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
 
   auto next = std::make_shared<Snapshot>(*last);
   if (scan) {
-    if (mapper_) perceive(*scan, trajectory_.back().pose, *next);
+    if (mapped) {
+      perceive(*mapped, trajectory_.back().pose, *next);
+      next->mapped_scan = mapped;
+    }
     next->scan = std::make_shared<const LaserScan>(std::move(*scan));
     next->scan_index = total_scans_;
+    next->scan_arrival = arrival;
+    // Without filters the mapper used the scan as delivered: one object, not two copies.
+    if (mapped && options_.scan_filter.mean_filter == false &&
+        options_.scan_filter.range_gate == false)
+      next->mapped_scan = next->scan;
     recent_scans_.push_back(next->scan);
     if (recent_scans_.size() > kRecentScans) recent_scans_.pop_front();
     next->recent_scans =
@@ -154,6 +170,8 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
   next->source_status = std::move(status);
   next->scans_per_second = finished_ ? 0.0 : rate;  // nothing more comes
   next->total_scans = total_scans_;
+  next->mapped_scans = mapped_scans_;
+  next->filter_stats = scan_filter_.stats();
   next->running = running_ && !finished_;
   next->replay = replayStatus();
   if (mapper_) {
@@ -268,6 +286,37 @@ Status MappingSession::setStaticMap(std::shared_ptr<const io::OccupancyMap> map)
     static_map_pending_ = mapper_ != nullptr;  // the live map again, at the next update
   }
   static_map_ = std::move(map);
+  costmap_dirty_ = true;
+  costmap_force_ = true;
+  return Status::success();
+}
+
+Status MappingSession::restartMapping(const slam::HectorOptions& hector) {
+  if (!options_.mapping) return Status::failure("mapping is off in this session");
+  if (const Status s = slam::validate(hector); !s) return Status::failure("mapper options: " + s.error());
+  options_.hector = hector;
+  resetMap();
+  return Status::success();
+}
+
+Status MappingSession::setScanFilter(const ScanFilterOptions& options) {
+  if (const Status s = scan_filter_.setOptions(options); !s) return s;
+  options_.scan_filter = options;
+  auto next = std::make_shared<Snapshot>(*snapshot());
+  next->filter_stats = scan_filter_.stats();
+  publish(std::move(next));
+  return Status::success();
+}
+
+Status MappingSession::setFootprint(const costmap::CostmapOptions& footprint) {
+  if (!costmap_) return Status::failure("this session has no costmap");
+  costmap::CostmapOptions o = options_.costmap_params.costmap;
+  o.footprint = footprint.footprint;
+  o.robot_radius = footprint.robot_radius;
+  o.footprint_padding = footprint.footprint_padding;
+  if (const Status s = costmap::validate(o); !s) return s;
+  options_.costmap_params.costmap = o;
+  costmap_->setFootprint(costmap::footprintFrom(o));
   costmap_dirty_ = true;
   costmap_force_ = true;
   return Status::success();

@@ -14,6 +14,7 @@
 #include "detect/object_tracker.h"
 #include "geometry/pose2d.h"
 #include "io/map_file.h"
+#include "session/scan_filter_stage.h"
 #include "session/scan_source.h"
 #include "session/snapshot.h"
 #include "slam/hector_mapper.h"
@@ -30,6 +31,8 @@ struct SessionOptions {
   std::chrono::milliseconds rate_window{1000};  // scans per second are counted over this window
   bool mapping = true;                          // run the mapper on every scan
   slam::HectorOptions hector;  // the mapper's options (use_odometry: a recording's odometry)
+  // Software range gate and mean filter before the mapper (both off by default).
+  ScanFilterOptions scan_filter;
   // The snapshot's map image and trajectory are rebuilt at most this often (wall time), since
   // building them copies the grid. The interval stretches to 5x the time the last image took to
   // build, so that a huge map never takes more than a sixth of the mapping thread.
@@ -95,6 +98,17 @@ class MappingSession {
   // Forgets the map and the trajectory and starts mapping afresh from the next scan (whose pose
   // becomes the new origin). The source goes on.
   void resetMap();
+  // Restarts mapping (as resetMap) with new mapper options, e.g. another map_resolution. Fails,
+  // changing nothing, for options slam::validate rejects or when mapping is off.
+  Status restartMapping(const slam::HectorOptions& hector);
+  // New software filter options, in force from the next scan (the mean filter's window starts
+  // empty; no restart). Fails, changing nothing, for invalid options.
+  Status setScanFilter(const ScanFilterOptions& options);
+  // A new robot footprint for the costmap (CostmapOptions' footprint, robot_radius,
+  // footprint_padding): the inflation reflows at the next costmap update, no restart. Fails,
+  // changing nothing, for invalid values or without a costmap. Stays in force after resetMap().
+  Status setFootprint(const costmap::CostmapOptions& footprint);
+
   // The map so far for saving: the known cells of the finest grid plus a margin of 5 cells.
   // Fails when mapping is off or nothing has been mapped yet. Copies the grid: call it on
   // request, not per scan.
@@ -136,7 +150,7 @@ class MappingSession {
   // Runs updateMap and renews the snapshot's costmap images when due (or `force`d).
   void refreshCostmap(Snapshot& next, Clock::time_point now, bool force);
 
-  const SessionOptions options_;
+  SessionOptions options_;  // hector, scan_filter and costmap_params.costmap change at run time
   std::unique_ptr<ScanSource> source_;
   RecordingPlayer* player_ = nullptr;  // source_ when it is a recording player
   bool running_ = false;
@@ -145,6 +159,8 @@ class MappingSession {
   std::deque<Clock::time_point> recent_;  // arrival times within the rate window
   std::deque<std::shared_ptr<const LaserScan>> recent_scans_;  // the snapshot's recent_scans
   Clock::time_point started_at_{};
+  ScanFilterStage scan_filter_;
+  uint64_t mapped_scans_ = 0;  // scans handed to a mapper in this session
 
   // Mapping state (worker thread).
   std::unique_ptr<slam::HectorMapper> mapper_;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -11,6 +12,7 @@
 #include "scan/laser_scan.h"
 #include "session/cost_image.h"
 #include "session/map_image.h"
+#include "session/scan_filter_stage.h"
 #include "session/scan_source.h"
 #include "session/seen_object.h"
 #include "slam/hector_mapper.h"
@@ -56,6 +58,14 @@ struct Snapshot {
   // when a new scan arrived, so `scan.get()` identifies it.
   std::shared_ptr<const LaserScan> scan;
   uint64_t scan_index = 0;  // 1-based number of `scan` in this session (0: none)
+  // When the session got `scan` from its source (steady_clock: CLOCK_MONOTONIC on Linux, as
+  // QElapsedTimer), for the latency from arrival to screen.
+  std::chrono::steady_clock::time_point scan_arrival{};
+  // The scan as the mapper got it, after the software range gate and mean filter
+  // (SessionOptions::scan_filter); `scan` itself stays as the source delivered it. Without
+  // filters the same pointer as `scan`; the last one passed on while the device-mode mean filter
+  // collects its window; null when mapping is off or before the first.
+  std::shared_ptr<const LaserScan> mapped_scan;
   // The latest scans, oldest first, at most kRecentScans, the last one being `scan`: element k
   // of n is scan number scan_index - (n - 1 - k). A viewer that sees only some snapshots (the
   // GUI gets at most 30 a second) still gets every scan, unless it misses more than
@@ -70,6 +80,8 @@ struct Snapshot {
   double scans_per_second = 0;  // scans the session processed per second, over the last second
   uint64_t dropped = 0;         // scans lost before they reached the session (source's count)
   uint64_t total_scans = 0;     // scans the session processed
+  uint64_t mapped_scans = 0;    // scans handed to the mapper (after the filters)
+  ScanFilterStats filter_stats;  // the software filters' accounting (scan_filter_stage.h)
   bool running = false;         // the session has a started source that is not finished
 
   // Mapping (when SessionOptions::mapping). The map and the trajectory are renewed at most every
