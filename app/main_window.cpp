@@ -23,6 +23,7 @@
 #include <cmath>
 
 #include "app_info.h"
+#include "controls_panel.h"
 #include "costmap_panel.h"
 #include "elided_label.h"
 #include "map_view.h"
@@ -108,6 +109,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   createCostmapDock();
   createSensorQualityDock();
   createMeasureDock();
+  createControlsDock();
   createStatusBar();
 
   worker_thread_.setObjectName(QStringLiteral("mapping worker"));
@@ -479,6 +481,43 @@ void MainWindow::createMeasureDock() {
   }
 }
 
+void MainWindow::createControlsDock() {
+  controls_dock_ = new QDockWidget(tr("Controls"), this);
+  controls_dock_->setObjectName(QStringLiteral("controlsDock"));
+  controls_panel_ = new ControlsPanel(controls_dock_);
+  controls_panel_->setObjectName(QStringLiteral("controlsPanel"));
+  controls_panel_->setOptions(options_.session);
+  controls_dock_->setWidget(controls_panel_);
+  addDockWidget(Qt::RightDockWidgetArea, controls_dock_);
+  tabifyDockWidget(costmap_dock_, controls_dock_);
+  costmap_dock_->raise();
+  // Each change goes to the worker as a queued call (and into the options of later sessions).
+  const auto queue = [this](auto call) {
+    QMetaObject::invokeMethod(worker_, call, Qt::QueuedConnection);
+  };
+  connect(controls_panel_, &ControlsPanel::scanFilterChanged, this,
+          [this, queue](const session::ScanFilterOptions& f) {
+            options_.session.scan_filter = f;
+            queue([w = worker_, f] { w->setScanFilter(f); });
+          });
+  connect(controls_panel_, &ControlsPanel::footprintChanged, this,
+          [this, queue](const costmap::CostmapOptions& c) {
+            options_.session.costmap_params.costmap.footprint = c.footprint;
+            options_.session.costmap_params.costmap.robot_radius = c.robot_radius;
+            options_.session.costmap_params.costmap.footprint_padding = c.footprint_padding;
+            queue([w = worker_, c] { w->setFootprint(c); });
+          });
+  connect(controls_panel_, &ControlsPanel::restartRequested, this, [this, queue](double r) {
+    options_.session.hector.map_resolution = r;
+    queue([w = worker_, h = options_.session.hector] { w->restartMapping(h); });
+    map_view_->fit();
+    statusBar()->showMessage(tr("Mapping restarted at %1 m cells").arg(r, 0, 'g', 3), 5000);
+  });
+  QAction* show = controls_dock_->toggleViewAction();
+  show->setText(tr("C&ontrols Panel"));
+  if (QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"))) view->addAction(show);
+}
+
 void MainWindow::setInflation(double inflation_radius, double cost_scaling_factor) {
   costmap_panel_->setInflation(inflation_radius, cost_scaling_factor);
   // The values as the controls took them (clamped to their ranges).
@@ -771,6 +810,7 @@ void MainWindow::onSnapshot(std::shared_ptr<const session::Snapshot> snapshot) {
   map_view_->setObjects(s.objects);
   costmap_panel_->showSnapshot(s);
   sensor_quality_panel_->showSnapshot(s);
+  controls_panel_->showSnapshot(s);
   if (s.has_pose) {
     const Pose2D& shown = map_view_->pose();
     if (!map_view_->hasPose() || shown.x != s.pose.x || shown.y != s.pose.y ||

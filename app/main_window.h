@@ -27,6 +27,7 @@ class ScanView;
 
 namespace lidarmap::app {
 
+class ControlsPanel;
 class CostmapPanel;
 class SensorQualityPanel;
 class ElidedLabel;
@@ -70,6 +71,8 @@ class MainWindow : public QMainWindow {
   QDockWidget* sensorQualityDock() const { return sensor_quality_dock_; }
   SensorQualityPanel* sensorQualityPanel() const { return sensor_quality_panel_; }
   QDockWidget* measureDock() const { return measure_dock_; }
+  QDockWidget* controlsDock() const { return controls_dock_; }
+  ControlsPanel* controlsPanel() const { return controls_panel_; }
   MeasurePanel* measurePanel() const { return measure_panel_; }
   // The status bar's texts, as the user sees them.
   QString stateText() const;
@@ -146,6 +149,8 @@ class MainWindow : public QMainWindow {
   void createScanDock();
   void createCostmapDock();
   void createSensorQualityDock();
+  // The Controls dock: software filters, map resolution (with Restart mapping), footprint.
+  void createControlsDock();
   void createMeasureDock();  // the Measurements dock, the Measure toolbar and the Edit menu
   void createExportMenu(QMenu* file);  // File > Export, File > Import (main_window_export.cpp)
   void exportMapDialog(io::MapMode mode);
@@ -177,6 +182,8 @@ class MainWindow : public QMainWindow {
   SensorQualityPanel* sensor_quality_panel_ = nullptr;
   QDockWidget* measure_dock_ = nullptr;
   MeasurePanel* measure_panel_ = nullptr;
+  QDockWidget* controls_dock_ = nullptr;
+  ControlsPanel* controls_panel_ = nullptr;
   QComboBox* source_box_ = nullptr;
   QComboBox* world_box_ = nullptr;
   QComboBox* speed_box_ = nullptr;

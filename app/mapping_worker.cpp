@@ -171,6 +171,35 @@ void MappingWorker::setInflation(double inflation_radius, double cost_scaling_fa
   if (session_) session_->setInflation(inflation_radius, cost_scaling_factor);
 }
 
+void MappingWorker::setScanFilter(const session::ScanFilterOptions& options) {
+  if (!session::validate(options)) return;
+  session_options_.scan_filter = options;
+  if (session_) {
+    session_->setScanFilter(options);
+    publish(true);
+  }
+}
+
+void MappingWorker::setFootprint(const costmap::CostmapOptions& footprint) {
+  costmap::CostmapOptions o = session_options_.costmap_params.costmap;
+  o.footprint = footprint.footprint;
+  o.robot_radius = footprint.robot_radius;
+  o.footprint_padding = footprint.footprint_padding;
+  if (!costmap::validate(o)) return;
+  session_options_.costmap_params.costmap = o;
+  if (session_) session_->setFootprint(o);
+}
+
+void MappingWorker::restartMapping(const slam::HectorOptions& hector) {
+  if (!slam::validate(hector)) return;
+  session_options_.hector = hector;
+  retained_map_.reset();
+  if (session_) {
+    session_->restartMapping(hector);
+    publish(true);
+  }
+}
+
 void MappingWorker::pump() {
   if (!session_) {
     timer_->stop();

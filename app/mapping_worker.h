@@ -78,6 +78,16 @@ class MappingWorker : public QObject {
   // its next costmap update, and the sessions opened later start with them. Invalid values
   // (the inflation layer's validate) are ignored.
   void setInflation(double inflation_radius, double cost_scaling_factor);
+  // The software range gate and mean filter: the current session applies them from its next
+  // scan, later sessions start with them. Invalid options are ignored.
+  void setScanFilter(const lidarmap::session::ScanFilterOptions& options);
+  // The robot footprint (CostmapOptions' footprint, robot_radius, footprint_padding) for the
+  // costmap of the current session (no restart) and of later ones. Invalid values are ignored.
+  void setFootprint(const lidarmap::costmap::CostmapOptions& footprint);
+  // New mapper options (e.g. map_resolution): the current session restarts mapping with them (a
+  // new map from the next scan; the source goes on), later sessions start with them. Invalid
+  // options are ignored.
+  void restartMapping(const lidarmap::slam::HectorOptions& hector);
   // Loads the map_server map at `yaml_path` and makes it the costmap's static layer, for the
   // current session and the ones opened later (instead of the live map). Without a session the
   // costmap of the map alone is published, so it can be inspected without a sensor. Answers

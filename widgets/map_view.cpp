@@ -97,36 +97,54 @@ const std::array<QRgb, 256>& colourTable() {
   return table;
 }
 
-// Converts cells (rows from the bottom) into an image (rows from the top).
-QImage toImage(const int8_t* cells, int width, int height) {
-  QImage image(width, height, QImage::Format_RGB32);
-  if (image.isNull()) return image;
-  const std::array<QRgb, 256>& table = colourTable();
-  for (int y = 0; y < height; ++y) {
-    const int8_t* src = cells + static_cast<std::size_t>(height - 1 - y) * width;
-    auto* dst = reinterpret_cast<QRgb*>(image.scanLine(y));
-    for (int x = 0; x < width; ++x) dst[x] = table[static_cast<uint8_t>(src[x])];
+// How many pyramid levels a grid of w x h cells has: level k has ceil(w / 2^k) x ceil(h / 2^k)
+// pixels, and the last one is the first that fits in kCoarsestSide.
+int levelCount(int w, int h) {
+  int n = 1;
+  while (std::max(w, h) > kCoarsestSide) {
+    w = (w + 1) / 2;
+    h = (h + 1) / 2;
+    ++n;
   }
-  return image;
+  return n;
 }
 
-// Halves a grid of cell values: each value is the highest of the (up to) four it covers, so an
-// occupied cell survives, a known cell beats unknown (-1), and unknown stays only where all are.
-std::vector<int8_t> halve(const std::vector<int8_t>& cells, int width, int height, int& out_w,
-                          int& out_h) {
-  out_w = (width + 1) / 2;
-  out_h = (height + 1) / 2;
-  std::vector<int8_t> out(static_cast<std::size_t>(out_w) * out_h);
-  for (int y = 0; y < out_h; ++y) {
-    const int8_t* r0 = cells.data() + static_cast<std::size_t>(2 * y) * width;
-    const int8_t* r1 = 2 * y + 1 < height ? r0 + width : r0;
-    int8_t* dst = out.data() + static_cast<std::size_t>(y) * out_w;
-    for (int x = 0; x < out_w; ++x) {
-      const int a = 2 * x, b = std::min(2 * x + 1, width - 1);
-      dst[x] = std::max(std::max(r0[a], r0[b]), std::max(r1[a], r1[b]));
+// The image of one pyramid level, straight from the cells (rows from the bottom) into an image
+// (rows from the top): each pixel shows the highest value of the `factor` x `factor` cells it
+// covers (clipped at the grid's edge), so an occupied or lethal cell survives zooming out, a known
+// cell beats unknown (-1), and unknown stays only where all are. `key` maps a cell value to the
+// value compared (and looked up in `table`). One pass over the cells whatever the factor, and an
+// image only as large as the level: no full-resolution image is made to be shrunk.
+template <typename Cell, typename Key>
+QImage levelImage(const Cell* cells, int width, int height, int factor,
+                  const std::array<QRgb, 256>& table, QImage::Format format, Key key) {
+  const int ow = (width + factor - 1) / factor, oh = (height + factor - 1) / factor;
+  QImage image(ow, oh, format);
+  if (image.isNull()) return image;
+  std::vector<uint8_t> row_max(static_cast<std::size_t>(width));
+  for (int oy = 0; oy < oh; ++oy) {
+    // Image row oy covers grid rows from the top: height-1-oy*factor down to ... (clipped).
+    const int top = height - 1 - oy * factor;
+    const int bottom = std::max(0, top - factor + 1);
+    const Cell* src = cells + static_cast<std::size_t>(top) * width;
+    for (int x = 0; x < width; ++x) row_max[x] = key(src[x]);
+    for (int y = top - 1; y >= bottom; --y) {
+      src = cells + static_cast<std::size_t>(y) * width;
+      for (int x = 0; x < width; ++x) row_max[x] = std::max(row_max[x], key(src[x]));
+    }
+    auto* dst = reinterpret_cast<QRgb*>(image.scanLine(oy));
+    if (factor == 1) {
+      for (int x = 0; x < width; ++x) dst[x] = table[row_max[x]];
+      continue;
+    }
+    for (int ox = 0; ox < ow; ++ox) {
+      const int x0 = ox * factor, x1 = std::min(width, x0 + factor);
+      uint8_t m = row_max[x0];
+      for (int x = x0 + 1; x < x1; ++x) m = std::max(m, row_max[x]);
+      dst[ox] = table[m];
     }
   }
-  return out;
+  return image;
 }
 
 // RViz's "costmap" colour scheme, premultiplied for Format_ARGB32_Premultiplied: free and
@@ -153,17 +171,23 @@ const std::array<QRgb, 256>& costTable() {
   return table;
 }
 
-QImage toCostImage(const session::CostImage& c) {
-  QImage image(c.width, c.height, QImage::Format_ARGB32_Premultiplied);
-  if (image.isNull()) return image;
-  const std::array<QRgb, 256>& table = costTable();
-  for (int y = 0; y < c.height; ++y) {
-    const uint8_t* src = c.costs.data() + static_cast<std::size_t>(c.height - 1 - y) * c.width;
-    auto* dst = reinterpret_cast<QRgb*>(image.scanLine(y));
-    for (int x = 0; x < c.width; ++x) dst[x] = table[src[x]];
-  }
-  return image;
+// colourTable() indexed by cell value + 1 (0 unknown, 1..101 occupancy 0..100 %), so that the
+// order of the keys is that of the values.
+const std::array<QRgb, 256>& shiftedColourTable() {
+  static const std::array<QRgb, 256> table = [] {
+    std::array<QRgb, 256> t{};
+    for (int k = 0; k < 256; ++k)
+      t[static_cast<std::size_t>(k)] =
+          colourTable()[static_cast<uint8_t>(static_cast<int8_t>(std::min(k - 1, 127)))];
+    return t;
+  }();
+  return table;
 }
+
+uint8_t cellKey(int8_t v) { return static_cast<uint8_t>(std::clamp<int>(v, -1, 100) + 1); }
+
+// Unknown (255) is transparent like free space: it must not win over lethal when pooled.
+uint8_t costKey(uint8_t c) { return c == 255 ? 0 : c; }
 
 const QColor kFootprint(0x3d, 0xf5, 0x8c);
 const QColor kObjectStatic(0x5c, 0xe1, 0xe6);
@@ -213,7 +237,7 @@ void MapView::setCostLayerVisible(session::CostLayer layer, bool on) {
   o.visible = on;
   if (!on) {  // a hidden layer keeps no image
     o.imaged.reset();
-    o.image = QImage();
+    o.levels.clear();
   }
   update();
 }
@@ -265,7 +289,7 @@ void MapView::clear() {
   costmap_.reset();
   for (CostOverlay& o : layers_) {
     o.imaged.reset();
-    o.image = QImage();
+    o.levels.clear();
   }
   footprint_.reset();
   objects_.reset();
@@ -547,25 +571,23 @@ void MapView::rebuildImages() {
   if (map_ == imaged_) return;
   levels_.clear();
   imaged_ = map_;
+  imaged_built_ = false;
   if (!map_ || map_->width <= 0 || map_->height <= 0 ||
       map_->cells.size() != static_cast<std::size_t>(map_->width) * map_->height)
     return;
-  ++image_builds_;
-  levels_.push_back({toImage(map_->cells.data(), map_->width, map_->height), 1});
-  // Halved levels until the coarsest fits in kCoarsestSide pixels.
-  std::vector<int8_t> cells;
-  const std::vector<int8_t>* from = &map_->cells;
-  int w = map_->width, h = map_->height, factor = 1;
-  while (std::max(w, h) > kCoarsestSide) {
-    int hw = 0, hh = 0;
-    std::vector<int8_t> half = halve(*from, w, h, hw, hh);
-    cells = std::move(half);
-    from = &cells;
-    w = hw;
-    h = hh;
-    factor *= 2;
-    levels_.push_back({toImage(cells.data(), w, h), factor});
+  const int n = levelCount(map_->width, map_->height);
+  for (int k = 0, factor = 1; k < n; ++k, factor *= 2) levels_.push_back({QImage(), factor});
+}
+
+const QImage& MapView::mapLevel(std::size_t k) {
+  Level& level = levels_[k];
+  if (level.image.isNull()) {
+    level.image = levelImage(imaged_->cells.data(), imaged_->width, imaged_->height, level.cells,
+                             shiftedColourTable(), QImage::Format_RGB32, cellKey);
+    if (!imaged_built_) ++image_builds_;
+    imaged_built_ = true;
   }
+  return level.image;
 }
 
 void MapView::paintEvent(QPaintEvent*) {
@@ -585,12 +607,20 @@ void MapView::paintEvent(QPaintEvent*) {
   paintOverlay(p);
 }
 
-void MapView::paintBackground(QPainter& p) const {
-  const QPointF c(width() / 2.0, height() / 2.0);
-  QRadialGradient g(c, std::hypot(width(), height()) / 2.0);
-  g.setColorAt(0.0, kBackgroundCentre);
-  g.setColorAt(1.0, kBackgroundEdge);
-  p.fillRect(rect(), g);
+void MapView::paintBackground(QPainter& p) {
+  // A radial gradient costs a computation per pixel: render it once per widget size.
+  const QSize size = this->size() * devicePixelRatioF();
+  if (background_.size() != size) {
+    background_ = QImage(size, QImage::Format_RGB32);
+    background_.setDevicePixelRatio(devicePixelRatioF());
+    QPainter bp(&background_);
+    const QPointF c(width() / 2.0, height() / 2.0);
+    QRadialGradient g(c, std::hypot(width(), height()) / 2.0);
+    g.setColorAt(0.0, kBackgroundCentre);
+    g.setColorAt(1.0, kBackgroundEdge);
+    bp.fillRect(rect(), g);
+  }
+  p.drawImage(QPointF(0, 0), background_);
 }
 
 void MapView::paintMap(QPainter& p) {
@@ -602,8 +632,9 @@ void MapView::paintMap(QPainter& p) {
   std::size_t k = 0;
   while (k + 1 < levels_.size() && levels_[k].cells * cell_px < 1.0) ++k;
   const Level& level = levels_[k];
+  const QImage& image = mapLevel(k);  // built at the first paint that needs it
   const double px_m = m.resolution * level.cells;  // metres per level pixel
-  const int iw = level.image.width(), ih = level.image.height();
+  const int iw = image.width(), ih = image.height();
   const double top = m.origin_y + ih * px_m;  // world y of the image's top edge
 
   // The visible part of the image, in whole level pixels.
@@ -617,7 +648,7 @@ void MapView::paintMap(QPainter& p) {
     const QPointF br = toWidget(m.origin_x + x1 * px_m, top - y1 * px_m);
     // Crisp cells when magnified; filtered only when the coarsest level is still shrunk.
     p.setRenderHint(QPainter::SmoothPixmapTransform, level.cells * cell_px < 1.0);
-    p.drawImage(QRectF(tl, br), level.image, QRectF(x0, y0, x1 - x0, y1 - y0));
+    p.drawImage(QRectF(tl, br), image, QRectF(x0, y0, x1 - x0, y1 - y0));
     p.setRenderHint(QPainter::SmoothPixmapTransform, false);
   }
   // The map's edge.
@@ -640,23 +671,35 @@ void MapView::paintCostLayers(QPainter& p) {
       continue;
     if (c != o.imaged) {
       o.imaged = c;
-      o.image = toCostImage(*c);
-      ++cost_image_builds_;
+      o.levels.assign(static_cast<std::size_t>(levelCount(c->width, c->height)), QImage());
+      o.built = false;
     }
-    if (o.image.isNull()) continue;
-    const double r = c->resolution;
-    const double top = c->origin_y + c->height * r;
+    // The level whose pixels are at least one screen pixel (or the coarsest), built at the first
+    // paint that needs it; its pixels keep the highest cost they cover, so thin lethal lines stay.
+    std::size_t level = 0;
+    while (level + 1 < o.levels.size() && (1 << level) * c->resolution * scale_ < 1.0) ++level;
+    const int factor = 1 << level;
+    QImage& image = o.levels[level];
+    if (image.isNull()) {
+      image = levelImage(c->costs.data(), c->width, c->height, factor, costTable(),
+                         QImage::Format_ARGB32_Premultiplied, costKey);
+      if (!o.built) ++cost_image_builds_;
+      o.built = true;
+    }
+    if (image.isNull()) continue;
+    const double r = c->resolution * factor;  // m per level pixel
+    const int iw = image.width(), ih = image.height();
+    const double top = c->origin_y + ih * r;
     const int x0 = std::max(0, static_cast<int>(std::floor((view.left() - c->origin_x) / r)));
-    const int x1 =
-        std::min(c->width, static_cast<int>(std::ceil((view.right() - c->origin_x) / r)));
+    const int x1 = std::min(iw, static_cast<int>(std::ceil((view.right() - c->origin_x) / r)));
     const int y0 = std::max(0, static_cast<int>(std::floor((top - view.bottom()) / r)));
-    const int y1 = std::min(c->height, static_cast<int>(std::ceil((top - view.top()) / r)));
+    const int y1 = std::min(ih, static_cast<int>(std::ceil((top - view.top()) / r)));
     if (x1 <= x0 || y1 <= y0) continue;
     const QPointF tl = toWidget(c->origin_x + x0 * r, top - y0 * r);
     const QPointF br = toWidget(c->origin_x + x1 * r, top - y1 * r);
-    // Shrunk (zoomed out): filtered, so that thin lethal lines do not vanish between samples.
+    // Filtered only when even the coarsest level is shrunk.
     p.setRenderHint(QPainter::SmoothPixmapTransform, r * scale_ < 1.0);
-    p.drawImage(QRectF(tl, br), o.image, QRectF(x0, y0, x1 - x0, y1 - y0));
+    p.drawImage(QRectF(tl, br), image, QRectF(x0, y0, x1 - x0, y1 - y0));
     p.setRenderHint(QPainter::SmoothPixmapTransform, false);
     o.drawn = true;
   }

@@ -30,17 +30,18 @@ class MeasureOverlay;
 // Until the user zooms or pans, the view keeps the known part of the map and the robot in view
 // as the map grows (with hysteresis, so it does not breathe with every update).
 //
-// Drawing cost does not grow with the map: each map revision is converted once (at the first
-// paint after it arrived) into a QImage and a pyramid of halved images whose pixels keep the
-// highest occupancy of the cells they cover (so walls stay visible when zoomed out); a paint
-// draws the visible part of the level that matches the zoom. The path is simplified as poses
+// Drawing cost does not grow with the map: each map revision has a pyramid of images, level k
+// with one pixel per 2^k x 2^k cells keeping the highest occupancy of the cells it covers (so
+// walls stay visible when zoomed out); a paint draws the visible part of the level that matches
+// the zoom, and a level is converted from the cells (in one pass) at the first paint that needs
+// it, so a new revision of a large map viewed whole costs a small image, not a full-size one. The path is simplified as poses
 // arrive (1 cm tolerance; a longer trajectory only adds its new poses) and clipped and thinned
 // to the screen per paint. It never opens a socket or a file.
 //
 // Costmap overlays (each layer on its own toggle, drawn in the order static, obstacle,
 // inflation, master over the map) use RViz's costmap colours: lethal magenta, inscribed cyan,
 // inflated costs a gradient from blue (low) through to red (high), free and unknown transparent.
-// Each layer image is converted once per CostImage (at the first paint that shows it). The
+// Each layer has such a pyramid too (pixels keep the highest cost), built per CostImage as drawn. The
 // robot's footprint is outlined at its pose; tracked objects are circled at their diameter and
 // labelled with it in mm, moving ones highlighted.
 class MapView : public QWidget {
@@ -152,10 +153,12 @@ class MapView : public QWidget {
     bool visible = false;
     bool drawn = false;  // at the last paint
     std::shared_ptr<const session::CostImage> imaged;
-    QImage image;
+    std::vector<QImage> levels;  // pyramid of `imaged`, each built when first drawn
+    bool built = false;          // a level of `imaged` has been built
   };
 
-  void rebuildImages();  // the pyramid of map_, when it is not that of imaged_
+  void rebuildImages();  // a new (empty) pyramid for map_, when it is not that of imaged_
+  const QImage& mapLevel(std::size_t k);  // level k of imaged_, built when first needed
   void paintCostLayers(QPainter& p);
   void paintFootprint(QPainter& p) const;
   void paintObjects(QPainter& p) const;
@@ -168,7 +171,7 @@ class MapView : public QWidget {
   void userTookOver();
   QRectF visibleWorld() const;
 
-  void paintBackground(QPainter& p) const;
+  void paintBackground(QPainter& p);
   void paintMap(QPainter& p);
   void paintGrid(QPainter& p) const;
   void paintOriginAxes(QPainter& p) const;
@@ -178,7 +181,9 @@ class MapView : public QWidget {
 
   std::shared_ptr<const session::MapImage> map_;
   std::shared_ptr<const session::MapImage> imaged_;  // the map levels_ show
+  QImage background_;  // the gradient behind the map, for the widget's size
   std::vector<Level> levels_;
+  bool imaged_built_ = false;  // a level of imaged_ has been built (counted in image_builds_)
   uint64_t image_builds_ = 0;
 
   std::shared_ptr<const session::CostmapImages> costmap_;

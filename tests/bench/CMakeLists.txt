@@ -25,3 +25,11 @@ target_link_libraries(bench_costmap PRIVATE lidarmap_engine benchmark::benchmark
 
 add_executable(bench_rbpf bench_rbpf.cpp)
 target_link_libraries(bench_rbpf PRIVATE lidarmap_engine benchmark::benchmark)
+
+# The GUI's frame time and scan-to-screen latency on a large map (run under xvfb-run; prints
+# figures). Needs the app library, so only with the GUI.
+if(TARGET lidarmap_app)
+  add_executable(bench_gui bench_gui.cpp)
+  target_link_libraries(bench_gui PRIVATE lidarmap_app)
+  target_compile_definitions(bench_gui PRIVATE LIDARMAP_SHARED_DIR="${LIDARMAP_SHARED_DIR}")
+endif()
