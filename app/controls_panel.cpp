@@ -98,7 +98,8 @@ ControlsPanel::ControlsPanel(QWidget* parent) : QWidget(parent) {
   connect(gate_box_, &QCheckBox::toggled, this, [this] { filterEdited(); });
   connect(mean_box_, &QCheckBox::toggled, this, [this] { filterEdited(); });
   for (QDoubleSpinBox* s : {gate_min_, gate_max_})
-    connect(s, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this] { filterEdited(); });
+    connect(s, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+            [this] { filterEdited(); });
   connect(mean_n_, QOverload<int>::of(&QSpinBox::valueChanged), this, [this] { filterEdited(); });
   connect(mean_mode_, QOverload<int>::of(&QComboBox::activated), this, [this] { filterEdited(); });
 
@@ -170,11 +171,11 @@ ControlsPanel::ControlsPanel(QWidget* parent) : QWidget(parent) {
 }
 
 void ControlsPanel::setOptions(const session::SessionOptions& o) {
-  const QSignalBlocker b[] = {QSignalBlocker(gate_box_),       QSignalBlocker(gate_min_),
-                              QSignalBlocker(gate_max_),       QSignalBlocker(mean_box_),
-                              QSignalBlocker(mean_n_),         QSignalBlocker(mean_mode_),
+  const QSignalBlocker b[] = {QSignalBlocker(gate_box_),        QSignalBlocker(gate_min_),
+                              QSignalBlocker(gate_max_),        QSignalBlocker(mean_box_),
+                              QSignalBlocker(mean_n_),          QSignalBlocker(mean_mode_),
                               QSignalBlocker(resolution_spin_), QSignalBlocker(footprint_kind_),
-                              QSignalBlocker(radius_spin_),    QSignalBlocker(polygon_edit_),
+                              QSignalBlocker(radius_spin_),     QSignalBlocker(polygon_edit_),
                               QSignalBlocker(padding_spin_)};
   const session::ScanFilterOptions& f = o.scan_filter;
   gate_box_->setChecked(f.range_gate);
@@ -187,7 +188,8 @@ void ControlsPanel::setOptions(const session::SessionOptions& o) {
   resolution_spin_->setValue(o.hector.map_resolution);
   const costmap::CostmapOptions& c = o.costmap_params.costmap;
   footprint_kind_->setCurrentIndex(c.footprint.empty() ? 1 : 0);
-  polygon_edit_->setText(polygonText(c.footprint.empty() ? costmap::labRobotPolygon() : c.footprint));
+  polygon_edit_->setText(
+      polygonText(c.footprint.empty() ? costmap::labRobotPolygon() : c.footprint));
   radius_spin_->setValue(c.robot_radius);
   padding_spin_->setValue(c.footprint_padding);
   polygon_edit_->setEnabled(!c.footprint.empty());

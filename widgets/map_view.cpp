@@ -632,7 +632,8 @@ void MapView::paintMap(QPainter& p) {
   std::size_t k = 0;
   while (k + 1 < levels_.size() && levels_[k].cells * cell_px < 1.0) ++k;
   const Level& level = levels_[k];
-  const QImage& image = mapLevel(k);  // built at the first paint that needs it
+  // Built at the first paint that needs it.
+  const QImage& image = mapLevel(k);
   const double px_m = m.resolution * level.cells;  // metres per level pixel
   const int iw = image.width(), ih = image.height();
   const double top = m.origin_y + ih * px_m;  // world y of the image's top edge

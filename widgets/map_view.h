@@ -34,15 +34,15 @@ class MeasureOverlay;
 // with one pixel per 2^k x 2^k cells keeping the highest occupancy of the cells it covers (so
 // walls stay visible when zoomed out); a paint draws the visible part of the level that matches
 // the zoom, and a level is converted from the cells (in one pass) at the first paint that needs
-// it, so a new revision of a large map viewed whole costs a small image, not a full-size one. The path is simplified as poses
-// arrive (1 cm tolerance; a longer trajectory only adds its new poses) and clipped and thinned
-// to the screen per paint. It never opens a socket or a file.
+// it, so a new revision of a large map viewed whole costs a small image, not a full-size one. The
+// path is simplified as poses arrive (1 cm tolerance; a longer trajectory only adds its new poses)
+// and clipped and thinned to the screen per paint. It never opens a socket or a file.
 //
 // Costmap overlays (each layer on its own toggle, drawn in the order static, obstacle,
 // inflation, master over the map) use RViz's costmap colours: lethal magenta, inscribed cyan,
 // inflated costs a gradient from blue (low) through to red (high), free and unknown transparent.
-// Each layer has such a pyramid too (pixels keep the highest cost), built per CostImage as drawn. The
-// robot's footprint is outlined at its pose; tracked objects are circled at their diameter and
+// Each layer has such a pyramid too (pixels keep the highest cost), built per CostImage as drawn.
+// The robot's footprint is outlined at its pose; tracked objects are circled at their diameter and
 // labelled with it in mm, moving ones highlighted.
 class MapView : public QWidget {
   Q_OBJECT

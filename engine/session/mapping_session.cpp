@@ -293,7 +293,8 @@ Status MappingSession::setStaticMap(std::shared_ptr<const io::OccupancyMap> map)
 
 Status MappingSession::restartMapping(const slam::HectorOptions& hector) {
   if (!options_.mapping) return Status::failure("mapping is off in this session");
-  if (const Status s = slam::validate(hector); !s) return Status::failure("mapper options: " + s.error());
+  if (const Status s = slam::validate(hector); !s)
+    return Status::failure("mapper options: " + s.error());
   options_.hector = hector;
   resetMap();
   return Status::success();

@@ -58,9 +58,8 @@ std::optional<LaserScan> ScanFilterStage::process(LaserScan scan) {
     // A geometry change restarted the window with this scan: the old window is discarded.
     stats_.averaged += static_cast<uint64_t>(before + 1 - after);
   }
-  stats_.window = options_.mean_filter_options.mode == filter::MeanFilterOptions::kDevice
-                      ? after
-                      : 0;
+  stats_.window =
+      options_.mean_filter_options.mode == filter::MeanFilterOptions::kDevice ? after : 0;
   return out;
 }
 

@@ -81,8 +81,9 @@ struct Snapshot {
   uint64_t dropped = 0;         // scans lost before they reached the session (source's count)
   uint64_t total_scans = 0;     // scans the session processed
   uint64_t mapped_scans = 0;    // scans handed to the mapper (after the filters)
-  ScanFilterStats filter_stats;  // the software filters' accounting (scan_filter_stage.h)
   bool running = false;         // the session has a started source that is not finished
+  // The software filters' accounting (scan_filter_stage.h).
+  ScanFilterStats filter_stats;
 
   // Mapping (when SessionOptions::mapping). The map and the trajectory are renewed at most every
   // SessionOptions::publish_interval (the map only when the mapper changed it); the pointers

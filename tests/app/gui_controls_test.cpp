@@ -98,10 +98,12 @@ class GuiControlsTest : public QObject {
                              5000);
     auto s = w.lastSnapshot();
     QVERIFY(s->mapped_scan && s->mapped_scan != s->scan);
-    QVERIFY2(farthest(s->mapped_scan) <= 5.0f, qPrintable(QString::number(farthest(s->mapped_scan))));
+    QVERIFY2(farthest(s->mapped_scan) <= 5.0f,
+             qPrintable(QString::number(farthest(s->mapped_scan))));
     QVERIFY(farthest(s->scan) > 5.5f);
     QVERIFY(s->filter_stats.gated_readings >= s->filter_stats.last_gated);
-    QVERIFY2(panel->statusText().contains(QStringLiteral("cleared")), qPrintable(panel->statusText()));
+    QVERIFY2(panel->statusText().contains(QStringLiteral("cleared")),
+             qPrintable(panel->statusText()));
     QCOMPARE(s->mapped_scans, s->total_scans);  // a gate drops readings, never scans
 
     // An invalid band is refused with a message and changes nothing.
@@ -128,7 +130,8 @@ class GuiControlsTest : public QObject {
     QVERIFY2(panel->noteText().contains(QStringLiteral("restart")), qPrintable(panel->noteText()));
     QTest::qWait(400);
     QCOMPARE(w.lastSnapshot()->map->resolution, 0.05);
-    QVERIFY(w.grab().save(lidarmap::testing::screenshotPath(QStringLiteral("controls_restart_asked.png"))));
+    QVERIFY(w.grab().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("controls_restart_asked.png"))));
     const std::size_t poses_before = w.lastSnapshot()->trajectory->size();
     QTest::mouseClick(restart, Qt::LeftButton);
     QVERIFY(!panel->restartPending());

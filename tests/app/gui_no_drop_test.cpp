@@ -43,7 +43,7 @@ std::size_t writeLabBag(const QString& path, double seconds) {
 // Watches every snapshot the window holds and checks that together they reach every scan.
 struct Watcher {
   std::shared_ptr<const Snapshot> last;
-  std::vector<bool> covered;  // by 1-based scan number
+  std::vector<bool> covered;                                // by 1-based scan number
   std::map<uint64_t, const lidarmap::LaserScan*> previous;  // scan number -> object, last snapshot
   uint64_t snapshots = 0, last_index = 0, out_of_reach = 0, changed_identity = 0, max_gap = 0;
 
@@ -146,7 +146,8 @@ class GuiNoDropTest : public QObject {
     QVERIFY2(watch.max_gap >= 20, qPrintable(QString::number(watch.max_gap)));  // the stall
     QVERIFY(watch.max_gap <= lidarmap::session::kRecentScans);
     std::size_t missing = 0;
-    for (std::size_t k = 1; k <= n; ++k) missing += (k < watch.covered.size() && watch.covered[k]) ? 0 : 1;
+    for (std::size_t k = 1; k <= n; ++k)
+      missing += (k < watch.covered.size() && watch.covered[k]) ? 0 : 1;
     QCOMPARE(missing, std::size_t{0});
     qInfo("%llu snapshots for %zu scans, largest gap %llu scans",
           static_cast<unsigned long long>(watch.snapshots), n,

@@ -69,8 +69,8 @@ struct Series {
     double sum = 0.0;
     for (double v : ms) sum += v;
     std::printf("%-34s %6zu %8.2f %8.2f %8.2f %8.2f %8.2f\n", name, ms.size(),
-                ms.empty() ? 0.0 : sum / static_cast<double>(ms.size()), pct(50), pct(95),
-                pct(99), ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end()));
+                ms.empty() ? 0.0 : sum / static_cast<double>(ms.size()), pct(50), pct(95), pct(99),
+                ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end()));
   }
 };
 
@@ -171,8 +171,8 @@ int main(int argc, char** argv) {
     }
   }
   const double seconds = std::atof(arg(argc, argv, "--seconds", "60"));
-  const std::string world_spec = arg(argc, argv, "--world",
-                                     LIDARMAP_SHARED_DIR "/data/maps/nav2_warehouse/warehouse.yaml");
+  const std::string world_spec =
+      arg(argc, argv, "--world", LIDARMAP_SHARED_DIR "/data/maps/nav2_warehouse/warehouse.yaml");
   const double resolution = std::atof(arg(argc, argv, "--resolution", "0.02"));
   const double speed = std::atof(arg(argc, argv, "--speed", "1"));
   const QString screenshot = QString::fromLocal8Bit(arg(argc, argv, "--screenshot", ""));
@@ -256,8 +256,8 @@ int main(int argc, char** argv) {
       replay_clock.start();
     }
     if (started && !w.sourceOpen()) stopped = true;
-    if (stopped || (started && replay_clock.elapsed() > static_cast<qint64>(
-                                                          1000.0 * (seconds / speed + 60.0))))
+    if (stopped || (started && replay_clock.elapsed() >
+                                   static_cast<qint64>(1000.0 * (seconds / speed + 60.0))))
       app.quit();
   });
   QTimer::singleShot(500, &w, [&] {
@@ -266,7 +266,8 @@ int main(int argc, char** argv) {
     poll.start();
   });
   // A watchdog in case the recording never opens.
-  QTimer::singleShot(static_cast<int>(1000.0 * (seconds / speed + 180.0)), &app, &QApplication::quit);
+  QTimer::singleShot(static_cast<int>(1000.0 * (seconds / speed + 180.0)), &app,
+                     &QApplication::quit);
   app.exec();
   probe.measuring = false;
   probe.observe();
@@ -278,9 +279,10 @@ int main(int argc, char** argv) {
   }
   if (!screenshot.isEmpty()) w.grab().save(screenshot);
   const int map_w = s->map ? s->map->width : 0, map_h = s->map ? s->map->height : 0;
-  std::printf("replayed at %gx in %.1f s; map %d x %d cells at %g m (%.2f M cells); window %d x %d\n",
-              speed, replay_clock.elapsed() / 1000.0, map_w, map_h, resolution,
-              map_w * static_cast<double>(map_h) / 1e6, w.width(), w.height());
+  std::printf(
+      "replayed at %gx in %.1f s; map %d x %d cells at %g m (%.2f M cells); window %d x %d\n",
+      speed, replay_clock.elapsed() / 1000.0, map_w, map_h, resolution,
+      map_w * static_cast<double>(map_h) / 1e6, w.width(), w.height());
   std::printf("%-34s %6s %8s %8s %8s %8s %8s   (ms)\n", "what", "n", "mean", "p50", "p95", "p99",
               "max");
   probe.frames.print();
@@ -289,14 +291,14 @@ int main(int argc, char** argv) {
   lateness.print();
   probe.received.print();
   probe.latency.print();
-  const uint64_t dropped_by_gui = s->total_scans - std::min<uint64_t>(s->total_scans, s->mapped_scans);
+  const uint64_t dropped_by_gui =
+      s->total_scans - std::min<uint64_t>(s->total_scans, s->mapped_scans);
   std::printf(
       "scans: recording %zu, source delivered %llu, session received %llu, mapped %llu, "
       "dropped (source) %llu, not mapped %llu\n",
       n, static_cast<unsigned long long>(s->source_status.scans),
       static_cast<unsigned long long>(s->total_scans),
-      static_cast<unsigned long long>(s->mapped_scans),
-      static_cast<unsigned long long>(s->dropped),
+      static_cast<unsigned long long>(s->mapped_scans), static_cast<unsigned long long>(s->dropped),
       static_cast<unsigned long long>(dropped_by_gui));
   std::printf(
       "GUI: %llu snapshots seen, %llu scans painted, largest scan gap between snapshots %llu "
@@ -311,11 +313,13 @@ int main(int argc, char** argv) {
       "latency_p50_ms=%.1f latency_p95_ms=%.1f latency_max_ms=%.1f scans=%zu mapped=%llu "
       "dropped=%llu map_cells=%dx%d\n",
       probe.frames.pct(50), probe.frames.pct(95), probe.frames.pct(99),
-      probe.frames.ms.empty() ? 0.0 : *std::max_element(probe.frames.ms.begin(), probe.frames.ms.end()),
+      probe.frames.ms.empty() ? 0.0
+                              : *std::max_element(probe.frames.ms.begin(), probe.frames.ms.end()),
       probe.map_paints.pct(95), probe.scan_paints.pct(95), lateness.pct(95), probe.latency.pct(50),
       probe.latency.pct(95),
-      probe.latency.ms.empty() ? 0.0
-                               : *std::max_element(probe.latency.ms.begin(), probe.latency.ms.end()),
+      probe.latency.ms.empty()
+          ? 0.0
+          : *std::max_element(probe.latency.ms.begin(), probe.latency.ms.end()),
       n, static_cast<unsigned long long>(s->mapped_scans),
       static_cast<unsigned long long>(n - std::min<uint64_t>(n, s->mapped_scans)), map_w, map_h);
   return 0;
