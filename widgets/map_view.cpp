@@ -1,5 +1,6 @@
 #include "map_view.h"
 
+#include <QElapsedTimer>
 #include <QFontMetricsF>
 #include <QKeyEvent>
 #include <QMouseEvent>
@@ -7,6 +8,7 @@
 #include <QPainterPath>
 #include <QRadialGradient>
 #include <QResizeEvent>
+#include <QTimer>
 #include <QVector>
 #include <QWheelEvent>
 #include <algorithm>
@@ -24,6 +26,11 @@ constexpr double kMaxScale = 4000.0;  // px/m: a 5 cm cell is 200 px
 constexpr double kWheelStep = 1.2;    // zoom factor per wheel notch
 constexpr double kFitMargin = 1.12;   // a fit leaves 12 % around the content
 constexpr int kCoarsestSide = 256;    // the pyramid ends at a level this small
+// A level conversion that took longer than this (ms) makes the next new revision wait
+// kConversionSpacing times as long (drawing the older one meanwhile): on a large map, converting
+// every revision would take most of the GUI thread's time.
+constexpr qint64 kSlowConversionMs = 8;
+constexpr qint64 kConversionSpacing = 3;
 // Smallest world box a fit shows (m): a fresh map is not blown up to fill the screen.
 constexpr double kMinFitExtent = 6.0;
 
@@ -202,6 +209,22 @@ MapView::MapView(QWidget* parent) : QWidget(parent) {
   setCursor(Qt::CrossCursor);
   placeholder_ = tr("No map yet \u2014 connect a source or open a recording");
   measure_ = new MeasureOverlay(this);
+  conversion_clock_.start();
+  conversion_timer_ = new QTimer(this);
+  conversion_timer_->setSingleShot(true);
+  connect(conversion_timer_, &QTimer::timeout, this, [this] { update(); });
+}
+
+bool MapView::conversionDue() {
+  const qint64 wait = convert_after_ms_ - conversion_clock_.elapsed();
+  if (wait <= 0) return true;
+  if (!conversion_timer_->isActive()) conversion_timer_->start(static_cast<int>(wait) + 1);
+  return false;
+}
+
+void MapView::noteConversion(qint64 took_ms) {
+  if (took_ms >= kSlowConversionMs)
+    convert_after_ms_ = conversion_clock_.elapsed() + kConversionSpacing * took_ms;
 }
 
 QRgb MapView::cellColour(int value) {
@@ -582,8 +605,11 @@ void MapView::rebuildImages() {
 const QImage& MapView::mapLevel(std::size_t k) {
   Level& level = levels_[k];
   if (level.image.isNull()) {
+    QElapsedTimer t;
+    t.start();
     level.image = levelImage(imaged_->cells.data(), imaged_->width, imaged_->height, level.cells,
                              shiftedColourTable(), QImage::Format_RGB32, cellKey);
+    noteConversion(t.elapsed());
     if (!imaged_built_) ++image_builds_;
     imaged_built_ = true;
   }
@@ -624,7 +650,17 @@ void MapView::paintBackground(QPainter& p) {
 }
 
 void MapView::paintMap(QPainter& p) {
-  rebuildImages();
+  if (map_ != imaged_) {
+    // A newer revision: converted now, unless a conversion was slow a moment ago and the older
+    // revision can still be drawn at this zoom (then it shows until the conversion is due).
+    bool can_wait = map_ && imaged_ && !levels_.empty();
+    if (can_wait) {
+      std::size_t k = 0;
+      while (k + 1 < levels_.size() && levels_[k].cells * imaged_->resolution * scale_ < 1.0) ++k;
+      can_wait = !levels_[k].image.isNull();
+    }
+    if (!can_wait || conversionDue()) rebuildImages();
+  }
   if (!imaged_ || levels_.empty()) return;
   const session::MapImage& m = *imaged_;
   // The level whose pixels are at least one screen pixel (or the coarsest).
@@ -670,34 +706,44 @@ void MapView::paintCostLayers(QPainter& p) {
     if (!c || c->width <= 0 || c->height <= 0 ||
         c->costs.size() != static_cast<std::size_t>(c->width) * c->height)
       continue;
-    if (c != o.imaged) {
+    bool can_wait = c != o.imaged && o.imaged && !o.levels.empty();
+    if (can_wait) {  // as for the map: the older costs may show a little longer
+      std::size_t l = 0;
+      while (l + 1 < o.levels.size() && (1 << l) * o.imaged->resolution * scale_ < 1.0) ++l;
+      can_wait = !o.levels[l].isNull();
+    }
+    if (c != o.imaged && (!can_wait || conversionDue())) {
       o.imaged = c;
       o.levels.assign(static_cast<std::size_t>(levelCount(c->width, c->height)), QImage());
       o.built = false;
     }
+    const session::CostImage& shown = *o.imaged;  // the costs drawn (maybe the older ones)
     // The level whose pixels are at least one screen pixel (or the coarsest), built at the first
     // paint that needs it; its pixels keep the highest cost they cover, so thin lethal lines stay.
     std::size_t level = 0;
-    while (level + 1 < o.levels.size() && (1 << level) * c->resolution * scale_ < 1.0) ++level;
+    while (level + 1 < o.levels.size() && (1 << level) * shown.resolution * scale_ < 1.0) ++level;
     const int factor = 1 << level;
     QImage& image = o.levels[level];
     if (image.isNull()) {
-      image = levelImage(c->costs.data(), c->width, c->height, factor, costTable(),
+      QElapsedTimer t;
+      t.start();
+      image = levelImage(shown.costs.data(), shown.width, shown.height, factor, costTable(),
                          QImage::Format_ARGB32_Premultiplied, costKey);
+      noteConversion(t.elapsed());
       if (!o.built) ++cost_image_builds_;
       o.built = true;
     }
     if (image.isNull()) continue;
-    const double r = c->resolution * factor;  // m per level pixel
+    const double r = shown.resolution * factor;  // m per level pixel
     const int iw = image.width(), ih = image.height();
-    const double top = c->origin_y + ih * r;
-    const int x0 = std::max(0, static_cast<int>(std::floor((view.left() - c->origin_x) / r)));
-    const int x1 = std::min(iw, static_cast<int>(std::ceil((view.right() - c->origin_x) / r)));
+    const double top = shown.origin_y + ih * r;
+    const int x0 = std::max(0, static_cast<int>(std::floor((view.left() - shown.origin_x) / r)));
+    const int x1 = std::min(iw, static_cast<int>(std::ceil((view.right() - shown.origin_x) / r)));
     const int y0 = std::max(0, static_cast<int>(std::floor((top - view.bottom()) / r)));
     const int y1 = std::min(ih, static_cast<int>(std::ceil((top - view.top()) / r)));
     if (x1 <= x0 || y1 <= y0) continue;
-    const QPointF tl = toWidget(c->origin_x + x0 * r, top - y0 * r);
-    const QPointF br = toWidget(c->origin_x + x1 * r, top - y1 * r);
+    const QPointF tl = toWidget(shown.origin_x + x0 * r, top - y0 * r);
+    const QPointF br = toWidget(shown.origin_x + x1 * r, top - y1 * r);
     // Filtered only when even the coarsest level is shrunk.
     p.setRenderHint(QPainter::SmoothPixmapTransform, r * scale_ < 1.0);
     p.drawImage(QRectF(tl, br), image, QRectF(x0, y0, x1 - x0, y1 - y0));

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QElapsedTimer>
 #include <QImage>
 #include <QPointF>
 #include <QPolygonF>
@@ -16,6 +17,8 @@
 #include "session/cost_image.h"
 #include "session/map_image.h"
 #include "session/seen_object.h"
+
+class QTimer;
 
 namespace lidarmap::widgets {
 
@@ -34,7 +37,9 @@ class MeasureOverlay;
 // with one pixel per 2^k x 2^k cells keeping the highest occupancy of the cells it covers (so
 // walls stay visible when zoomed out); a paint draws the visible part of the level that matches
 // the zoom, and a level is converted from the cells (in one pass) at the first paint that needs
-// it, so a new revision of a large map viewed whole costs a small image, not a full-size one. The
+// it, so a new revision of a large map viewed whole costs a small image, not a full-size one.
+// After a conversion that took long (a huge map), the next revision waits three times as long,
+// the older one drawn meanwhile, so that conversions keep to a quarter of the GUI thread. The
 // path is simplified as poses arrive (1 cm tolerance; a longer trajectory only adds its new poses)
 // and clipped and thinned to the screen per paint. It never opens a socket or a file.
 //
@@ -158,6 +163,9 @@ class MapView : public QWidget {
   };
 
   void rebuildImages();  // a new (empty) pyramid for map_, when it is not that of imaged_
+  // Whether a newer revision may be converted now (else a timer repaints when it may).
+  bool conversionDue();
+  void noteConversion(qint64 took_ms);    // spaces the next one after a slow conversion
   const QImage& mapLevel(std::size_t k);  // level k of imaged_, built when first needed
   void paintCostLayers(QPainter& p);
   void paintFootprint(QPainter& p) const;
@@ -183,6 +191,9 @@ class MapView : public QWidget {
   std::shared_ptr<const session::MapImage> imaged_;  // the map levels_ show
   QImage background_;  // the gradient behind the map, for the widget's size
   std::vector<Level> levels_;
+  QElapsedTimer conversion_clock_;
+  qint64 convert_after_ms_ = 0;         // on conversion_clock_: no new revision converted before
+  QTimer* conversion_timer_ = nullptr;  // child: repaints when the next conversion is due
   bool imaged_built_ = false;  // a level of imaged_ has been built (counted in image_builds_)
   uint64_t image_builds_ = 0;
 
