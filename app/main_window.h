@@ -29,6 +29,7 @@ class ScanView;
 
 namespace lidarmap::app {
 
+class ControlsPanel;
 class CostmapPanel;
 class SensorQualityPanel;
 class ElidedLabel;
@@ -83,6 +84,8 @@ class MainWindow : public QMainWindow {
   QDockWidget* sensorQualityDock() const { return sensor_quality_dock_; }
   SensorQualityPanel* sensorQualityPanel() const { return sensor_quality_panel_; }
   QDockWidget* measureDock() const { return measure_dock_; }
+  QDockWidget* controlsDock() const { return controls_dock_; }
+  ControlsPanel* controlsPanel() const { return controls_panel_; }
   MeasurePanel* measurePanel() const { return measure_panel_; }
   QDockWidget* sensorDock() const { return sensor_dock_; }
   SensorPanel* sensorPanel() const { return sensor_panel_; }
@@ -201,6 +204,8 @@ class MainWindow : public QMainWindow {
   void createScanDock();
   void createCostmapDock();
   void createSensorQualityDock();
+  // The Controls dock: software filters, map resolution (with Restart mapping), footprint.
+  void createControlsDock();
   void createMeasureDock();  // the Measurements dock, the Measure toolbar and the Edit menu
   void createExportMenu(QMenu* file);  // File > Export, File > Import (main_window_export.cpp)
   void exportMapDialog(io::MapMode mode);
@@ -241,6 +246,8 @@ class MainWindow : public QMainWindow {
   SensorPanel* sensor_panel_ = nullptr;
   QToolBar* replay_bar_ = nullptr;
   ReplayControls* replay_controls_ = nullptr;
+  QDockWidget* controls_dock_ = nullptr;
+  ControlsPanel* controls_panel_ = nullptr;
   QComboBox* source_box_ = nullptr;
   QComboBox* world_box_ = nullptr;
   QComboBox* speed_box_ = nullptr;

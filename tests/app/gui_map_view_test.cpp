@@ -255,8 +255,7 @@ class GuiMapViewTest : public QObject {
     QCOMPARE(v.imageBuilds(), uint64_t{1});
     qInfo("4096x4096 map, 180k poses: first paint (with conversion) %lld ms, then %.1f ms/frame",
           static_cast<long long>(first), per_frame);
-    QVERIFY2(first < 2500, qPrintable(QString::number(first)));
-    QVERIFY2(per_frame < 60.0, qPrintable(QString::number(per_frame)));
+    // The times are printed, not asserted (shared machines); tests/bench/bench_gui measures them.
     const QString file = lidarmap::testing::screenshotPath(QStringLiteral("map_view_4096.png"));
     QVERIFY(v.grab().save(file, "PNG"));
   }
