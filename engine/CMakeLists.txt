@@ -17,3 +17,14 @@ target_include_directories(lidarmap_engine PRIVATE ${rosbag_storage_INCLUDE_DIRS
 target_link_libraries(lidarmap_engine PRIVATE ${rosbag_storage_LIBRARIES} rostime
   roscpp_serialization cpp_common roslz4 BZip2::BZip2)
 set_target_properties(lidarmap_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# PCD files through PCL: io/pcd_file.cpp is the only file that includes PCL headers. PCL's include
+# directories are set on that file alone and only the library files of pcl_io/pcl_common are
+# linked (not the targets, whose usage requirements would reach every engine file), so no PCL
+# flag (nor the VTK ones PCL's config carries) reaches the engine's other files or its users.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+set(LIDARMAP_PCL_INCLUDE_DIRS ${PCL_INCLUDE_DIRS})
+list(FILTER LIDARMAP_PCL_INCLUDE_DIRS EXCLUDE REGEX "^/usr/include/?$")  # breaks #include_next
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/io/pcd_file.cpp PROPERTIES
+  INCLUDE_DIRECTORIES "${LIDARMAP_PCL_INCLUDE_DIRS}")
+target_link_libraries(lidarmap_engine PRIVATE $<TARGET_FILE:pcl_io> $<TARGET_FILE:pcl_common>)

@@ -33,6 +33,8 @@ MappingSession::MappingSession(std::unique_ptr<ScanSource> source, SessionOption
     detector_ = std::make_unique<detect::ObjectDetector>(options_.detector);
     tracker_ = std::make_unique<detect::ObjectTracker>(options_.tracker);
   }
+  if (options_.mapping && options_.point_cloud && validate(options_.cloud).ok())
+    cloud_builder_ = std::make_unique<PointCloudBuilder>(options_.cloud);
   if (options_.mapping && options_.costmap && costmap::validate(options_.costmap_params).ok())
     makeCostmap();
   auto first = std::make_shared<Snapshot>();
@@ -65,6 +67,9 @@ Status MappingSession::start() {
         invalid = "detector options: " + v.error();
       else if (const Status t = detect::ObjectTracker::validate(options_.tracker); !t)
         invalid = "tracker options: " + t.error();
+    }
+    if (options_.point_cloud && invalid.empty()) {
+      if (const Status v = validate(options_.cloud); !v) invalid = "point cloud options: " + v.error();
     }
     if (!invalid.empty()) {
       auto next = std::make_shared<Snapshot>(*snapshot());
@@ -124,6 +129,7 @@ bool MappingSession::step(std::chrono::milliseconds timeout) {
   if (scan && mapper_) {
     const Pose2D pose = mapper_->process(*scan, odometry);
     trajectory_.push_back({scan->stamp, pose});
+    if (cloud_builder_) cloud_builder_->add(*scan, pose);
   }
   const Clock::time_point now = Clock::now();
   if (scan) {
@@ -204,6 +210,8 @@ void MappingSession::refreshMapping(Snapshot& next, Clock::time_point now, bool 
     next.trajectory = std::move(poses);
     published_poses_ = trajectory_.size();
     last_trajectory_ = now;
+    // The cloud grows with the trajectory, so it follows the same throttle.
+    if (cloud_builder_) next.cloud = std::make_shared<const PointCloud>(cloud_builder_->cloud());
   }
 }
 
@@ -212,6 +220,7 @@ void MappingSession::resetMap() {
   mapper_ = std::make_unique<slam::HectorMapper>(options_.hector);
   trajectory_.clear();
   trajectory_.shrink_to_fit();
+  if (cloud_builder_) cloud_builder_->clear();
   imaged_map_updates_ = 0;
   published_poses_ = 0;
   map_interval_ = options_.publish_interval;
@@ -220,6 +229,7 @@ void MappingSession::resetMap() {
   next->has_pose = false;
   next->pose = Pose2D{};
   next->trajectory = emptyTrajectory();
+  next->cloud = nullptr;
   next->mapper_stats = slam::HectorStats{};
   next->costmap = nullptr;
   next->footprint = nullptr;

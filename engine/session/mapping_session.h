@@ -14,6 +14,7 @@
 #include "detect/object_tracker.h"
 #include "geometry/pose2d.h"
 #include "io/map_file.h"
+#include "session/point_cloud_builder.h"
 #include "session/scan_source.h"
 #include "session/snapshot.h"
 #include "slam/hector_mapper.h"
@@ -50,6 +51,9 @@ struct SessionOptions {
   bool detect_objects = true;
   detect::ObjectDetectorOptions detector;
   detect::ObjectTrackerOptions tracker;
+  // The registered scans as a 3D point cloud (Snapshot::cloud; needs `mapping`).
+  bool point_cloud = true;
+  PointCloudOptions cloud;
 };
 
 // A pose of the trajectory with the stamp of the scan it belongs to (s, the scan's clock).
@@ -117,6 +121,8 @@ class MappingSession {
   const std::shared_ptr<const io::OccupancyMap>& staticMap() const { return static_map_; }
   // The costmap (nullptr when off).
   const costmap::LayeredCostmap* costmap() const { return costmap_.get(); }
+  // The point cloud so far (nullptr when off).
+  const PointCloudBuilder* pointCloud() const { return cloud_builder_.get(); }
   // The tracker (nullptr when detection is off).
   const detect::ObjectTracker* tracker() const { return tracker_.get(); }
 
@@ -174,6 +180,7 @@ class MappingSession {
   Clock::time_point last_costmap_{};
   std::unique_ptr<detect::ObjectDetector> detector_;
   std::unique_ptr<detect::ObjectTracker> tracker_;
+  std::unique_ptr<PointCloudBuilder> cloud_builder_;
 
   mutable std::mutex snapshot_mutex_;  // guards snapshot_ (the pointer, not the value)
   std::shared_ptr<const Snapshot> snapshot_;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "costmap/point2d.h"
+#include "geometry/point_cloud.h"
 #include "geometry/pose2d.h"
 #include "scan/laser_scan.h"
 #include "session/cost_image.h"
@@ -83,6 +84,10 @@ struct Snapshot {
   // The laser's pose at every scan mapped so far, oldest first (never null).
   std::shared_ptr<const std::vector<Pose2D>> trajectory = emptyTrajectory();
   slam::HectorStats mapper_stats;  // counters as of the latest scan
+  // The registered scans as a 3D cloud (when SessionOptions::point_cloud), map frame; renewed
+  // with the trajectory (at most every publish_interval). Copies share the cloud's full chunks.
+  // Null before the first scan is mapped.
+  std::shared_ptr<const PointCloud> cloud;
 
   // Costmap (when SessionOptions::costmap and a map exists), map frame. Renewed at most every
   // SessionOptions::costmap_interval; null before the first costmap update.
