@@ -27,6 +27,8 @@
 #include "elided_label.h"
 #include "map_view.h"
 #include "measure_panel.h"
+#include "point_cloud_panel.h"
+#include "point_cloud_view.h"
 #include "scan_view.h"
 #include "sensor_quality_panel.h"
 #include "sim/world.h"
@@ -108,6 +110,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   createCostmapDock();
   createSensorQualityDock();
   createMeasureDock();
+  createPointCloudDock();
   createStatusBar();
 
   worker_thread_.setObjectName(QStringLiteral("mapping worker"));
@@ -417,6 +420,42 @@ void MainWindow::createSensorQualityDock() {
   show->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_R));
   if (QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"))) {
     view->addAction(show);
+  }
+}
+
+void MainWindow::createPointCloudDock() {
+  point_cloud_dock_ = new QDockWidget(tr("3D View"), this);
+  point_cloud_dock_->setObjectName(QStringLiteral("pointCloudDock"));
+  point_cloud_dock_->setAllowedAreas(Qt::AllDockWidgetAreas);
+  point_cloud_dock_->setFeatures(QDockWidget::DockWidgetMovable |
+                                 QDockWidget::DockWidgetFloatable |
+                                 QDockWidget::DockWidgetClosable);
+  point_cloud_panel_ = new PointCloudPanel(point_cloud_dock_);
+  point_cloud_panel_->setObjectName(QStringLiteral("pointCloudPanel"));
+  point_cloud_dock_->setWidget(point_cloud_panel_);
+  // A tab behind the Costmap dock: its OpenGL view is only made when the tab is first shown.
+  addDockWidget(Qt::RightDockWidgetArea, point_cloud_dock_);
+  tabifyDockWidget(costmap_dock_, point_cloud_dock_);
+  costmap_dock_->raise();
+  QAction* show = point_cloud_dock_->toggleViewAction();
+  show->setText(tr("&3D View"));
+  show->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_D));
+  if (QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"))) view->addAction(show);
+  connect(point_cloud_dock_, &QDockWidget::visibilityChanged, point_cloud_panel_->view(),
+          [view = point_cloud_panel_->view()](bool on) {
+            if (on)
+              QMetaObject::invokeMethod(view, &widgets::PointCloudView::activateIfSeen,
+                                        Qt::QueuedConnection);
+          });
+  connect(point_cloud_panel_, &PointCloudPanel::pcdExported, this,
+          [this](const QString& path, const QString& error) {
+            finishExport(tr("point cloud"), path, error);
+          });
+  if (QMenu* exp = menuBar()->findChild<QMenu*>(QStringLiteral("exportMenu"))) {
+    QAction* a = exp->addAction(tr("Point Cloud (PCD)\u2026"));
+    a->setObjectName(QStringLiteral("exportPointCloud"));
+    a->setToolTip(tr("the 3D View's cloud: x y z intensity time, binary PCD"));
+    connect(a, &QAction::triggered, point_cloud_panel_, &PointCloudPanel::exportPcdDialog);
   }
 }
 
@@ -771,6 +810,7 @@ void MainWindow::onSnapshot(std::shared_ptr<const session::Snapshot> snapshot) {
   map_view_->setObjects(s.objects);
   costmap_panel_->showSnapshot(s);
   sensor_quality_panel_->showSnapshot(s);
+  point_cloud_panel_->showSnapshot(s);
   if (s.has_pose) {
     const Pose2D& shown = map_view_->pose();
     if (!map_view_->hasPose() || shown.x != s.pose.x || shown.y != s.pose.y ||

@@ -31,6 +31,7 @@ class CostmapPanel;
 class SensorQualityPanel;
 class ElidedLabel;
 class MeasurePanel;
+class PointCloudPanel;
 
 struct MainWindowOptions {
   // What the connection bar starts with: "built-in emulator", "HOST:PORT" of an LMS100 or
@@ -71,6 +72,8 @@ class MainWindow : public QMainWindow {
   SensorQualityPanel* sensorQualityPanel() const { return sensor_quality_panel_; }
   QDockWidget* measureDock() const { return measure_dock_; }
   MeasurePanel* measurePanel() const { return measure_panel_; }
+  QDockWidget* pointCloudDock() const { return point_cloud_dock_; }
+  PointCloudPanel* pointCloudPanel() const { return point_cloud_panel_; }
   // The status bar's texts, as the user sees them.
   QString stateText() const;
   QString sourceText() const;  // the whole text, also where the status bar shows it shortened
@@ -147,6 +150,7 @@ class MainWindow : public QMainWindow {
   void createCostmapDock();
   void createSensorQualityDock();
   void createMeasureDock();  // the Measurements dock, the Measure toolbar and the Edit menu
+  void createPointCloudDock();  // the 3D View dock and File > Export > Point Cloud (PCD)
   void createExportMenu(QMenu* file);  // File > Export, File > Import (main_window_export.cpp)
   void exportMapDialog(io::MapMode mode);
   void exportCostmapDialog();
@@ -177,6 +181,8 @@ class MainWindow : public QMainWindow {
   SensorQualityPanel* sensor_quality_panel_ = nullptr;
   QDockWidget* measure_dock_ = nullptr;
   MeasurePanel* measure_panel_ = nullptr;
+  QDockWidget* point_cloud_dock_ = nullptr;
+  PointCloudPanel* point_cloud_panel_ = nullptr;
   QComboBox* source_box_ = nullptr;
   QComboBox* world_box_ = nullptr;
   QComboBox* speed_box_ = nullptr;

@@ -156,6 +156,7 @@ void MappingWorker::resetMap() {
   cleared->map = nullptr;
   cleared->has_pose = false;
   cleared->trajectory = session::emptyTrajectory();
+  cleared->cloud = nullptr;
   cleared->mapper_stats = slam::HectorStats{};
   last_published_ = cleared;
   since_publish_.start();

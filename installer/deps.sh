@@ -9,7 +9,8 @@ mode=${1:-run}
 # the engine's libraries, and the ROS 1 bag libraries used for recordings.
 packages=(
   cmake ninja-build g++ pkg-config ccache
-  qtbase5-dev libqt5charts5-dev libqt5svg5-dev
+  qtbase5-dev libqt5charts5-dev libqt5svg5-dev libqt5opengl5-dev
+  libvtk9-dev libvtk9-qt-dev libpcl-dev
   libeigen3-dev libyaml-cpp-dev libopencv-dev
   libgtest-dev libbenchmark-dev
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libstd-msgs-dev libgeometry-msgs-dev
