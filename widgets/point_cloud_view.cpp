@@ -1,5 +1,6 @@
 #include "point_cloud_view.h"
 
+#include <QEvent>
 #include <QLabel>
 #include <algorithm>
 #include <QTimer>
@@ -110,19 +111,25 @@ void PointCloudView::ensureVtk() {
   v.renderer->AddActor(v.actor);
 
   v.legend->SetLookupTable(v.lut);
+  // Along the bottom: docks are usually taller than wide, and it stays clear of the cloud.
+  v.legend->SetOrientationToHorizontal();
+  v.legend->SetTextPositionToPrecedeScalarBar();  // the labels under the bar, the title over it
   v.legend->SetNumberOfLabels(5);
-  v.legend->SetMaximumWidthInPixels(70);
-  v.legend->SetBarRatio(0.25);
-  v.legend->SetPosition(0.88, 0.08);
-  v.legend->SetPosition2(0.11, 0.84);
-  v.legend->GetTitleTextProperty()->SetFontSize(12);
+  v.legend->SetMaximumHeightInPixels(80);
+  v.legend->SetBarRatio(0.3);
+  v.legend->SetPosition(0.08, 0.01);
+  v.legend->SetPosition2(0.84, 0.14);
+  v.legend->UnconstrainedFontSizeOn();
+  v.legend->GetTitleTextProperty()->SetFontSize(14);
+  v.legend->GetTitleTextProperty()->SetBold(true);
   v.legend->GetTitleTextProperty()->SetItalic(false);
-  v.legend->GetLabelTextProperty()->SetFontSize(11);
+  v.legend->GetLabelTextProperty()->SetFontSize(12);
   v.legend->GetLabelTextProperty()->SetItalic(false);
-  v.legend->SetLabelFormat("%-#6.3g");
+  v.legend->SetLabelFormat("%.4g");
   v.legend->SetVisibility(false);
   v.renderer->AddViewProp(v.legend);
 
+  v.widget->installEventFilter(this);
   layout_->addWidget(v.widget, 1);
   placeholder_->setVisible(false);
   applyColor();
@@ -180,8 +187,8 @@ void PointCloudView::applyCloud() {
   v.data->Modified();
   ++updates_;
   applyColor();
-  if (!camera_set_ && shown_ > 0) {
-    resetCamera();  // renders
+  if (!user_camera_ && shown_ > 0) {
+    fitCamera();  // renders
   } else {
     render();
   }
@@ -228,7 +235,19 @@ void PointCloudView::applyColor() {
   v.legend->SetVisibility(shown_ > 0);
 }
 
+bool PointCloudView::eventFilter(QObject* watched, QEvent* event) {
+  if (vtk_ && watched == vtk_->widget &&
+      (event->type() == QEvent::MouseButtonPress || event->type() == QEvent::Wheel))
+    user_camera_ = true;  // the user moves the camera: stop following the cloud
+  return QWidget::eventFilter(watched, event);
+}
+
 void PointCloudView::resetCamera() {
+  user_camera_ = false;
+  fitCamera();
+}
+
+void PointCloudView::fitCamera() {
   if (!vtk_) return;
   Vtk& v = *vtk_;
   vtkCamera* cam = v.renderer->GetActiveCamera();
@@ -237,7 +256,11 @@ void PointCloudView::resetCamera() {
   cam->SetPosition(-1, -1.6, 1.4);
   cam->SetViewUp(0, 0, 1);
   v.renderer->ResetCamera();
-  camera_set_ = shown_ > 0;
+  // ResetCamera fits the cloud's bounding sphere into the vertical view angle: the box fills
+  // more than the sphere (zoom in a little), and a view narrower than tall sees less across.
+  const int* size = v.window->GetSize();
+  const double aspect = size[1] > 0 ? double(size[0]) / size[1] : 1.0;
+  cam->Zoom(1.15 * std::min(1.0, aspect));
   render();
 }
 

@@ -42,8 +42,11 @@ class PointCloudView : public QWidget {
   void setCloud(std::shared_ptr<const PointCloud> cloud);
   void setColorMode(CloudColor mode);
   CloudColor colorMode() const { return mode_; }
-  // Views the whole cloud from the default oblique angle (south-west, above).
+  // Views the whole cloud from the default oblique angle (south-west, above). Until the user
+  // moves the camera (a click or the wheel in the view) the view keeps fitting the growing cloud
+  // this way; resetCamera() returns to that.
   void resetCamera();
+  bool followsCloud() const { return !user_camera_; }
 
   // What is shown, for tests and the panel's read-out.
   std::size_t shownPoints() const { return shown_; }
@@ -67,6 +70,7 @@ class PointCloudView : public QWidget {
 
  protected:
   void showEvent(QShowEvent* event) override;
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
   struct Vtk;
@@ -74,6 +78,7 @@ class PointCloudView : public QWidget {
   void applyCloud();
   void applyColor();
   void render();
+  void fitCamera();
 
   std::unique_ptr<Vtk> vtk_;
   QVBoxLayout* layout_ = nullptr;
@@ -85,7 +90,7 @@ class PointCloudView : public QWidget {
   uint64_t shown_epoch_ = 0;
   uint64_t updates_ = 0;
   CloudColor mode_ = CloudColor::kHeight;
-  bool camera_set_ = false;
+  bool user_camera_ = false;
   // Running ranges of the shown points: z, time, intensity.
   std::array<float, 2> range_[3] = {{0, 0}, {0, 0}, {0, 0}};
 };

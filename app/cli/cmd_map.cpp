@@ -18,7 +18,9 @@
 #include "costmap/obstacle_layer.h"
 #include "costmap/static_layer.h"
 #include "io/map_file.h"
+#include "io/pcd_file.h"
 #include "io/recording_io.h"
+#include "session/point_cloud_builder.h"
 #include "slam/hector_mapper.h"
 #include "slam/occupancy_grid.h"
 #include "slam/particle_filter_mapper.h"
@@ -89,7 +91,8 @@ io::OccupancyMap toMap(const slam::OccupancyGrid& g) {
 
 int runMap(const std::vector<std::string>& argv) {
   Args a(argv, {"input", "mapper", "options", "resolution", "map", "trajectory", "topic", "mode", "image-format",
-                "costmap", "costmap-options", "particles", "odometry-source"},
+                "costmap", "costmap-options", "particles", "odometry-source", "pcd", "pcd-z-per-second",
+                "pcd-voxel"},
          {"use-odometry"});
   if (a.help() || !a.has("input")) {
     std::printf(
@@ -98,6 +101,7 @@ int runMap(const std::vector<std::string>& argv) {
         "                        [--map OUT.yaml] [--trajectory OUT.txt] [--use-odometry] [--topic T]\n"
         "                        [--mode trinary|scale|raw] [--image-format pgm|png]\n"
         "                        [--costmap DIR [--costmap-options COSTMAP_PARAMS.yaml]]\n"
+        "                        [--pcd OUT.pcd [--pcd-z-per-second V] [--pcd-voxel S]]\n"
         "Maps a recording (ROS 1 bag or CARMEN log) and writes a map_server map (pgm + yaml) and the\n"
         "trajectory, one line per scan: 'timestamp x y theta' (s, m, rad; timestamps as in the input).\n"
         "Options files use hector_mapping's parameter names (map_resolution, map_multi_res_levels,\n"
@@ -107,6 +111,9 @@ int runMap(const std::vector<std::string>& argv) {
         "gmapping's (particles, delta, sigma, srr, srt, str, stt, linearUpdate, resampleThreshold, ...).\n"
         "--costmap DIR also writes the layered costmap of the final map (static layer), the last scan\n"
         "(obstacle layer) and the inflation, as raw-cost PGM + YAML and PNG (lab robot by default).\n"
+        "--pcd writes the registered scans as a binary PCD point cloud (fields x y z intensity time,\n"
+        "map frame; z = V m per second of time, 0.05 by default, 0 = flat; one point per S m voxel,\n"
+        "0.05 by default), as the GUI's 3D View shows it.\n"
         "Ends with a line 'RESULT scans=... seconds=... scans_per_s=... map_cells=WxH resolution=...\n"
         "peak_rss_mb=... poor_matches=... recoveries=...' for scripts.\n");
     if (!a.help()) throw UsageError("--input is required");
@@ -210,6 +217,7 @@ int runMap(const std::vector<std::string>& argv) {
   std::size_t done = 0;
   const std::size_t total = rec->scans.size();
   std::optional<Pose2D> last_odom, last_update;
+  std::vector<Pose2D> scan_poses;  // for --pcd
   for (const auto& s : rec->scans) {
     if (interrupted()) break;
     Pose2D p;
@@ -236,6 +244,7 @@ int runMap(const std::vector<std::string>& argv) {
       }
     }
     if (s.odometry) last_odom = s.odometry;
+    if (a.has("pcd")) scan_poses.push_back(p);
     if (traj && !pf) {
       writeStamp(traj, *rec, s.scan.stamp);
       std::fprintf(traj, " %.6f %.6f %.6f\n", p.x, p.y, p.theta);
@@ -291,6 +300,24 @@ int runMap(const std::vector<std::string>& argv) {
       std::fprintf(stderr, "lidarmap-cli map: costmap: %s\n", s.error().c_str());
       return 1;
     }
+  }
+  if (a.has("pcd")) {
+    session::PointCloudOptions co;
+    co.z_per_second = a.getDouble("pcd-z-per-second", co.z_per_second, 0.0, 100.0);
+    co.voxel_size = a.getDouble("pcd-voxel", co.voxel_size, 0.0, 10.0);
+    if (auto v = session::validate(co); !v) throw UsageError("--pcd: " + v.error());
+    // The particle filter's best history is corrected by later updates: use it.
+    if (pf) scan_poses = pf->trajectory();
+    session::PointCloudBuilder cloud(co);
+    for (std::size_t i = 0; i < scan_poses.size() && i < rec->scans.size(); ++i)
+      cloud.add(rec->scans[i].scan, scan_poses[i]);
+    if (auto st = io::writePcd(a.get("pcd"), cloud.cloud()); !st) {
+      std::fprintf(stderr, "lidarmap-cli map: %s\n", st.error().c_str());
+      return 1;
+    }
+    std::printf("point cloud: %zu points (%llu merged, %llu dropped) written to %s\n",
+                cloud.cloud().size(), static_cast<unsigned long long>(cloud.cloud().merged),
+                static_cast<unsigned long long>(cloud.cloud().dropped), a.get("pcd").c_str());
   }
   std::printf("RESULT mapper=%s scans=%zu seconds=%.3f scans_per_s=%.0f map_cells=%dx%d resolution=%g peak_rss_mb=%.0f",
               mapper.c_str(), done, seconds, seconds > 0 ? done / seconds : 0.0, map.width, map.height,

@@ -161,8 +161,10 @@ class GuiPointCloudTest : public QObject {
       QTest::qWait(100);
       const QImage frame = view->renderImage();
       QVERIFY(!frame.isNull());
-      const ColourCount c = countColours(frame);
-      // A rendered cloud on a blue-to-red scale: both ends of the scale appear.
+      // Above the legend (the bottom 15 %): a rendered cloud on a blue-to-red scale, both ends
+      // of the scale appear.
+      const ColourCount c =
+          countColours(frame.copy(0, 0, frame.width(), frame.height() * 8 / 10));
       QVERIFY2(c.reddish > 50 && c.bluish > 50 && c.distinct > 200,
                qPrintable(QStringLiteral("%1: reddish %2 bluish %3 distinct %4")
                               .arg(m.shot)
