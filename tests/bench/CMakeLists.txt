@@ -25,3 +25,7 @@ target_link_libraries(bench_costmap PRIVATE lidarmap_engine benchmark::benchmark
 
 add_executable(bench_rbpf bench_rbpf.cpp)
 target_link_libraries(bench_rbpf PRIVATE lidarmap_engine benchmark::benchmark)
+
+# The 3D view's point cloud: scans into the cloud, snapshot copies, PCD writes.
+add_executable(bench_point_cloud bench_point_cloud.cpp)
+target_link_libraries(bench_point_cloud PRIVATE lidarmap_engine benchmark::benchmark)
