@@ -2,9 +2,9 @@
 
 #include <QEvent>
 #include <QLabel>
-#include <algorithm>
 #include <QTimer>
 #include <QVBoxLayout>
+#include <algorithm>
 
 // VTK: only in this file.
 #include <QVTKOpenGLNativeWidget.h>
@@ -145,7 +145,8 @@ void PointCloudView::applyCloud() {
   if (!vtk_ || pending_ == shown_cloud_) return;
   Vtk& v = *vtk_;
   const std::shared_ptr<const PointCloud> cloud = pending_;
-  const bool restart = !cloud || !shown_cloud_ || cloud->epoch != shown_epoch_ || cloud->size() < shown_;
+  const bool restart =
+      !cloud || !shown_cloud_ || cloud->epoch != shown_epoch_ || cloud->size() < shown_;
   if (restart) {
     v.points->Reset();
     v.verts->Reset();

@@ -43,8 +43,8 @@ Status writePcd(const std::string& path, const PointCloud& cloud) {
   std::string bytes;
   try {
     pcl::PCDWriter writer;
-    bytes = writer.generateHeaderBinary(blob, Eigen::Vector4f::Zero(),
-                                        Eigen::Quaternionf::Identity());
+    bytes =
+        writer.generateHeaderBinary(blob, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity());
     // PCL 1.13 leaves the DATA line to its writers.
     if (bytes.find("\nDATA ") == std::string::npos) bytes += "DATA binary\n";
   } catch (const std::exception& e) {

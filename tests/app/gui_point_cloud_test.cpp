@@ -148,10 +148,10 @@ class GuiPointCloudTest : public QObject {
       CloudColor mode;
       float lo, hi;
       const char* shot;
-    } modes[] = {{CloudColor::kHeight, b.min[2], b.max[2], "point_cloud_height.png"},
-                 {CloudColor::kTime, b.time_min, b.time_max, "point_cloud_time.png"},
-                 {CloudColor::kIntensity, b.intensity_min, b.intensity_max,
-                  "point_cloud_intensity.png"}};
+    } modes[] = {
+        {CloudColor::kHeight, b.min[2], b.max[2], "point_cloud_height.png"},
+        {CloudColor::kTime, b.time_min, b.time_max, "point_cloud_time.png"},
+        {CloudColor::kIntensity, b.intensity_min, b.intensity_max, "point_cloud_intensity.png"}};
     for (const auto& m : modes) {
       box->setCurrentIndex(box->findData(static_cast<int>(m.mode)));
       QCOMPARE(view->colorMode(), m.mode);
@@ -163,8 +163,7 @@ class GuiPointCloudTest : public QObject {
       QVERIFY(!frame.isNull());
       // Above the legend (the bottom 15 %): a rendered cloud on a blue-to-red scale, both ends
       // of the scale appear.
-      const ColourCount c =
-          countColours(frame.copy(0, 0, frame.width(), frame.height() * 8 / 10));
+      const ColourCount c = countColours(frame.copy(0, 0, frame.width(), frame.height() * 8 / 10));
       QVERIFY2(c.reddish > 50 && c.bluish > 50 && c.distinct > 200,
                qPrintable(QStringLiteral("%1: reddish %2 bluish %3 distinct %4")
                               .arg(m.shot)
@@ -174,7 +173,8 @@ class GuiPointCloudTest : public QObject {
       const QString shot = lidarmap::testing::screenshotPath(QString::fromLatin1(m.shot));
       QVERIFY2(frame.save(shot, "PNG"), qPrintable(shot));
     }
-    QVERIFY(w.grab().save(lidarmap::testing::screenshotPath(QStringLiteral("point_cloud_window.png"))));
+    QVERIFY(
+        w.grab().save(lidarmap::testing::screenshotPath(QStringLiteral("point_cloud_window.png"))));
 
     // Export: PCL reads back the engine's cloud, point for point.
     QSignalSpy exported(&w, &MainWindow::exportFinished);
