@@ -1,5 +1,6 @@
 #include "point_cloud_view.h"
 
+#include <QElapsedTimer>
 #include <QEvent>
 #include <QLabel>
 #include <QTimer>
@@ -143,6 +144,8 @@ void PointCloudView::setCloud(std::shared_ptr<const PointCloud> cloud) {
 
 void PointCloudView::applyCloud() {
   if (!vtk_ || pending_ == shown_cloud_) return;
+  QElapsedTimer took;
+  took.start();
   Vtk& v = *vtk_;
   const std::shared_ptr<const PointCloud> cloud = pending_;
   const bool restart =
@@ -193,6 +196,12 @@ void PointCloudView::applyCloud() {
   } else {
     render();
   }
+  const double ms = took.nsecsElapsed() / 1e6;
+  max_update_ms_ = std::max(max_update_ms_, ms);
+  // A huge cloud on a slow OpenGL (llvmpipe takes seconds for millions of points): stretch the
+  // interval to 4x the last update, so that the view never takes more than a fifth of the GUI
+  // thread while the cloud grows.
+  timer_->setInterval(std::max(kUpdateInterval, static_cast<int>(4.0 * ms)));
   emit cloudShown(shown_);
   // A newer cloud came while this one was drawn: take it after one more interval.
   if (pending_ != shown_cloud_ && !timer_->isActive()) timer_->start();

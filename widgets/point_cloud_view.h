@@ -25,7 +25,8 @@ enum class CloudColor { kHeight, kTime, kIntensity };
 // Mouse: VTK's trackball camera (left drag rotates, right drag or wheel zooms, middle pans).
 //
 // setCloud() returns at once: the view keeps the newest cloud and takes it at most every
-// kUpdateInterval, appending only the points it has not shown yet (the cloud grows; a new epoch,
+// kUpdateInterval (stretched to 4x the last update's time for huge clouds on slow OpenGL),
+// appending only the points it has not shown yet (the cloud grows; a new epoch,
 // i.e. a map reset, starts it afresh). The VTK widget (an OpenGL widget) is created only when the
 // view is first shown, so a hidden 3D dock costs nothing and keeps the window off OpenGL
 // composition. Include no VTK header here: point_cloud_view.cpp is the only VTK file.
@@ -51,6 +52,8 @@ class PointCloudView : public QWidget {
   // What is shown, for tests and the panel's read-out.
   std::size_t shownPoints() const { return shown_; }
   uint64_t updates() const { return updates_; }  // clouds taken into the view so far
+  // Wall time of the slowest update so far (appending points, rendering), ms.
+  double maxUpdateMs() const { return max_update_ms_; }
   // The legend's range (the colour scale's low and high values) and its title.
   std::array<double, 2> colorRange() const;
   QString legendTitle() const;
@@ -89,6 +92,7 @@ class PointCloudView : public QWidget {
   std::size_t shown_ = 0;
   uint64_t shown_epoch_ = 0;
   uint64_t updates_ = 0;
+  double max_update_ms_ = 0.0;
   CloudColor mode_ = CloudColor::kHeight;
   bool user_camera_ = false;
   // Running ranges of the shown points: z, time, intensity.

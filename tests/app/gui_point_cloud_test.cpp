@@ -125,11 +125,13 @@ class GuiPointCloudTest : public QObject {
     QCOMPARE(panel->cloud(), engine);
     QVERIFY2(panel->statusText().contains(QLocale().toString(qulonglong(engine->size()))),
              qPrintable(panel->statusText()));
-    qInfo("cloud: %zu points from %llu scans, %llu merged, %llu dropped; view updates %llu",
-          engine->size(), static_cast<unsigned long long>(engine->scans),
-          static_cast<unsigned long long>(engine->merged),
-          static_cast<unsigned long long>(engine->dropped),
-          static_cast<unsigned long long>(view->updates()));
+    qInfo(
+        "cloud: %zu points from %llu scans, %llu merged, %llu dropped; view updates %llu, "
+        "slowest %.1f ms",
+        engine->size(), static_cast<unsigned long long>(engine->scans),
+        static_cast<unsigned long long>(engine->merged),
+        static_cast<unsigned long long>(engine->dropped),
+        static_cast<unsigned long long>(view->updates()), view->maxUpdateMs());
     // A 20 s replay at 4x takes ~5 s: at most 4 updates a second.
     QVERIFY(view->updates() <= 4 * 30);
 
@@ -210,6 +212,32 @@ class GuiPointCloudTest : public QObject {
     w.resetMap();
     QTRY_VERIFY(!w.lastSnapshot()->cloud);
     QTRY_COMPARE(view->shownPoints(), std::size_t(0));
+
+    // A figure, not a limit: one update that takes a 1 M point cloud at once, and one that
+    // appends 16 k points to it (what a few hundred scans add).
+    auto big = std::make_shared<PointCloud>();
+    for (int i = 0; i < 1000000; ++i)
+      big->push_back({float(i % 1000) * 0.01f, float(i / 1000) * 0.01f, float(i) * 1e-6f,
+                      float(i % 200), float(i) * 1e-5f});
+    QSignalSpy shown(view, &PointCloudView::cloudShown);
+    view->setCloud(big);
+    QTRY_VERIFY_WITH_TIMEOUT(shown.count() >= 1, 20000);
+    QCOMPARE(view->shownPoints(), big->size());
+    const double first_ms = view->maxUpdateMs();
+    auto more = std::make_shared<PointCloud>(*big);
+    for (int i = 0; i < 16384; ++i)
+      more->push_back({0.0f, 0.0f, 2.0f + float(i) * 1e-4f, 0.0f, 0.0f});
+    QElapsedTimer append;
+    append.start();
+    view->setCloud(more);
+    QTRY_COMPARE_WITH_TIMEOUT(view->shownPoints(), more->size(), 20000);
+    QCOMPARE(view->shownBounds()[5], double(more->operator[](more->size() - 1).z));
+    qInfo(
+        "1 M points: first update %.0f ms; +16 k points shown %lld ms after setCloud "
+        "(the coalescing wait, %d ms, stretched to 4x the last update)",
+        first_ms, static_cast<long long>(append.elapsed()), PointCloudView::kUpdateInterval);
+    QVERIFY(view->renderImage().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("point_cloud_1M.png"))));
   }
 
  private:
