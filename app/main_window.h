@@ -36,6 +36,7 @@ class ElidedLabel;
 class MeasurePanel;
 class ReplayControls;
 class SensorPanel;
+class PointCloudPanel;
 
 struct MainWindowOptions {
   // What the connection bar starts with: "built-in emulator", "HOST:PORT" of an LMS100 or
@@ -93,6 +94,8 @@ class MainWindow : public QMainWindow {
   // while one is).
   ReplayControls* replayControls() const { return replay_controls_; }
   QToolBar* replayBar() const { return replay_bar_; }
+  QDockWidget* pointCloudDock() const { return point_cloud_dock_; }
+  PointCloudPanel* pointCloudPanel() const { return point_cloud_panel_; }
   // The status bar's texts, as the user sees them.
   QString stateText() const;
   QString sourceText() const;  // the whole text, also where the status bar shows it shortened
@@ -207,6 +210,7 @@ class MainWindow : public QMainWindow {
   // The Controls dock: software filters, map resolution (with Restart mapping), footprint.
   void createControlsDock();
   void createMeasureDock();  // the Measurements dock, the Measure toolbar and the Edit menu
+  void createPointCloudDock();  // the 3D View dock and File > Export > Point Cloud (PCD)
   void createExportMenu(QMenu* file);  // File > Export, File > Import (main_window_export.cpp)
   void exportMapDialog(io::MapMode mode);
   void exportCostmapDialog();
@@ -248,6 +252,8 @@ class MainWindow : public QMainWindow {
   ReplayControls* replay_controls_ = nullptr;
   QDockWidget* controls_dock_ = nullptr;
   ControlsPanel* controls_panel_ = nullptr;
+  QDockWidget* point_cloud_dock_ = nullptr;
+  PointCloudPanel* point_cloud_panel_ = nullptr;
   QComboBox* source_box_ = nullptr;
   QComboBox* world_box_ = nullptr;
   QComboBox* speed_box_ = nullptr;

@@ -329,6 +329,7 @@ void MappingWorker::resetMap() {
   cleared->map = nullptr;
   cleared->has_pose = false;
   cleared->trajectory = session::emptyTrajectory();
+  cleared->cloud = nullptr;
   cleared->mapper_stats = slam::HectorStats{};
   cleared->particles = nullptr;
   cleared->best_particle = -1;

@@ -33,3 +33,6 @@ if(TARGET lidarmap_app)
   target_link_libraries(bench_gui PRIVATE lidarmap_app)
   target_compile_definitions(bench_gui PRIVATE LIDARMAP_SHARED_DIR="${LIDARMAP_SHARED_DIR}")
 endif()
+# The 3D view's point cloud: scans into the cloud, snapshot copies, PCD writes.
+add_executable(bench_point_cloud bench_point_cloud.cpp)
+target_link_libraries(bench_point_cloud PRIVATE lidarmap_engine benchmark::benchmark)
