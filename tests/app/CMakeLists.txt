@@ -12,6 +12,7 @@ file(MAKE_DIRECTORY ${LIDARMAP_SCREENSHOT_DIR})
 function(lidarmap_add_gui_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE lidarmap_app Qt5::Test)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     LIDARMAP_SCREENSHOT_DIR="${LIDARMAP_SCREENSHOT_DIR}")
   if(XVFB_RUN)

@@ -27,6 +27,7 @@
 #include "session/compare_run.h"
 #include "sim/simulated_scanner.h"
 #include "test_support.h"
+#include "testing/sim_recording.h"
 #include "theme.h"
 
 using lidarmap::app::CompareWindow;
@@ -36,26 +37,15 @@ using lidarmap::session::ComparedMapper;
 
 namespace {
 
+bool writeLabBag(const QString& path, double seconds, bool truth = true) {
+  lidarmap::testing::SimRecordingOptions o;
+  o.truth = truth;
+  return lidarmap::testing::writeSimulatedBag(path.toStdString(), "lab", seconds, o);
+}
+
 constexpr double kSeconds = 20.0;  // 1001 scans at 50 Hz
 
 // `seconds` of the simulated lab tour as a ROS bag, with ground truth unless `truth` is false.
-bool writeLabBag(const QString& path, double seconds, bool truth = true) {
-  lidarmap::sim::SimulatedScanner scanner(lidarmap::sim::World::builtin("lab"),
-                                          lidarmap::sim::RobotPath::builtinFor("lab"));
-  const lidarmap::sim::BeamGeometry g;
-  lidarmap::io::Recording rec;
-  const auto n = static_cast<uint64_t>(seconds / g.scan_period) + 1;
-  for (uint64_t k = 0; k < n; ++k) {
-    lidarmap::sim::SimulatedScan s = scanner.scan(k, g);
-    lidarmap::io::RecordedScan r;
-    r.scan = std::move(s.scan);
-    r.scan.stamp += 1.7e9;  // a host clock
-    if (truth) r.truth = s.truth;
-    r.odometry = s.odometry;
-    rec.scans.push_back(std::move(r));
-  }
-  return lidarmap::io::writeRosBag(rec, path.toStdString()).ok();
-}
 
 // The table's text in row `name`, column `col`; empty when there is no such row.
 QString figure(QTableWidget* t, const QString& name, int col) {

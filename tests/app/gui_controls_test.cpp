@@ -20,6 +20,7 @@
 #include "main_window.h"
 #include "sim/simulated_scanner.h"
 #include "test_support.h"
+#include "testing/sim_recording.h"
 #include "theme.h"
 
 using lidarmap::app::ControlsPanel;
@@ -29,21 +30,11 @@ using lidarmap::app::MainWindowOptions;
 namespace {
 
 bool writeLabBag(const QString& path, double seconds) {
-  lidarmap::sim::SimulatedScanner scanner(lidarmap::sim::World::builtin("lab"),
-                                          lidarmap::sim::RobotPath::builtinFor("lab"));
-  const lidarmap::sim::BeamGeometry g;
-  lidarmap::io::Recording rec;
-  const auto n = static_cast<uint64_t>(seconds / g.scan_period) + 1;
-  for (uint64_t k = 0; k < n; ++k) {
-    lidarmap::sim::SimulatedScan s = scanner.scan(k, g);
-    lidarmap::io::RecordedScan r;
-    r.scan = std::move(s.scan);
-    r.scan.stamp += 1.7e9;
-    r.odometry = s.odometry;
-    rec.scans.push_back(std::move(r));
-  }
-  return lidarmap::io::writeRosBag(rec, path.toStdString()).ok();
+  lidarmap::testing::SimRecordingOptions o;
+  o.truth = false;
+  return lidarmap::testing::writeSimulatedBag(path.toStdString(), "lab", seconds, o);
 }
+
 
 float farthest(const std::shared_ptr<const lidarmap::LaserScan>& s) {
   if (!s) return -1.0f;

@@ -20,6 +20,7 @@
 #include "session/map_image.h"
 #include "sim/simulated_scanner.h"
 #include "test_support.h"
+#include "testing/sim_recording.h"
 #include "theme.h"
 
 using lidarmap::app::MainWindow;
@@ -30,22 +31,9 @@ using lidarmap::session::CostLayer;
 namespace {
 
 bool writeRoomBag(const QString& path, double seconds) {
-  lidarmap::sim::SimulatedScanner scanner(lidarmap::sim::World::builtin("room"),
-                                          lidarmap::sim::RobotPath::builtinFor("room"));
-  const lidarmap::sim::BeamGeometry g;
-  lidarmap::io::Recording rec;
-  const auto n = static_cast<uint64_t>(seconds / g.scan_period) + 1;
-  for (uint64_t k = 0; k < n; ++k) {
-    lidarmap::sim::SimulatedScan s = scanner.scan(k, g);
-    lidarmap::io::RecordedScan r;
-    r.scan = std::move(s.scan);
-    r.scan.stamp += 1.7e9;
-    r.truth = s.truth;
-    r.odometry = s.odometry;
-    rec.scans.push_back(std::move(r));
-  }
-  return lidarmap::io::writeRosBag(rec, path.toStdString()).ok();
+  return lidarmap::testing::writeSimulatedBag(path.toStdString(), "room", seconds);
 }
+
 
 // The static layer's cost of a loaded map value (StaticLayer's trinary defaults).
 uint8_t staticCost(int8_t v) {

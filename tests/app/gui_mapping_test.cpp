@@ -19,6 +19,7 @@
 #include "session/map_image.h"
 #include "sim/simulated_scanner.h"
 #include "test_support.h"
+#include "testing/sim_recording.h"
 #include "theme.h"
 
 using lidarmap::app::MainWindow;
@@ -26,24 +27,11 @@ using lidarmap::app::MainWindowOptions;
 
 namespace {
 
-// Writes `seconds` of the simulated lab tour (50 Hz, ground truth, odometry) as a ROS bag.
 bool writeLabBag(const QString& path, double seconds) {
-  lidarmap::sim::SimulatedScanner scanner(lidarmap::sim::World::builtin("lab"),
-                                          lidarmap::sim::RobotPath::builtinFor("lab"));
-  const lidarmap::sim::BeamGeometry g;
-  lidarmap::io::Recording rec;
-  const auto n = static_cast<uint64_t>(seconds / g.scan_period) + 1;
-  for (uint64_t k = 0; k < n; ++k) {
-    lidarmap::sim::SimulatedScan s = scanner.scan(k, g);
-    lidarmap::io::RecordedScan r;
-    r.scan = std::move(s.scan);
-    r.scan.stamp += 1.7e9;  // a host clock
-    r.truth = s.truth;
-    r.odometry = s.odometry;
-    rec.scans.push_back(std::move(r));
-  }
-  return lidarmap::io::writeRosBag(rec, path.toStdString()).ok();
+  return lidarmap::testing::writeSimulatedBag(path.toStdString(), "lab", seconds);
 }
+
+// Writes `seconds` of the simulated lab tour (50 Hz, ground truth, odometry) as a ROS bag.
 
 double moved(const lidarmap::session::Snapshot& s) { return std::hypot(s.pose.x, s.pose.y); }
 

@@ -23,6 +23,7 @@
 #include "measure_panel.h"
 #include "sim/simulated_scanner.h"
 #include "test_support.h"
+#include "testing/sim_recording.h"
 #include "theme.h"
 
 using lidarmap::app::MainWindow;
@@ -33,28 +34,16 @@ using lidarmap::measure::MeasurementKind;
 
 namespace {
 
+bool writeRoomBag(const QString& path, double seconds, lidarmap::Pose2D* first) {
+  auto rec = lidarmap::testing::simulatedRecording("room", seconds, {true, true, 1.7e9, {}});
+  *first = *rec->scans.front().truth;
+  return lidarmap::io::writeRosBag(*rec, path.toStdString()).ok();
+}
+
 constexpr double kPi = 3.14159265358979323846;
 
 // Writes `seconds` of the room loop (50 Hz, the datasheet noise) as a ROS bag; `first` gets the
 // laser's true pose at the first scan (the map frame's origin).
-bool writeRoomBag(const QString& path, double seconds, lidarmap::Pose2D* first) {
-  lidarmap::sim::SimulatedScanner scanner(lidarmap::sim::World::builtin("room"),
-                                          lidarmap::sim::RobotPath::builtinFor("room"));
-  const lidarmap::sim::BeamGeometry g;
-  lidarmap::io::Recording rec;
-  const auto n = static_cast<uint64_t>(seconds / g.scan_period) + 1;
-  for (uint64_t k = 0; k < n; ++k) {
-    lidarmap::sim::SimulatedScan s = scanner.scan(k, g);
-    if (k == 0) *first = s.truth;
-    lidarmap::io::RecordedScan r;
-    r.scan = std::move(s.scan);
-    r.scan.stamp += 1.7e9;
-    r.truth = s.truth;
-    r.odometry = s.odometry;
-    rec.scans.push_back(std::move(r));
-  }
-  return lidarmap::io::writeRosBag(rec, path.toStdString()).ok();
-}
 
 QAction* findAction(QWidget& w, const QString& text) {
   for (QAction* a : w.findChildren<QAction*>()) {

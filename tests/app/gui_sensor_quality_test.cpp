@@ -18,6 +18,7 @@
 #include "sensor_quality_panel.h"
 #include "sim/simulated_scanner.h"
 #include "test_support.h"
+#include "testing/sim_recording.h"
 #include "theme.h"
 
 using lidarmap::app::MainWindow;
@@ -32,24 +33,12 @@ constexpr double kSeconds = 10.0;      // 501 scans at 50 Hz
 
 // The simulated scanner standing 1.000 m in front of the wall, as a ROS bag.
 bool writeWallBag(const QString& path) {
-  lidarmap::sim::SimOptions o;
-  o.seed = 7;
-  o.noise.fixed_systematic = true;
-  o.noise.systematic = kSystematic;
-  lidarmap::sim::SimulatedScanner scanner(lidarmap::sim::World::builtin("wall"),
-                                          lidarmap::sim::RobotPath::builtinFor("wall"), o);
-  const lidarmap::sim::BeamGeometry g;
-  lidarmap::io::Recording rec;
-  const auto n = static_cast<uint64_t>(kSeconds / g.scan_period) + 1;
-  for (uint64_t k = 0; k < n; ++k) {
-    lidarmap::sim::SimulatedScan s = scanner.scan(k, g);
-    lidarmap::io::RecordedScan r;
-    r.scan = std::move(s.scan);
-    r.scan.stamp += 1.7e9;  // a host clock
-    r.truth = s.truth;
-    rec.scans.push_back(std::move(r));
-  }
-  return lidarmap::io::writeRosBag(rec, path.toStdString()).ok();
+  lidarmap::testing::SimRecordingOptions o;
+  o.odometry = false;
+  o.sim.seed = 7;
+  o.sim.noise.fixed_systematic = true;
+  o.sim.noise.systematic = kSystematic;
+  return lidarmap::testing::writeSimulatedBag(path.toStdString(), "wall", kSeconds, o);
 }
 
 std::vector<lidarmap::LaserScan> readScans(const QString& path) {
