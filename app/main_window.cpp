@@ -1,6 +1,7 @@
 #include "main_window.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDragEnterEvent>
@@ -332,6 +333,22 @@ void MainWindow::createMenus() {
   scan->addAction(band_action_);
   scan->addAction(fov_action_);
   scan->addAction(contour_action_);
+  {  // Point colour: plain / by range / by RSSI.
+    QMenu* colour = scan->addMenu(tr("Point C&olour"));
+    colour->setObjectName(QStringLiteral("scanColourMenu"));
+    auto* group = new QActionGroup(colour);
+    using Mode = widgets::ScanView::ColourMode;
+    for (const auto& [text, mode] : {std::pair{tr("&Plain"), Mode::Plain},
+                                     std::pair{tr("By &Range"), Mode::Range},
+                                     std::pair{tr("By R&SSI"), Mode::Rssi}}) {
+      QAction* a = colour->addAction(text);
+      a->setCheckable(true);
+      a->setChecked(scan_view_->colourMode() == mode);
+      group->addAction(a);
+      const Mode m = mode;
+      connect(a, &QAction::triggered, scan_view_, [this, m] { scan_view_->setColourMode(m); });
+    }
+  }
   view->addSeparator();  // the dock's and the toolbar's toggles are added when they exist
 
   // Tools > Compare Mappers: a window of its own, on the recording open (when one is).

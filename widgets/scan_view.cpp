@@ -1,6 +1,9 @@
 #include "scan_view.h"
 
 #include <QFontMetricsF>
+#include <QHelpEvent>
+#include <QLinearGradient>
+#include <QToolTip>
 #include <QLineF>
 #include <QMouseEvent>
 #include <QPainter>
@@ -10,7 +13,10 @@
 #include <QVector>
 #include <QWheelEvent>
 #include <algorithm>
+#include <array>
 #include <cmath>
+
+#include "detect/min_detectable_size.h"
 
 namespace lidarmap::widgets {
 
@@ -40,7 +46,27 @@ const QColor kText(0xd4, 0xda, 0xe3);
 const QColor kTextDim(0x8d, 0x97, 0xa5);
 const QColor kPanel(0x0b, 0x0d, 0x11, 190);
 
+const QColor kHoverBeam(0xff, 0xff, 0xff, 200);
+const QColor kHoverNoReturn(0xff, 0xff, 0xff, 90);
+
 double deg(double rad) { return rad * 180.0 / M_PI; }
+
+// Colour ramps, sampled at evenly spaced stops. Range: the upper three quarters of viridis
+// (its darkest quarter vanishes on the dark background). RSSI: the upper part of inferno.
+const std::array<QRgb, 5> kRangeRamp = {0x3b528b, 0x2c728e, 0x21918c, 0x5ec962, 0xfde725};
+const std::array<QRgb, 5> kRssiRamp = {0x8a226a, 0xbc3754, 0xed6925, 0xfbb61a, 0xfcffa4};
+
+QColor ramp(const std::array<QRgb, 5>& stops, double t) {
+  t = std::clamp(t, 0.0, 1.0) * (stops.size() - 1);
+  const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(t), stops.size() - 2);
+  const double f = t - k;
+  const QColor a(stops[k]), b(stops[k + 1]);
+  return QColor::fromRgbF(a.redF() + f * (b.redF() - a.redF()),
+                          a.greenF() + f * (b.greenF() - a.greenF()),
+                          a.blueF() + f * (b.blueF() - a.blueF()));
+}
+
+constexpr int kColourBins = 48;  // points are drawn in this many colour groups
 
 // A "nice" step (1, 2 or 5 times a power of ten) of at least `min_value`.
 double niceStep(double min_value) {
@@ -88,6 +114,7 @@ void ScanView::setScan(const LaserScan& scan) {
     const double wanted = fitScale();
     if (!fitted_ || wanted < scale_ || wanted > scale_ / 0.6) applyFit(wanted);
   }
+  if (hovering_) updateHover();
   update();
 }
 
@@ -96,6 +123,7 @@ void ScanView::clearScan() {
   scan_ = LaserScan();
   fitted_ = false;
   if (auto_fit_) applyFit(fitScale());
+  updateHover();
   update();
 }
 
@@ -126,6 +154,78 @@ void ScanView::setShowValidBand(bool on) {
 void ScanView::setShowContour(bool on) {
   show_contour_ = on;
   update();
+}
+
+void ScanView::setColourMode(ColourMode mode) {
+  colour_mode_ = mode;
+  update();
+}
+
+bool ScanView::rssiFallback() const {
+  return colour_mode_ == ColourMode::Rssi &&
+         (!has_scan_ || scan_.intensities.size() != scan_.ranges.size());
+}
+
+void ScanView::updateHover() {
+  HoverReadout h;
+  h.active = hovering_;
+  if (hovering_) {
+    const QPointF c = toRobot(hover_pos_);
+    h.cursor_x = c.x();
+    h.cursor_y = c.y();
+    h.cursor_range = std::hypot(c.x(), c.y());
+    const double bearing = std::atan2(c.y(), c.x());
+    h.cursor_bearing_deg = deg(bearing);
+    const double inc = has_scan_ ? std::abs(static_cast<double>(scan_.angle_increment)) : 0.0;
+    if (inc > 0.0) {
+      h.cursor_dmin_mm = 1000.0 * detect::minDetectableSizeAtRange(h.cursor_range, inc);
+      // Nearest beam by bearing; angles in the scan may run either way round.
+      const double step = scan_.angle_increment;
+      const double k = std::round((bearing - scan_.angle_min) / step);
+      if (k >= 0.0 && k < static_cast<double>(scan_.size())) {
+        const auto i = static_cast<std::size_t>(k);
+        const double a = scan_.angle(i);
+        if (std::abs(bearing - a) <= inc / 2.0 + 1e-9) {
+          h.on_beam = true;
+          h.beam = static_cast<int>(i);
+          h.angle_deg = deg(a);
+          if (scan_.valid(i)) {
+            h.has_return = true;
+            h.range = scan_.ranges[i];
+            h.x = h.range * std::cos(a);
+            h.y = h.range * std::sin(a);
+            h.dmin_mm = 1000.0 * detect::minDetectableSizeAtRange(h.range, inc);
+          }
+          if (scan_.intensities.size() == scan_.ranges.size()) {
+            h.has_rssi = true;
+            h.rssi = scan_.intensities[i];
+          }
+        }
+      }
+    }
+  }
+  hover_ = h;
+}
+
+bool ScanView::event(QEvent* e) {
+  if (e->type() == QEvent::ToolTip) {
+    auto* help = static_cast<QHelpEvent*>(e);
+    if (hover_.active && has_scan_) {
+      QToolTip::showText(
+          help->globalPos(),
+          tr("<b>Beam read-out</b><br>The beam nearest the cursor's bearing (within half a "
+             "step).<br>D<sub>min</sub>: the smallest object two neighbouring beams resolve, "
+             "\u221a(r\u2081\u00b2 + r\u2082\u00b2 \u2212 2 r\u2081 r\u2082 cos \u03b1), here "
+             "with r\u2081 = r\u2082 = r:<br>D<sub>min</sub> = 2 r sin(\u03b1/2), "
+             "\u03b1 = the scan's angular step (%1\u00b0).")
+              .arg(deg(std::abs(scan_.angle_increment)), 0, 'f', 3),
+          this);
+    } else {
+      QToolTip::hideText();
+    }
+    return true;
+  }
+  return QWidget::event(e);
 }
 
 QPointF ScanView::toWidget(double x, double y) const {
@@ -190,6 +290,7 @@ void ScanView::applyFit(double scale) {
   scale_ = scale;
   pan_ = QPointF();
   fitted_ = true;
+  if (hovering_) updateHover();
 }
 
 void ScanView::zoomAbout(const QPointF& pos, double factor) {
@@ -201,6 +302,7 @@ void ScanView::zoomAbout(const QPointF& pos, double factor) {
   const QPointF moved = toWidget(robot.x(), robot.y());
   pan_ += pos - moved;
   userTookOver();
+  if (hovering_) updateHover();
   update();
   emit viewChanged();
 }
@@ -243,6 +345,7 @@ void ScanView::mouseMoveEvent(QMouseEvent* event) {
       emit viewChanged();
     }
   }
+  updateHover();
   emit cursorMoved(toRobot(hover_pos_));
   update();
 }
@@ -268,6 +371,7 @@ void ScanView::mouseDoubleClickEvent(QMouseEvent* event) {
 
 void ScanView::leaveEvent(QEvent* event) {
   hovering_ = false;
+  updateHover();
   update();
   QWidget::leaveEvent(event);
 }
@@ -284,6 +388,7 @@ void ScanView::paintEvent(QPaintEvent*) {
   if (show_fov_) paintFieldOfView(p);
   if (has_scan_) paintScan(p);
   paintRobot(p);
+  if (has_scan_ && hover_.active) paintHover(p);
   paintOverlay(p);
 }
 
@@ -403,9 +508,18 @@ void ScanView::paintFieldOfView(QPainter& p) const {
 }
 
 void ScanView::paintScan(QPainter& p) const {
-  const QColor colour = stale_ ? kPointStale : kPoint;
-  QVector<QPointF> points;
-  points.reserve(static_cast<int>(scan_.size()));
+  const QColor plain = stale_ ? kPointStale : kPoint;
+  const bool coloured = !stale_ && (colour_mode_ == ColourMode::Range ||
+                                    (colour_mode_ == ColourMode::Rssi && !rssiFallback()));
+  float rssi_max = 0.0f;
+  if (coloured && colour_mode_ == ColourMode::Rssi) {
+    for (std::size_t i = 0; i < scan_.size(); ++i) {
+      if (scan_.valid(i)) rssi_max = std::max(rssi_max, scan_.intensities[i]);
+    }
+  }
+  // Points grouped by colour bin: one drawPoints call per bin.
+  std::array<QVector<QPointF>, kColourBins> bins;
+  const double lo = scan_.range_min, hi = scan_.range_max;
   QVector<QLineF> contour;
   bool have_prev = false;
   QPointF prev;
@@ -418,7 +532,14 @@ void ScanView::paintScan(QPainter& p) const {
     const float r = scan_.ranges[i];
     const double a = scan_.angle(i);
     const QPointF w = toWidget(r * std::cos(a), r * std::sin(a));
-    points.push_back(w);
+    int bin = 0;
+    if (coloured) {
+      const double t = colour_mode_ == ColourMode::Range
+                           ? (hi > lo ? (r - lo) / (hi - lo) : 0.0)
+                           : (rssi_max > 0.0f ? scan_.intensities[i] / rssi_max : 0.0);
+      bin = std::clamp(static_cast<int>(std::lround(t * (kColourBins - 1))), 0, kColourBins - 1);
+    }
+    bins[bin].push_back(w);
     // Neighbouring beams on one surface: a range jump of at most 5 cm plus 3 % (a wall seen at
     // 70 deg incidence); larger jumps are edges between objects and stay open.
     if (have_prev && std::abs(r - prev_r) < 0.05f + 0.03f * r) contour.push_back(QLineF(prev, w));
@@ -427,14 +548,138 @@ void ScanView::paintScan(QPainter& p) const {
     have_prev = true;
   }
   if (show_contour_ && !contour.isEmpty()) {
-    QColor c = colour;
-    c.setAlpha(90);
+    QColor c = coloured ? QColor(0xc8, 0xd0, 0xdc) : plain;
+    c.setAlpha(coloured ? 60 : 90);
     p.setPen(QPen(c, 1.2));
     p.drawLines(contour);
   }
   const double dot = std::clamp(scale_ * 0.03, 3.0, 5.0);  // ~3 cm, readable at any zoom
-  p.setPen(QPen(colour, dot, Qt::SolidLine, Qt::RoundCap));
-  p.drawPoints(points.constData(), points.size());
+  const auto& stops = colour_mode_ == ColourMode::Range ? kRangeRamp : kRssiRamp;
+  for (int b = 0; b < kColourBins; ++b) {
+    if (bins[b].isEmpty()) continue;
+    const QColor colour = coloured ? ramp(stops, b / double(kColourBins - 1)) : plain;
+    p.setPen(QPen(colour, dot, Qt::SolidLine, Qt::RoundCap));
+    p.drawPoints(bins[b].constData(), bins[b].size());
+  }
+}
+
+void ScanView::paintHover(QPainter& p) const {
+  const HoverReadout& h = hover_;
+  QFont f = font();
+  f.setPixelSize(12);
+  QFont bold = f;
+  bold.setBold(true);
+  const QFontMetricsF fm(f);
+  const double pad = 7.0;
+  const double line = fm.height() + 1.0;
+
+  // The beam: from the robot to its hit point, or dashed to the band's edge for no return.
+  QStringList lines;
+  QString title;
+  if (h.on_beam) {
+    const double a = h.angle_deg * M_PI / 180.0;
+    const QPointF o = toWidget(0, 0);
+    if (h.has_return) {
+      const QPointF hit = toWidget(h.x, h.y);
+      p.setPen(QPen(kHoverBeam, 1.4));
+      p.drawLine(o, hit);
+      p.setBrush(Qt::NoBrush);
+      p.drawEllipse(hit, 6.0, 6.0);
+    } else {
+      QPen pen(kHoverNoReturn, 1.2, Qt::DashLine);
+      p.setPen(pen);
+      p.drawLine(o, toWidget(rangeMax() * std::cos(a), rangeMax() * std::sin(a)));
+    }
+    title = tr("beam %1 \u00b7 %2").arg(h.beam).arg(signedDeg(h.angle_deg));
+    if (h.has_return) {
+      lines << tr("range %1 m").arg(h.range, 0, 'f', 3);
+      lines << tr("x %1 m   y %2 m").arg(h.x, 0, 'f', 3).arg(h.y, 0, 'f', 3);
+      if (h.has_rssi) lines << tr("RSSI %1").arg(h.rssi, 0, 'f', 0);
+      lines << tr("D_min %1 mm at %2 m").arg(h.dmin_mm, 0, 'f', 1).arg(h.range, 0, 'f', 2);
+    } else {
+      lines << tr("no return");
+      if (h.has_rssi) lines << tr("RSSI %1").arg(h.rssi, 0, 'f', 0);
+    }
+  } else {
+    title = tr("outside the field of view");
+  }
+  if (!h.has_return) {
+    lines << tr("D_min %1 mm at cursor %2 m")
+                 .arg(h.cursor_dmin_mm, 0, 'f', 1)
+                 .arg(h.cursor_range, 0, 'f', 2);
+  }
+  lines << tr("step %1\u00b0 \u00b7 2r\u00b7sin(\u03b1/2)")
+               .arg(deg(std::abs(scan_.angle_increment)), 0, 'f', 2);
+
+  double w = QFontMetricsF(bold).horizontalAdvance(title);
+  for (const QString& s : lines) w = std::max(w, fm.horizontalAdvance(s));
+  QRectF box(0, 0, w + 2 * pad, line * (lines.size() + 1) + pad);
+  // Below right of the cursor, flipped to stay inside the widget.
+  QPointF at = hover_pos_ + QPointF(16, 16);
+  if (at.x() + box.width() > width() - 4) at.setX(hover_pos_.x() - 16 - box.width());
+  if (at.y() + box.height() > height() - 4) at.setY(hover_pos_.y() - 16 - box.height());
+  at.setX(std::max(4.0, at.x()));
+  at.setY(std::max(4.0, at.y()));
+  box.moveTopLeft(at);
+  drawPanel(p, box);
+  p.setFont(bold);
+  p.setPen(kText);
+  p.drawText(QPointF(box.left() + pad, box.top() + pad / 2 + fm.ascent() + 1), title);
+  p.setFont(f);
+  for (int i = 0; i < lines.size(); ++i) {
+    p.setPen(i + 1 == lines.size() ? kTextDim : kText);
+    p.drawText(QPointF(box.left() + pad, box.top() + pad / 2 + fm.ascent() + 1 + line * (i + 1)),
+               lines[i]);
+  }
+}
+
+void ScanView::paintLegend(QPainter& p, double top) const {
+  if (colour_mode_ == ColourMode::Plain) return;
+  QFont f = font();
+  f.setPixelSize(11);
+  p.setFont(f);
+  const QFontMetricsF fm(f);
+  const double pad = 8.0;
+  if (rssiFallback()) {
+    const QString text = tr("RSSI: no intensities in this scan \u2014 plain colour");
+    const double tw = fm.horizontalAdvance(text);
+    const QRectF box(width() - pad - tw - 2 * pad, top, tw + 2 * pad, fm.height() + pad);
+    drawPanel(p, box);
+    p.setPen(kTextDim);
+    p.drawText(box, Qt::AlignCenter, text);
+    return;
+  }
+  const bool range = colour_mode_ == ColourMode::Range;
+  QString lo_text, hi_text;
+  const QString title = range ? tr("range") : tr("RSSI");
+  if (range) {
+    lo_text = QStringLiteral("%1 m").arg(scan_.range_min, 0, 'f', 1);
+    hi_text = QStringLiteral("%1 m").arg(scan_.range_max, 0, 'f', 0);
+  } else {
+    float mx = 0.0f;
+    for (std::size_t i = 0; i < scan_.size(); ++i) {
+      if (scan_.valid(i)) mx = std::max(mx, scan_.intensities[i]);
+    }
+    lo_text = QStringLiteral("0");
+    hi_text = QString::number(mx, 'f', 0);
+  }
+  const double bar_w = 150.0, bar_h = 8.0;
+  const double bw = bar_w + 2 * pad;
+  const QRectF box(width() - pad - bw, top, bw, 2 * fm.height() + bar_h + pad + 4);
+  drawPanel(p, box);
+  p.setPen(kTextDim);
+  p.drawText(QRectF(box.left() + pad, box.top() + 3, bar_w, fm.height()), Qt::AlignLeft, title);
+  const QRectF bar(box.left() + pad, box.top() + 4 + fm.height(), bar_w, bar_h);
+  QLinearGradient g(bar.topLeft(), bar.topRight());
+  const auto& stops = range ? kRangeRamp : kRssiRamp;
+  for (std::size_t k = 0; k < stops.size(); ++k) g.setColorAt(k / double(stops.size() - 1), QColor(stops[k]));
+  p.setPen(Qt::NoPen);
+  p.setBrush(g);
+  p.drawRect(bar);
+  p.setPen(kTextDim);
+  const QRectF labels(bar.left(), bar.bottom() + 1, bar_w, fm.height());
+  p.drawText(labels, Qt::AlignLeft, lo_text);
+  p.drawText(labels, Qt::AlignRight, hi_text);
 }
 
 void ScanView::paintRobot(QPainter& p) const {
@@ -519,6 +764,8 @@ void ScanView::paintOverlay(QPainter& p) const {
     drawPanel(p, box);
     p.setPen(kTextDim);
     p.drawText(box, Qt::AlignCenter, text);
+    if (has_scan_) paintLegend(p, box.bottom() + 6);
+    p.setFont(f);
   }
 
   // Bottom right: a scale bar.

@@ -22,6 +22,36 @@ class ScanView : public QWidget {
   Q_OBJECT
 
  public:
+  // How the scan's points are coloured.
+  enum class ColourMode {
+    Plain,  // one colour
+    Range,  // a perceptual ramp (dark blue -> yellow) over the valid band, range_min..range_max
+    Rssi,   // an intensity ramp over 0..the scan's highest RSSI; plain when there is none
+  };
+
+  // What the cursor is over, computed from the current scan on each mouse move (no allocation).
+  // The beam is the one nearest the cursor's bearing, within half an angular step; outside the
+  // field of view there is none. D_min uses r1 = r2 = r: D_min = 2·r·sin(α/2), α = the scan's
+  // angular increment (detect::minDetectableSizeAtRange).
+  struct HoverReadout {
+    bool active = false;      // the cursor is over the widget
+    double cursor_x = 0.0;    // cursor, robot frame, m
+    double cursor_y = 0.0;
+    double cursor_range = 0.0;        // m
+    double cursor_bearing_deg = 0.0;  // robot frame
+    double cursor_dmin_mm = 0.0;      // D_min at the cursor's own range (0 without a scan)
+    bool on_beam = false;             // a beam lies within half a step of the cursor's bearing
+    int beam = -1;                    // its index
+    double angle_deg = 0.0;           // its angle, robot frame
+    bool has_return = false;          // its range is valid (inside the band)
+    double range = 0.0;               // m, its measured range (when has_return)
+    double x = 0.0;                   // its hit point, robot frame, m (when has_return)
+    double y = 0.0;
+    bool has_rssi = false;
+    double rssi = 0.0;
+    double dmin_mm = 0.0;             // D_min at the beam's range (when has_return)
+  };
+
   explicit ScanView(QWidget* parent = nullptr);
 
   // Shows `scan` and schedules one repaint.
@@ -45,6 +75,13 @@ class ScanView : public QWidget {
   bool showFieldOfView() const { return show_fov_; }
   bool showValidBand() const { return show_band_; }
   bool showContour() const { return show_contour_; }
+
+  void setColourMode(ColourMode mode);
+  ColourMode colourMode() const { return colour_mode_; }
+  // RSSI colouring was asked for but the scan carries no intensities: drawn plain, and the
+  // legend says so.
+  bool rssiFallback() const;
+  const HoverReadout& hoverReadout() const { return hover_; }
 
   double pixelsPerMetre() const { return scale_; }
   bool autoFit() const { return auto_fit_; }
@@ -76,6 +113,7 @@ class ScanView : public QWidget {
   void mouseReleaseEvent(QMouseEvent* event) override;
   void mouseDoubleClickEvent(QMouseEvent* event) override;
   void leaveEvent(QEvent* event) override;
+  bool event(QEvent* event) override;  // the read-out's tooltip (the D_min formula)
 
  private:
   double fitScale() const;  // px/m that shows all valid points with the robot at the centre
@@ -94,6 +132,9 @@ class ScanView : public QWidget {
   void paintScan(QPainter& p) const;
   void paintRobot(QPainter& p) const;
   void paintOverlay(QPainter& p) const;
+  void paintLegend(QPainter& p, double top) const;
+  void paintHover(QPainter& p) const;
+  void updateHover();
 
   LaserScan scan_;
   bool has_scan_ = false;
@@ -106,6 +147,8 @@ class ScanView : public QWidget {
   bool show_fov_ = true;
   bool show_band_ = true;
   bool show_contour_ = true;
+  ColourMode colour_mode_ = ColourMode::Plain;
+  HoverReadout hover_;
 
   double scale_ = 20.0;  // pixels per metre
   QPointF pan_;          // widget offset of the robot from the widget's centre, px

@@ -24,6 +24,21 @@ class PaintCounter : public QObject {
 
 bool isScanGreen(QRgb c) { return qGreen(c) > 150 && qGreen(c) > qRed(c) + 60; }
 
+// An LMS100-shaped scan with no returns except `beam` at `range`.
+LaserScan oneBeamScan(std::size_t beam, float range) {
+  LaserScan s = lidarmap::testing::circleScan(0.0f);
+  s.ranges[beam] = range;
+  return s;
+}
+
+constexpr double kDeg = M_PI / 180.0;
+
+// Two pixels of one colour, allowing for antialiasing at a dot's fractional centre.
+bool sameColour(QRgb a, QRgb b) {
+  return std::abs(qRed(a) - qRed(b)) < 16 && std::abs(qGreen(a) - qGreen(b)) < 16 &&
+         std::abs(qBlue(a) - qBlue(b)) < 16;
+}
+
 }  // namespace
 
 class GuiScanViewTest : public QObject {
@@ -124,6 +139,147 @@ class GuiScanViewTest : public QObject {
     // No new data, no repaint.
     QTest::qWait(100);
     QCOMPARE(counter.paints, 1);
+  }
+
+  void hoverReadsOutTheBeamUnderTheCursor() {
+    ScanView v;
+    v.resize(700, 600);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    const std::size_t beam = 300;  // -135 + 300 * 0.5 = +15 deg
+    const float range = 4.0f;
+    LaserScan s = oneBeamScan(beam, range);
+    s.intensities.assign(s.size(), 0.0f);
+    s.intensities[beam] = 180.0f;
+    v.setScan(s);
+    const double a = s.angle(beam);
+    QVERIFY(std::abs(a - 15.0 * kDeg) < 1e-5);
+    // The hit point on screen; a pixel is well under half a step (17 mm at 4 m) there.
+    QVERIFY(0.5 * 0.0175 * range * v.pixelsPerMetre() > 1.0);
+    const QPoint at = v.toWidget(range * std::cos(a), range * std::sin(a)).toPoint();
+    QTest::mouseMove(&v, at);
+    const ScanView::HoverReadout& h = v.hoverReadout();
+    QVERIFY(h.active);
+    QVERIFY(h.on_beam);
+    QCOMPARE(h.beam, int(beam));
+    QVERIFY2(std::abs(h.angle_deg - 15.0) < 1e-4, qPrintable(QString::number(h.angle_deg)));
+    QVERIFY(h.has_return);
+    QCOMPARE(h.range, double(range));
+    QVERIFY(std::abs(h.x - range * std::cos(a)) < 1e-9);
+    QVERIFY(std::abs(h.y - range * std::sin(a)) < 1e-9);
+    QVERIFY(h.has_rssi);
+    QCOMPARE(h.rssi, 180.0);
+    // r1 = r2 = 4 m, alpha = 0.5 deg: D_min = 2 * 4 * sin(0.25 deg) = 34.9 mm.
+    const double dmin = 2.0 * 4000.0 * std::sin(0.25 * kDeg);
+    QVERIFY2(std::abs(h.dmin_mm - dmin) < 1e-3, qPrintable(QString::number(h.dmin_mm)));
+    QVERIFY(std::abs(h.dmin_mm - 34.9) < 0.05);
+    // The cursor's own range and D_min there follow the cursor, not the beam.
+    QVERIFY(std::abs(h.cursor_range - range) < 1.5 / v.pixelsPerMetre());
+    const QImage hover_img = v.grab().toImage();
+    QVERIFY(hover_img.save(lidarmap::testing::screenshotPath(QStringLiteral("scan_view_hover.png"))));
+
+    // A neighbouring beam with no return: its index, no range, D_min at the cursor's range.
+    const double a2 = s.angle(beam + 2);
+    const QPoint at2 = v.toWidget(3.0 * std::cos(a2), 3.0 * std::sin(a2)).toPoint();
+    QTest::mouseMove(&v, at2);
+    QVERIFY(v.hoverReadout().on_beam);
+    QCOMPARE(v.hoverReadout().beam, int(beam + 2));
+    QVERIFY(!v.hoverReadout().has_return);
+    const double cr = v.hoverReadout().cursor_range;
+    QVERIFY(std::abs(cr - 3.0) < 1.5 / v.pixelsPerMetre());
+    QVERIFY(std::abs(v.hoverReadout().cursor_dmin_mm - 2000.0 * cr * std::sin(0.25 * kDeg)) < 1e-6);
+    QVERIFY(v.grab().toImage().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("scan_view_hover_no_return.png"))));
+
+    // Straight behind the robot: outside the -135..+135 deg field of view, no beam.
+    QTest::mouseMove(&v, v.toWidget(-2.0, 0.0).toPoint());
+    QVERIFY(v.hoverReadout().active);
+    QVERIFY(!v.hoverReadout().on_beam);
+    QCOMPARE(v.hoverReadout().beam, -1);
+    QVERIFY(std::abs(v.hoverReadout().cursor_dmin_mm - 2000.0 * 2.0 * std::sin(0.25 * kDeg)) < 0.2);
+
+    // Just inside the edge (-135 deg plus 0.1 deg) is beam 0; a step outside is none.
+    const double edge = s.angle_min;
+    QTest::mouseMove(&v, v.toWidget(3.0 * std::cos(edge + 0.1 * kDeg),
+                                    3.0 * std::sin(edge + 0.1 * kDeg)).toPoint());
+    QCOMPARE(v.hoverReadout().beam, 0);
+    QTest::mouseMove(&v, v.toWidget(3.0 * std::cos(edge - 1.0 * kDeg),
+                                    3.0 * std::sin(edge - 1.0 * kDeg)).toPoint());
+    QCOMPARE(v.hoverReadout().beam, -1);
+  }
+
+  void colourModes() {
+    ScanView v;
+    v.resize(700, 600);
+    v.setShowContour(false);
+    LaserScan s = lidarmap::testing::circleScan(0.0f);
+    const std::size_t near_beam = 340, far_beam = 110;  // +35 deg, -80 deg (clear of the panels)
+    s.ranges[near_beam] = 1.0f;
+    s.ranges[far_beam] = 15.0f;
+    v.setScan(s);
+    const auto at = [&](std::size_t i) {
+      return v.toWidget(s.ranges[i] * std::cos(s.angle(i)), s.ranges[i] * std::sin(s.angle(i)))
+          .toPoint();
+    };
+    QCOMPARE(v.colourMode(), ScanView::ColourMode::Plain);
+    QImage img = v.grab().toImage();
+    QVERIFY(sameColour(img.pixel(at(near_beam)), img.pixel(at(far_beam))));  // one colour
+    QVERIFY(isScanGreen(img.pixel(at(near_beam))));
+
+    v.setColourMode(ScanView::ColourMode::Range);
+    img = v.grab().toImage();
+    const QColor cn(img.pixel(at(near_beam))), cf(img.pixel(at(far_beam)));
+    QVERIFY2(!sameColour(cn.rgb(), cf.rgb()), qPrintable(cn.name() + QLatin1Char(' ') + cf.name()));
+    // The ramp runs dark blue (near) to yellow (far): the far point is brighter.
+    QVERIFY2(cf.lightness() > cn.lightness() + 30, qPrintable(cn.name() + QLatin1Char(' ') + cf.name()));
+    QVERIFY(!v.rssiFallback());
+
+    // RSSI without intensities: reported, and drawn plain.
+    v.setColourMode(ScanView::ColourMode::Rssi);
+    QVERIFY(v.rssiFallback());
+    img = v.grab().toImage();
+    QVERIFY(isScanGreen(img.pixel(at(near_beam))));
+    QVERIFY(sameColour(img.pixel(at(near_beam)), img.pixel(at(far_beam))));
+    QVERIFY(img.save(lidarmap::testing::screenshotPath(QStringLiteral("scan_view_rssi_fallback.png"))));
+
+    // With intensities: the strong return differs from the weak one.
+    s.intensities.assign(s.size(), 0.0f);
+    s.intensities[near_beam] = 20.0f;
+    s.intensities[far_beam] = 250.0f;
+    v.setScan(s);
+    QVERIFY(!v.rssiFallback());
+    img = v.grab().toImage();
+    QVERIFY(!sameColour(img.pixel(at(near_beam)), img.pixel(at(far_beam))));
+    QVERIFY(!isScanGreen(img.pixel(at(near_beam))));
+  }
+
+  void colourModeScreenshots() {
+    // A room-like scan: walls at varying range, RSSI falling with range.
+    LaserScan s = lidarmap::testing::circleScan(0.0f);
+    s.intensities.assign(s.size(), 0.0f);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const double a = s.angle(i);
+      // A 10 x 6 m room, the robot 3 m from the back wall and 2 m from the right wall.
+      const double c = std::cos(a), sn = std::sin(a);
+      double r = 1e9;
+      if (c > 1e-9) r = std::min(r, 7.0 / c);
+      if (c < -1e-9) r = std::min(r, -3.0 / c);
+      if (sn > 1e-9) r = std::min(r, 4.0 / sn);
+      if (sn < -1e-9) r = std::min(r, -2.0 / sn);
+      s.ranges[i] = static_cast<float>(r);
+      s.intensities[i] = static_cast<float>(250.0 / (1.0 + 0.15 * r) + 20.0 * std::sin(7.0 * a));
+    }
+    ScanView v;
+    v.resize(800, 600);
+    v.setScan(s);
+    const std::pair<ScanView::ColourMode, const char*> modes[] = {
+        {ScanView::ColourMode::Plain, "scan_view_plain.png"},
+        {ScanView::ColourMode::Range, "scan_view_range.png"},
+        {ScanView::ColourMode::Rssi, "scan_view_rssi.png"}};
+    for (const auto& [mode, file] : modes) {
+      v.setColourMode(mode);
+      QVERIFY(v.grab().toImage().save(lidarmap::testing::screenshotPath(QLatin1String(file))));
+    }
   }
 
   void staleScanIsKept() {
