@@ -66,8 +66,6 @@ QColor ramp(const std::array<QRgb, 5>& stops, double t) {
                           a.blueF() + f * (b.blueF() - a.blueF()));
 }
 
-constexpr int kColourBins = 48;  // points are drawn in this many colour groups
-
 // A "nice" step (1, 2 or 5 times a power of ten) of at least `min_value`.
 double niceStep(double min_value) {
   const double p = std::pow(10.0, std::floor(std::log10(std::max(min_value, 1e-6))));
@@ -518,9 +516,11 @@ void ScanView::paintScan(QPainter& p) const {
     }
   }
   // Points grouped by colour bin: one drawPoints call per bin.
-  std::array<QVector<QPointF>, kColourBins> bins;
+  auto& bins = bins_;
+  for (auto& b : bins) b.clear();  // keeps the capacity (Qt >= 5.7)
   const double lo = scan_.range_min, hi = scan_.range_max;
-  QVector<QLineF> contour;
+  auto& contour = contour_;
+  contour.clear();
   bool have_prev = false;
   QPointF prev;
   float prev_r = 0.0f;

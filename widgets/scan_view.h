@@ -1,8 +1,11 @@
 #pragma once
 
 #include <QPointF>
+#include <QLineF>
 #include <QString>
+#include <QVector>
 #include <QWidget>
+#include <array>
 #include <cstdint>
 
 #include "scan/laser_scan.h"
@@ -149,6 +152,10 @@ class ScanView : public QWidget {
   bool show_contour_ = true;
   ColourMode colour_mode_ = ColourMode::Plain;
   HoverReadout hover_;
+  // Paint buffers, kept between paints so a repaint (e.g. per mouse move) does not allocate.
+  static constexpr int kColourBins = 48;  // points are drawn in this many colour groups
+  mutable std::array<QVector<QPointF>, kColourBins> bins_;
+  mutable QVector<QLineF> contour_;
 
   double scale_ = 20.0;  // pixels per metre
   QPointF pan_;          // widget offset of the robot from the widget's centre, px

@@ -1,6 +1,9 @@
 // ScanView: the robot-frame geometry on screen, fitting, interaction and repaint coalescing.
 
+#include <QElapsedTimer>
 #include <QImage>
+#include <QPixmap>
+#include <cstdio>
 #include <QWheelEvent>
 #include <QtTest>
 
@@ -280,6 +283,36 @@ class GuiScanViewTest : public QObject {
       v.setColourMode(mode);
       QVERIFY(v.grab().toImage().save(lidarmap::testing::screenshotPath(QLatin1String(file))));
     }
+  }
+
+  void printsHoverAndRepaintTimes() {
+    // Figures, not limits: the read-out per mouse move and a full repaint with the label.
+    ScanView v;
+    v.resize(900, 700);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    LaserScan s = lidarmap::testing::circleScan(6.0f);
+    s.intensities.assign(s.size(), 100.0f);
+    v.setScan(s);
+    v.setColourMode(ScanView::ColourMode::Range);
+    const int moves = 2000;
+    QElapsedTimer t;
+    t.start();
+    for (int k = 0; k < moves; ++k) {
+      const QPointF at(200 + k % 500, 150 + (k / 500) * 40);
+      QMouseEvent move(QEvent::MouseMove, at, v.mapToGlobal(at.toPoint()), Qt::NoButton,
+                       Qt::NoButton, Qt::NoModifier);
+      QApplication::sendEvent(&v, &move);
+    }
+    const double move_us = t.nsecsElapsed() / 1e3 / moves;
+    QVERIFY(v.hoverReadout().active);
+    const int paints = 50;
+    QPixmap pm(v.size());
+    t.restart();
+    for (int k = 0; k < paints; ++k) v.render(&pm);
+    const double paint_ms = t.nsecsElapsed() / 1e6 / paints;
+    std::printf("scan view, 541 beams, range colours, hover label: mouse move (event + read-out) "
+                "%.2f us, repaint %.2f ms\n", move_us, paint_ms);
   }
 
   void staleScanIsKept() {
