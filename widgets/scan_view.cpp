@@ -633,7 +633,7 @@ void ScanView::paintHover(QPainter& p) const {
   }
 }
 
-void ScanView::paintLegend(QPainter& p, double top) const {
+void ScanView::paintLegend(QPainter& p, double top, const QRectF& avoid) const {
   if (colour_mode_ == ColourMode::Plain) return;
   QFont f = font();
   f.setPixelSize(11);
@@ -643,7 +643,8 @@ void ScanView::paintLegend(QPainter& p, double top) const {
   if (rssiFallback()) {
     const QString text = tr("RSSI: no intensities in this scan \u2014 plain colour");
     const double tw = fm.horizontalAdvance(text);
-    const QRectF box(width() - pad - tw - 2 * pad, top, tw + 2 * pad, fm.height() + pad);
+    QRectF box(width() - pad - tw - 2 * pad, top, tw + 2 * pad, fm.height() + pad);
+    if (box.intersects(avoid)) box.moveTop(avoid.bottom() + 6);
     drawPanel(p, box);
     p.setPen(kTextDim);
     p.drawText(box, Qt::AlignCenter, text);
@@ -665,7 +666,8 @@ void ScanView::paintLegend(QPainter& p, double top) const {
   }
   const double bar_w = 150.0, bar_h = 8.0;
   const double bw = bar_w + 2 * pad;
-  const QRectF box(width() - pad - bw, top, bw, 2 * fm.height() + bar_h + pad + 4);
+  QRectF box(width() - pad - bw, top, bw, 2 * fm.height() + bar_h + pad + 4);
+  if (box.intersects(avoid)) box.moveTop(avoid.bottom() + 6);
   drawPanel(p, box);
   p.setPen(kTextDim);
   p.drawText(QRectF(box.left() + pad, box.top() + 3, bar_w, fm.height()), Qt::AlignLeft, title);
@@ -764,7 +766,7 @@ void ScanView::paintOverlay(QPainter& p) const {
     drawPanel(p, box);
     p.setPen(kTextDim);
     p.drawText(box, Qt::AlignCenter, text);
-    if (has_scan_) paintLegend(p, box.bottom() + 6);
+    if (has_scan_) paintLegend(p, box.bottom() + 6, info);
     p.setFont(f);
   }
 

@@ -135,7 +135,8 @@ class ScanView : public QWidget {
   void paintScan(QPainter& p) const;
   void paintRobot(QPainter& p) const;
   void paintOverlay(QPainter& p) const;
-  void paintLegend(QPainter& p, double top) const;
+  // Top right below `top`; below `avoid` (the info panel) when it would overlap it.
+  void paintLegend(QPainter& p, double top, const QRectF& avoid) const;
   void paintHover(QPainter& p) const;
   void updateHover();
 

@@ -7,6 +7,7 @@
 #include <QFileInfo>
 #include <QImage>
 #include <QLabel>
+#include <QMenu>
 #include <QtTest>
 #include <cmath>
 
@@ -46,6 +47,18 @@ class GuiMainWindowTest : public QObject {
     QVERIFY2(view->scan().validCount() > 100,
              qPrintable(QString::number(view->scan().validCount())));
     QVERIFY(!view->isStale());
+
+    // View > Live Scan > Point Colour picks the scan view's colour mode.
+    auto* colour_menu = w.findChild<QMenu*>(QStringLiteral("scanColourMenu"));
+    QVERIFY(colour_menu);
+    QCOMPARE(colour_menu->actions().size(), 3);
+    QVERIFY(colour_menu->actions()[0]->isChecked());
+    colour_menu->actions()[1]->trigger();
+    QCOMPARE(view->colourMode(), lidarmap::widgets::ScanView::ColourMode::Range);
+    colour_menu->actions()[2]->trigger();
+    QCOMPARE(view->colourMode(), lidarmap::widgets::ScanView::ColourMode::Rssi);
+    QCOMPARE(view->rssiFallback(), view->scan().intensities.size() != view->scan().size());
+    colour_menu->actions()[1]->trigger();
 
     // The status bar shows the rate once a second's worth has arrived (the emulator runs at
     // 50 Hz; the window must not show more updates than the worker's limit).
