@@ -2,14 +2,14 @@
 
 #include <QFontMetricsF>
 #include <QHelpEvent>
-#include <QLinearGradient>
-#include <QToolTip>
 #include <QLineF>
+#include <QLinearGradient>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
 #include <QRadialGradient>
 #include <QResizeEvent>
+#include <QToolTip>
 #include <QVector>
 #include <QWheelEvent>
 #include <algorithm>
@@ -179,11 +179,13 @@ void ScanView::updateHover() {
       h.cursor_dmin_mm = 1000.0 * detect::minDetectableSizeAtRange(h.cursor_range, inc);
       // Nearest beam by bearing; angles in the scan may run either way round.
       const double step = scan_.angle_increment;
-      const double k = std::round((bearing - scan_.angle_min) / step);
-      if (k >= 0.0 && k < static_cast<double>(scan_.size())) {
+      // atan2 gives -180..180 deg; a scan may run e.g. 0..360 deg, so try a turn either way.
+      for (const double b : {bearing, bearing + 2.0 * M_PI, bearing - 2.0 * M_PI}) {
+        const double k = std::round((b - scan_.angle_min) / step);
+        if (k < 0.0 || k >= static_cast<double>(scan_.size())) continue;
         const auto i = static_cast<std::size_t>(k);
         const double a = scan_.angle(i);
-        if (std::abs(bearing - a) <= inc / 2.0 + 1e-9) {
+        if (std::abs(b - a) <= inc / 2.0 + 1e-6) {
           h.on_beam = true;
           h.beam = static_cast<int>(i);
           h.angle_deg = deg(a);
@@ -198,6 +200,7 @@ void ScanView::updateHover() {
             h.has_rssi = true;
             h.rssi = scan_.intensities[i];
           }
+          break;
         }
       }
     }
@@ -674,7 +677,8 @@ void ScanView::paintLegend(QPainter& p, double top, const QRectF& avoid) const {
   const QRectF bar(box.left() + pad, box.top() + 4 + fm.height(), bar_w, bar_h);
   QLinearGradient g(bar.topLeft(), bar.topRight());
   const auto& stops = range ? kRangeRamp : kRssiRamp;
-  for (std::size_t k = 0; k < stops.size(); ++k) g.setColorAt(k / double(stops.size() - 1), QColor(stops[k]));
+  for (std::size_t k = 0; k < stops.size(); ++k)
+    g.setColorAt(k / double(stops.size() - 1), QColor(stops[k]));
   p.setPen(Qt::NoPen);
   p.setBrush(g);
   p.drawRect(bar);

@@ -1,7 +1,7 @@
 #pragma once
 
-#include <QPointF>
 #include <QLineF>
+#include <QPointF>
 #include <QString>
 #include <QVector>
 #include <QWidget>
@@ -37,8 +37,8 @@ class ScanView : public QWidget {
   // field of view there is none. D_min uses r1 = r2 = r: D_min = 2·r·sin(α/2), α = the scan's
   // angular increment (detect::minDetectableSizeAtRange).
   struct HoverReadout {
-    bool active = false;      // the cursor is over the widget
-    double cursor_x = 0.0;    // cursor, robot frame, m
+    bool active = false;    // the cursor is over the widget
+    double cursor_x = 0.0;  // cursor, robot frame, m
     double cursor_y = 0.0;
     double cursor_range = 0.0;        // m
     double cursor_bearing_deg = 0.0;  // robot frame
@@ -52,7 +52,7 @@ class ScanView : public QWidget {
     double y = 0.0;
     bool has_rssi = false;
     double rssi = 0.0;
-    double dmin_mm = 0.0;             // D_min at the beam's range (when has_return)
+    double dmin_mm = 0.0;  // D_min at the beam's range (when has_return)
   };
 
   explicit ScanView(QWidget* parent = nullptr);

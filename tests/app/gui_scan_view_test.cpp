@@ -3,9 +3,9 @@
 #include <QElapsedTimer>
 #include <QImage>
 #include <QPixmap>
-#include <cstdio>
 #include <QWheelEvent>
 #include <QtTest>
+#include <cstdio>
 
 #include "scan_view.h"
 #include "test_support.h"
@@ -179,7 +179,8 @@ class GuiScanViewTest : public QObject {
     // The cursor's own range and D_min there follow the cursor, not the beam.
     QVERIFY(std::abs(h.cursor_range - range) < 1.5 / v.pixelsPerMetre());
     const QImage hover_img = v.grab().toImage();
-    QVERIFY(hover_img.save(lidarmap::testing::screenshotPath(QStringLiteral("scan_view_hover.png"))));
+    QVERIFY(
+        hover_img.save(lidarmap::testing::screenshotPath(QStringLiteral("scan_view_hover.png"))));
 
     // A neighbouring beam with no return: its index, no range, D_min at the cursor's range.
     const double a2 = s.angle(beam + 2);
@@ -203,12 +204,30 @@ class GuiScanViewTest : public QObject {
 
     // Just inside the edge (-135 deg plus 0.1 deg) is beam 0; a step outside is none.
     const double edge = s.angle_min;
-    QTest::mouseMove(&v, v.toWidget(3.0 * std::cos(edge + 0.1 * kDeg),
-                                    3.0 * std::sin(edge + 0.1 * kDeg)).toPoint());
+    QTest::mouseMove(
+        &v,
+        v.toWidget(3.0 * std::cos(edge + 0.1 * kDeg), 3.0 * std::sin(edge + 0.1 * kDeg)).toPoint());
     QCOMPARE(v.hoverReadout().beam, 0);
-    QTest::mouseMove(&v, v.toWidget(3.0 * std::cos(edge - 1.0 * kDeg),
-                                    3.0 * std::sin(edge - 1.0 * kDeg)).toPoint());
+    QTest::mouseMove(
+        &v,
+        v.toWidget(3.0 * std::cos(edge - 1.0 * kDeg), 3.0 * std::sin(edge - 1.0 * kDeg)).toPoint());
     QCOMPARE(v.hoverReadout().beam, -1);
+  }
+
+  void hoverFindsBeamsOfAScanRunningPast180Degrees() {
+    ScanView v;
+    v.resize(600, 600);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    LaserScan s;  // a 360-beam scanner, 0..359 deg
+    s.angle_min = 0.0f;
+    s.angle_increment = static_cast<float>(1.0 * kDeg);
+    s.ranges.assign(360, 3.0f);
+    v.setScan(s);
+    QTest::mouseMove(&v, v.toWidget(0.0, -2.0).toPoint());  // straight right: -90 = 270 deg
+    QVERIFY(v.hoverReadout().on_beam);
+    QCOMPARE(v.hoverReadout().beam, 270);
+    QVERIFY(std::abs(v.hoverReadout().y + 3.0) < 1e-5);
   }
 
   void colourModes() {
@@ -234,7 +253,8 @@ class GuiScanViewTest : public QObject {
     const QColor cn(img.pixel(at(near_beam))), cf(img.pixel(at(far_beam)));
     QVERIFY2(!sameColour(cn.rgb(), cf.rgb()), qPrintable(cn.name() + QLatin1Char(' ') + cf.name()));
     // The ramp runs dark blue (near) to yellow (far): the far point is brighter.
-    QVERIFY2(cf.lightness() > cn.lightness() + 30, qPrintable(cn.name() + QLatin1Char(' ') + cf.name()));
+    QVERIFY2(cf.lightness() > cn.lightness() + 30,
+             qPrintable(cn.name() + QLatin1Char(' ') + cf.name()));
     QVERIFY(!v.rssiFallback());
 
     // RSSI without intensities: reported, and drawn plain.
@@ -243,7 +263,8 @@ class GuiScanViewTest : public QObject {
     img = v.grab().toImage();
     QVERIFY(isScanGreen(img.pixel(at(near_beam))));
     QVERIFY(sameColour(img.pixel(at(near_beam)), img.pixel(at(far_beam))));
-    QVERIFY(img.save(lidarmap::testing::screenshotPath(QStringLiteral("scan_view_rssi_fallback.png"))));
+    QVERIFY(
+        img.save(lidarmap::testing::screenshotPath(QStringLiteral("scan_view_rssi_fallback.png"))));
 
     // With intensities: the strong return differs from the weak one.
     s.intensities.assign(s.size(), 0.0f);
@@ -311,8 +332,10 @@ class GuiScanViewTest : public QObject {
     t.restart();
     for (int k = 0; k < paints; ++k) v.render(&pm);
     const double paint_ms = t.nsecsElapsed() / 1e6 / paints;
-    std::printf("scan view, 541 beams, range colours, hover label: mouse move (event + read-out) "
-                "%.2f us, repaint %.2f ms\n", move_us, paint_ms);
+    std::printf(
+        "scan view, 541 beams, range colours, hover label: mouse move (event + read-out) "
+        "%.2f us, repaint %.2f ms\n",
+        move_us, paint_ms);
   }
 
   void staleScanIsKept() {
