@@ -44,7 +44,6 @@
 #include "scan_view.h"
 #include "sensor_quality_panel.h"
 #include "replay_controls.h"
-#include "scan_view.h"
 #include "sensor_panel.h"
 #include "sim/world.h"
 #include "theme.h"
