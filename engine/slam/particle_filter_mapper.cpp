@@ -11,6 +11,12 @@
 namespace lidarmap::slam {
 namespace {
 
+// Scale of the motion prior in the Gauss-Newton match against the scan's sum of squared
+// occupancy residuals (up to 1 per beam): 1 / sigma^2 (100 per m^2 for a 1-m update's 0.1-m
+// sigma) is weak against hundreds of beams on walls, so the odometry decides only where the scan
+// is degenerate. 0.1 to 10 gave the same errors within ~2 mm on tests/bench/slam_accuracy_all.sh.
+constexpr double kPriorGain = 1.0;
+
 uint64_t splitmix64(uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -59,7 +65,17 @@ RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams
                                            const Pose2D& start, const Pose2D& from,
                                            const Pose2D& delta) const {
   RbpfProposal p;
-  p.matched = matcher_.optimize(map, beams, start, &p.score);
+  // Hector's Gauss-Newton match from the start, with the motion model's prediction as its prior
+  // (weighted by kPriorGain / sigma^2 of the increment's noise, sigmas floored so that a
+  // standing robot is not pinned): the map decides where it has structure, the odometry where it
+  // has none (a corridor's length).
+  double sxy, sth;
+  motion_.sigmas(delta, sxy, sth);
+  sxy = std::max(sxy, 0.02);
+  sth = std::max(sth, 0.02);
+  p.matched = matcher_.gaussNewton(map, beams, start, from.compose(delta),
+                                   kPriorGain / (sxy * sxy), kPriorGain / (sth * sth));
+  p.score = matcher_.score(map, beams, p.matched);
   // Sample a grid of poses around the mode (in the map frame's x, y).
   const int nl =
       static_cast<int>(std::floor(options_.llsamplerange / options_.llsamplestep + 1e-9));
@@ -95,8 +111,11 @@ RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams
     const Eigen::Vector3d d = offsets[k] - mean;
     cov += std::exp(logs[k] - lmax) / sum * d * d.transpose();
   }
-  p.mean = {p.matched.x + mean.x(), p.matched.y + mean.y(),
-            normalizeAngle(p.matched.theta + mean.z())};
+  // The Gaussian is centred on the match itself: the samples' weighted mean follows the kernel
+  // likelihood's piecewise (cell-aligned) optimum, which is biased by millimetres against the
+  // smooth match, and that bias accumulated along the trajectory (20-s errors 30 vs 15 mm on
+  // the lab run with slip 0.1).
+  p.mean = p.matched;
   p.covariance = cov;
   p.log_normaliser = lmax + std::log(sum);
   return p;
@@ -177,7 +196,10 @@ void ParticleFilterMapper::filterUpdate(const LaserScan& scan, const Pose2D& odo
                       options_.ogain;
       return;
     }
-    // Draw from N(mean, covariance); a tiny floor keeps the Cholesky factor defined.
+    // Draw from N(mean, covariance); a tiny floor keeps the Cholesky factor defined. (Taking the
+    // mode itself, as gmapping's code does, was ~3 mm more accurate at 20 s on the simulated
+    // runs, but Gauss-Newton converges to the same mode from every start on one map, so the
+    // particles that share an ancestor would never differ and the seed would not matter.)
     Eigen::Matrix3d cov = prop.covariance;
     cov.diagonal() += Eigen::Vector3d(1e-8, 1e-8, 1e-8);
     const Eigen::Matrix3d L = cov.llt().matrixL();

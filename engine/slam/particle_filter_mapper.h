@@ -42,9 +42,9 @@ struct RbpfStats {
 
 // The improved proposal of one particle (Grisetti et al. 2007, eqs. 9-12).
 struct RbpfProposal {
-  Pose2D matched;               // the scan matcher's mode
-  double score = 0.0;           // its matching score
-  Pose2D mean;                  // mean of the Gaussian fitted to the sampled poses
+  Pose2D matched;               // the scan matcher's mode (Gauss-Newton)
+  double score = 0.0;           // its kernel matching score (RbpfScanMatcher::score)
+  Pose2D mean;                  // the proposal's mean: the mode itself
   Eigen::Matrix3d covariance;   // (x, y, theta) covariance, m^2 / rad^2
   double log_normaliser = 0.0;  // log sum over the samples of likelihood x motion prior
 };
@@ -52,10 +52,13 @@ struct RbpfProposal {
 // A gmapping-style Rao-Blackwellized particle filter mapper (Grisetti, Stachniss, Burgard,
 // "Improved techniques for grid mapping with Rao-Blackwellized particle filters", T-RO 2007):
 // each particle carries a pose, a weight, its own map and its history. Per filter update and per
-// particle: draw from the motion model, hill-climb the scan onto the particle's map from that
-// sample or from the odometry prediction, whichever scores better (the prediction rescues a
-// sample drawn outside the matcher's basin; Grisetti's paper matches from it), sample poses around the mode, weight each by the observation likelihood and the motion prior,
-// fit a Gaussian and draw the new pose from it; the particle's weight grows by the normaliser.
+// particle: draw from the motion model, match the scan onto the particle's map (Hector's
+// Gauss-Newton on the interpolated occupancy, coarse to fine, the odometry prediction as prior)
+// from that sample or from the prediction, whichever scores better (the prediction rescues a
+// sample drawn outside the matcher's basin; Grisetti's paper matches from it), sample poses
+// around the mode, weight each by the observation likelihood and the motion prior, fit the
+// covariance of a Gaussian centred on the mode and draw the new pose from it; the particle's
+// weight grows by the normaliser (the samples' summed weight).
 // The weights are normalised and the particles resampled (systematic) only when
 // N_eff < resampleThreshold * N; then every particle's map integrates the scan. Updates happen
 // only after linearUpdate / angularUpdate (or temporalUpdate); between them particles follow the

@@ -1,7 +1,10 @@
 #include "slam/rbpf_scan_matcher.h"
 
 #include <algorithm>
+#include <Eigen/Dense>
 #include <cmath>
+
+#include "slam/scan_normals.h"
 
 namespace lidarmap::slam {
 
@@ -41,6 +44,7 @@ RbpfBeams RbpfScanMatcher::prepare(const LaserScan& scan, double max_urange) con
     b.fx.push_back(rf * c);
     b.fy.push_back(rf * s);
   }
+  estimateScanNormals(b.x, b.y, b.nx, b.ny);
   return b;
 }
 
@@ -64,6 +68,73 @@ void RbpfScanMatcher::evaluate(const TiledGrid& map, const RbpfBeams& beams, con
   }
   if (score) *score = sc;
   if (log_likelihood) *log_likelihood = ll;
+}
+
+Pose2D RbpfScanMatcher::gaussNewtonLevel(const TiledGrid& map, const RbpfBeams& beams,
+                                         Pose2D pose, const Pose2D& prior, double w_xy,
+                                         double w_theta, int level, int iterations) const {
+  for (int it = 0; it < iterations; ++it) {
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    // The normal equations, accumulated as scalars (Eigen's 3x3 outer products were slower).
+    double h00 = 0, h01 = 0, h02 = 0, h11 = 0, h12 = 0, h22 = 0, b0 = 0, b1 = 0, b2 = 0;
+    for (std::size_t k = 0; k < beams.size(); ++k) {
+      const double rx = c * beams.x[k] - s * beams.y[k], ry = s * beams.x[k] + c * beams.y[k];
+      double gx, gy;
+      const double m = map.interpolate(pose.x + rx, pose.y + ry, &gx, &gy, level);
+      if (gx == 0.0 && gy == 0.0) continue;
+      const double nx = beams.nx[k], ny = beams.ny[k];
+      if (nx != 0.0 || ny != 0.0) {
+        const double wnx = c * nx - s * ny, wny = s * nx + c * ny;
+        const double along = gx * wnx + gy * wny;
+        gx = along * wnx;
+        gy = along * wny;
+      }
+      const double gt = -gx * ry + gy * rx;  // d/dtheta of the rotated endpoint, dotted
+      const double r = 1.0 - m;
+      h00 += gx * gx, h01 += gx * gy, h02 += gx * gt;
+      h11 += gy * gy, h12 += gy * gt, h22 += gt * gt;
+      b0 += gx * r, b1 += gy * r, b2 += gt * r;
+    }
+    Eigen::Matrix3d H;
+    H << h00 + w_xy, h01, h02, h01, h11 + w_xy, h12, h02, h12, h22 + w_theta;
+    const Eigen::Vector3d b(b0 + w_xy * (prior.x - pose.x), b1 + w_xy * (prior.y - pose.y),
+                            b2 + w_theta * normalizeAngle(prior.theta - pose.theta));
+    if (H.determinant() < 1e-12) break;  // no structure and no prior
+    const Eigen::Vector3d d = H.ldlt().solve(b);
+    if (!d.allFinite()) break;
+    // A step beyond a coarse cell leaves the linearisation's validity: clamp it.
+    const double cell = map.resolution() * (1 << level);
+    const double len = std::hypot(d.x(), d.y());
+    const double f = len > cell ? cell / len : 1.0;
+    pose.x += f * d.x();
+    pose.y += f * d.y();
+    pose.theta = normalizeAngle(pose.theta + std::clamp(d.z(), -0.05, 0.05));
+    if (std::abs(d.x()) < 1e-5 && std::abs(d.y()) < 1e-5 && std::abs(d.z()) < 1e-5) break;
+  }
+  return pose;
+}
+
+Pose2D RbpfScanMatcher::gaussNewton(const TiledGrid& map, const RbpfBeams& beams,
+                                    const Pose2D& start, const Pose2D& prior, double w_xy,
+                                    double w_theta, int coarse_levels, int iterations_coarse,
+                                    int iterations_fine) const {
+  Pose2D pose = start;
+  for (int l = coarse_levels; l >= 1; --l) {
+    pose = gaussNewtonLevel(map, beams, pose, prior, w_xy, w_theta, l, iterations_coarse);
+  }
+  return gaussNewtonLevel(map, beams, pose, prior, w_xy, w_theta, 0, iterations_fine);
+}
+
+double RbpfScanMatcher::smoothScore(const TiledGrid& map, const RbpfBeams& beams,
+                                    const Pose2D& pose, int level) const {
+  if (beams.size() == 0) return 0.0;
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  double sum = 0;
+  for (std::size_t k = 0; k < beams.size(); ++k) {
+    sum += map.interpolate(pose.x + c * beams.x[k] - s * beams.y[k],
+                           pose.y + s * beams.x[k] + c * beams.y[k], nullptr, nullptr, level);
+  }
+  return sum / static_cast<double>(beams.size());
 }
 
 Pose2D RbpfScanMatcher::optimize(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start,

@@ -10,9 +10,10 @@
 namespace lidarmap::slam {
 
 // The beams of one scan that the particle filter matches with, in the laser frame (m): each
-// endpoint and its "free point", the endpoint moved back along the beam by one cell.
+// endpoint and its "free point", the endpoint moved back along the beam by one cell, and the
+// endpoint's surface normal (estimateScanNormals; (0, 0) where none fits).
 struct RbpfBeams {
-  std::vector<double> x, y, fx, fy;
+  std::vector<double> x, y, fx, fy, nx, ny;
   std::size_t size() const { return x.size(); }
 };
 
@@ -41,6 +42,18 @@ class RbpfScanMatcher {
     evaluate(map, beams, pose, nullptr, &l);
     return l;
   }
+  // Hector's match on the particle's map: Gauss-Newton on sum (1 - M(endpoint))^2, M the grid's
+  // bilinearly interpolated occupancy (TiledGrid::interpolate), each beam's gradient projected on
+  // its surface normal where it has one (so that a wall only pulls across itself, not along the
+  // grid's staircase), plus the prior (pose - prior)^T diag(w_xy, w_xy, w_theta) (pose - prior).
+  // Coarse to fine: `iterations_coarse` steps on each of the levels coarse_levels..1 (max-pooled,
+  // 2^level times coarser), then up to `iterations_fine` on the cells themselves. Returns the pose.
+  Pose2D gaussNewton(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start,
+                     const Pose2D& prior, double w_xy, double w_theta, int coarse_levels = 1,
+                     int iterations_coarse = 3, int iterations_fine = 6) const;
+  // Mean of M over the beams at `pose` (0.5 where the map is unknown; the higher, the better).
+  double smoothScore(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& pose,
+                     int level = 0) const;
   // Hill climbing from `start` (gmapping's optimize): moves of lstep / astep forward, back, left,
   // right and both turns while one improves the score, then the steps halve, `iterations` times.
   // Returns the best pose; `best_score` receives its score.
@@ -48,6 +61,9 @@ class RbpfScanMatcher {
                   double* best_score = nullptr) const;
 
  private:
+  Pose2D gaussNewtonLevel(const TiledGrid& map, const RbpfBeams& beams, Pose2D pose,
+                          const Pose2D& prior, double w_xy, double w_theta, int level,
+                          int iterations) const;
   // exp(score_factor_ * d2), linearly interpolated in a table (exp was a tenth of the time).
   double scoreTerm(double d2) const;
   static constexpr int kScoreTableSize = 1024;

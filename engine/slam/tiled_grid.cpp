@@ -28,6 +28,15 @@ TiledGrid::TiledGrid(double resolution, GridUpdateOptions options)
     : resolution_(resolution), inv_resolution_(1.0 / resolution), options_(options) {
   free_delta_ = logit(options_.update_factor_free);
   occ_delta_ = logit(options_.update_factor_occupied);
+  prob_lim_ = static_cast<float>(std::max(options_.log_odds_limit, 1.0));
+  prob_scale_ = kProbTableSize / (2.0f * prob_lim_);
+  auto table = std::make_shared<std::vector<float>>(kProbTableSize + 1);
+  for (int k = 0; k <= kProbTableSize; ++k) {
+    const double l = -prob_lim_ + k / static_cast<double>(prob_scale_);
+    (*table)[k] = static_cast<float>(1.0 - 1.0 / (1.0 + std::exp(l)));
+  }
+  (*table)[kProbTableSize / 2] = 0.5f;  // unknown, exactly
+  prob_table_ = std::move(table);
 }
 
 void TiledGrid::hitPoint(int i, int j, double& wx, double& wy) const {
@@ -225,6 +234,50 @@ double TiledGrid::nearestOccupiedDistanceSq(double ex, double ey, double fx, dou
     }
   }
   return best;
+}
+
+float TiledGrid::blockLogOdds(int ci, int cj, int level) const {
+  const int n = 1 << level;
+  const int i0 = ci * n, j0 = cj * n;
+  // A block never straddles tiles (the tile side is a multiple of 2^level).
+  const Tile* t = tile(i0 >> kTileBits, j0 >> kTileBits);
+  if (!t) return 0.0f;
+  constexpr int kMask = kTileSize - 1;
+  const float* row = t->log_odds.data() + (j0 & kMask) * kTileSize + (i0 & kMask);
+  float m = row[0];
+  for (int b = 0; b < n; ++b, row += kTileSize) {
+    for (int a = 0; a < n; ++a) m = std::max(m, row[a]);
+  }
+  return m;
+}
+
+double TiledGrid::interpolate(double wx, double wy, double* dx, double* dy, int level) const {
+  // Cell values live at cell centres: shift by half a (coarse) cell.
+  const double inv = level > 0 ? inv_resolution_ / (1 << level) : inv_resolution_;
+  const double x = wx * inv - 0.5, y = wy * inv - 0.5;
+  const int i = floorInt(x), j = floorInt(y);
+  const double fx = x - i, fy = y - j;
+  double p00, p10, p01, p11;
+  constexpr int kMask = kTileSize - 1;
+  if (level == 0 && (i & kMask) != kMask && (j & kMask) != kMask) {
+    const Tile* t = tile(i >> kTileBits, j >> kTileBits);
+    if (!t) {
+      p00 = p10 = p01 = p11 = 0.5;
+    } else {
+      const float* r0 = t->log_odds.data() + (j & kMask) * kTileSize + (i & kMask);
+      const float* r1 = r0 + kTileSize;
+      p00 = probabilityOf(r0[0]), p10 = probabilityOf(r0[1]);
+      p01 = probabilityOf(r1[0]), p11 = probabilityOf(r1[1]);
+    }
+  } else {
+    p00 = probabilityOf(blockLogOdds(i, j, level));
+    p10 = probabilityOf(blockLogOdds(i + 1, j, level));
+    p01 = probabilityOf(blockLogOdds(i, j + 1, level));
+    p11 = probabilityOf(blockLogOdds(i + 1, j + 1, level));
+  }
+  if (dx) *dx = ((1 - fy) * (p10 - p00) + fy * (p11 - p01)) * inv;
+  if (dy) *dy = ((1 - fx) * (p01 - p00) + fx * (p11 - p10)) * inv;
+  return (1 - fy) * ((1 - fx) * p00 + fx * p10) + fy * ((1 - fx) * p01 + fx * p11);
 }
 
 std::size_t TiledGrid::tileCount() const {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -75,6 +76,14 @@ class TiledGrid {
   // centre if it has none), or -1 if none. The mean hit points make the match sub-cell.
   double nearestOccupiedDistanceSq(double ex, double ey, double fx, double fy, int kernel) const;
 
+  // Hector's smooth map query: the occupancy probability (unknown 0.5) bilinearly interpolated
+  // between cell centres at the world point (wx, wy); dx and dy (either may be null) receive its
+  // gradient, per metre. At `level` L > 0 the grid is seen coarsened 2^L times (0 <= L <= 4),
+  // each coarse cell the most occupied of its fine cells (max-pooled), which widens the basin a
+  // Gauss-Newton match converges from. One tile lookup per (coarse) cell, one for all four at
+  // level 0 when the 2x2 neighbourhood lies in one tile.
+  double interpolate(double wx, double wy, double* dx, double* dy, int level = 0) const;
+
   // Tiles allocated in this grid (shared or not), and their bytes plus the pointer table's.
   std::size_t tileCount() const;
   std::size_t memoryBytes() const;
@@ -103,8 +112,19 @@ class TiledGrid {
   // Grows the table to cover the tiles [tx0, tx1] x [ty0, ty1].
   void ensureTiles(int tx0, int ty0, int tx1, int ty1);
 
+  // The probability of log-odds l (tabulated: exp was too slow for the matching query).
+  float probabilityOf(float l) const {
+    const int k = static_cast<int>((l + prob_lim_) * prob_scale_ + 0.5f);
+    return (*prob_table_)[std::clamp(k, 0, kProbTableSize)];
+  }
+  static constexpr int kProbTableSize = 4096;
+  // The largest log-odds in the 2^level x 2^level block of coarse cell (ci, cj); 0 if unknown.
+  float blockLogOdds(int ci, int cj, int level) const;
+
   double resolution_;
   double inv_resolution_;
+  float prob_lim_, prob_scale_;
+  std::shared_ptr<const std::vector<float>> prob_table_;
   GridUpdateOptions options_;
   float free_delta_, occ_delta_;
   int tx0_ = 0, ty0_ = 0, ntx_ = 0, nty_ = 0;  // the table covers tiles [tx0, tx0+ntx) x ...

@@ -27,7 +27,9 @@ TEST(ParticleFilterMapper, ProposalConcentratesOnTheTruePose) {
   ASSERT_GT(beams.size(), 300u);
   // Start 8 cm and 3 degrees off the truth; the motion prior is centred on the start.
   const Pose2D start{s1.truth.x + 0.06, s1.truth.y - 0.05, s1.truth.theta + degToRad(3.0)};
-  const RbpfProposal p = pf.propose(map, beams, start, start, Pose2D{0.5, 0.0, 0.0});
+  // (The prior is the prediction from `from` by `delta`: from lies 0.5 m behind the start.)
+  const Pose2D delta{0.5, 0.0, 0.0};
+  const RbpfProposal p = pf.propose(map, beams, start, start.compose(delta.inverse()), delta);
   EXPECT_LT(translationError(p.mean, s1.truth), 0.03);
   EXPECT_LT(std::abs(normalizeAngle(p.mean.theta - s1.truth.theta)), degToRad(0.5));
   EXPECT_LT(translationError(p.matched, s1.truth), 0.03);
@@ -36,7 +38,7 @@ TEST(ParticleFilterMapper, ProposalConcentratesOnTheTruePose) {
   EXPECT_LT(std::sqrt(p.covariance(2, 2)), 0.01);
   // The normaliser is larger at the truth than from a start the matcher cannot recover from.
   const Pose2D far{s1.truth.x + 1.5, s1.truth.y + 1.0, s1.truth.theta + 0.8};
-  const RbpfProposal q = pf.propose(map, beams, far, far, Pose2D{0.5, 0.0, 0.0});
+  const RbpfProposal q = pf.propose(map, beams, far, far.compose(delta.inverse()), delta);
   EXPECT_GT(p.log_normaliser, q.log_normaliser);
 }
 
