@@ -16,6 +16,7 @@ namespace {
 // sigma) is weak against hundreds of beams on walls, so the odometry decides only where the scan
 // is degenerate. 0.1 to 10 gave the same errors within ~2 mm on tests/bench/slam_accuracy_all.sh.
 constexpr double kPriorGain = 1.0;
+constexpr int kCoarseLevels = 2;
 
 uint64_t splitmix64(uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -73,8 +74,12 @@ RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams
   motion_.sigmas(delta, sxy, sth);
   sxy = std::max(sxy, 0.02);
   sth = std::max(sth, 0.02);
+  // Two coarse levels (0.1 and 0.2 m cells at delta 0.05): with one, the MIT CSAIL loops did not
+  // close (the central room's walls doubled); with three, the runs cost ~15% more CPU for
+  // about the same accuracy.
   p.matched = matcher_.gaussNewton(map, beams, start, from.compose(delta),
-                                   kPriorGain / (sxy * sxy), kPriorGain / (sth * sth));
+                                   kPriorGain / (sxy * sxy), kPriorGain / (sth * sth),
+                                   kCoarseLevels);
   p.score = matcher_.score(map, beams, p.matched);
   // Sample a grid of poses around the mode (in the map frame's x, y).
   const int nl =
