@@ -14,7 +14,7 @@ namespace {
 // Scale of the motion prior in the Gauss-Newton match against the scan's sum of squared
 // occupancy residuals (up to 1 per beam): 1 / sigma^2 (100 per m^2 for a 1-m update's 0.1-m
 // sigma) is weak against hundreds of beams on walls, so the odometry decides only where the scan
-// is degenerate. 0.1 to 10 gave the same errors within ~2 mm on tests/bench/slam_accuracy_all.sh.
+// is degenerate. 0.1 to 10 gave the same errors within ~3 mm on tests/bench/slam_accuracy_all.sh.
 constexpr double kPriorGain = 1.0;
 constexpr int kCoarseLevels = 2;
 
@@ -118,8 +118,9 @@ RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams
   }
   // The Gaussian is centred on the match itself: the samples' weighted mean follows the kernel
   // likelihood's piecewise (cell-aligned) optimum, which is biased by millimetres against the
-  // smooth match, and that bias accumulated along the trajectory (20-s errors 30 vs 15 mm on
-  // the lab run with slip 0.1).
+  // smooth match, and that bias accumulated along the trajectory (with the particles taking the
+  // proposal's mean undrawn, 20-s errors of 30 mm from the samples' mean, 15 mm from the match,
+  // on the lab run with slip 0.1).
   p.mean = p.matched;
   p.covariance = cov;
   p.log_normaliser = lmax + std::log(sum);

@@ -18,7 +18,10 @@ struct RbpfOptions {
   // maxRange. Unlike gmapping, beams between maxUrange and maxRange clear no cells.
   double maxUrange = 0.0;  // m
   double maxRange = 0.0;   // m
-  // Scan matching (hill climbing on the endpoint score).
+  // Scan matching. The filter matches with Gauss-Newton on the interpolated occupancy
+  // (RbpfScanMatcher::gaussNewton); sigma and kernelSize define the kernel score and likelihood
+  // (RbpfScanMatcher::evaluate); lstep, astep and iterations only drive the hill climbing of
+  // RbpfScanMatcher::optimize, which the filter no longer calls (kept for gmapping files).
   // sigma: std of the endpoint-to-nearest-occupied-cell distance in the matching score (m).
   // gmapping writes exp(-d^2/sigma); we use exp(-d^2 / (2 sigma^2)) so that the score keeps a
   // slope below a cell and the match is sub-cell.
