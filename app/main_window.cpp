@@ -929,6 +929,7 @@ void MainWindow::createControlsDock() {
           });
   connect(controls_panel_, &ControlsPanel::restartRequested, this, [this, queue](double r) {
     options_.session.hector.map_resolution = r;
+    options_.session.rbpf.delta = r;  // the particle filter's cells too
     queue([w = worker_, h = options_.session.hector] { w->restartMapping(h); });
     map_view_->fit();
     statusBar()->showMessage(tr("Mapping restarted at %1 m cells").arg(r, 0, 'g', 3), 5000);

@@ -377,6 +377,7 @@ void MappingWorker::setFootprint(const costmap::CostmapOptions& footprint) {
 void MappingWorker::restartMapping(const slam::HectorOptions& hector) {
   if (!slam::validate(hector)) return;
   session_options_.hector = hector;
+  session_options_.rbpf.delta = hector.map_resolution;  // as MappingSession::restartMapping
   retained_map_.reset();
   if (session_) {
     session_->restartMapping(hector);

@@ -82,7 +82,8 @@ Pose2D RbpfScanMatcher::gaussNewtonLevel(const TiledGrid& map, const RbpfBeams& 
       double gx, gy;
       const double m = map.interpolate(pose.x + rx, pose.y + ry, &gx, &gy, level);
       if (gx == 0.0 && gy == 0.0) continue;
-      const double nx = beams.nx[k], ny = beams.ny[k];
+      const double nx = k < beams.nx.size() ? beams.nx[k] : 0.0;
+      const double ny = k < beams.ny.size() ? beams.ny[k] : 0.0;
       if (nx != 0.0 || ny != 0.0) {
         const double wnx = c * nx - s * ny, wny = s * nx + c * ny;
         const double along = gx * wnx + gy * wny;
