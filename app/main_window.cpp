@@ -737,7 +737,7 @@ void MainWindow::createCostmapDock() {
 }
 
 void MainWindow::createSensorQualityDock() {
-  sensor_quality_dock_ = new QDockWidget(tr("Sensor quality"), this);
+  sensor_quality_dock_ = new QDockWidget(tr("Quality"), this);
   sensor_quality_dock_->setObjectName(QStringLiteral("sensorQualityDock"));
   sensor_quality_dock_->setAllowedAreas(Qt::AllDockWidgetAreas);
   sensor_quality_dock_->setFeatures(QDockWidget::DockWidgetMovable |
@@ -793,7 +793,7 @@ void MainWindow::createSensorDock() {
 }
 
 void MainWindow::createPointCloudDock() {
-  point_cloud_dock_ = new QDockWidget(tr("3D View"), this);
+  point_cloud_dock_ = new QDockWidget(tr("3D"), this);
   point_cloud_dock_->setObjectName(QStringLiteral("pointCloudDock"));
   point_cloud_dock_->setAllowedAreas(Qt::AllDockWidgetAreas);
   point_cloud_dock_->setFeatures(QDockWidget::DockWidgetMovable |
@@ -829,7 +829,7 @@ void MainWindow::createPointCloudDock() {
 }
 
 void MainWindow::createMeasureDock() {
-  measure_dock_ = new QDockWidget(tr("Measurements"), this);
+  measure_dock_ = new QDockWidget(tr("Measure"), this);
   measure_dock_->setObjectName(QStringLiteral("measureDock"));
   measure_dock_->setAllowedAreas(Qt::AllDockWidgetAreas);
   measure_dock_->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
