@@ -225,7 +225,8 @@ void MainWindow::createActions() {
   connect(record_action_, &QAction::triggered, this, &MainWindow::recordDialog);
   stop_record_action_ = new QAction(recordingIcon(true), tr("S&top Recording"), this);
   stop_record_action_->setIconText(tr("Stop"));
-  stop_record_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_T));
+  // Not Ctrl+Alt+T: that opens a terminal on many Linux desktops.
+  stop_record_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_S));
   connect(stop_record_action_, &QAction::triggered, this, &MainWindow::stopRecording);
 
   screenshot_action_ = new QAction(tr("Save Scree&nshot\u2026"), this);

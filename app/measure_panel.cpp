@@ -124,7 +124,8 @@ MeasurePanel::MeasurePanel(widgets::MapView* view, QWidget* parent)
   };
   distance_action_ =
       tool(tr("Distance"), tr("Measure the distance between two points (click twice; Esc cancels)"),
-           QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_D), widgets::MeasureTool::kDistance);
+           QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_M),  // not Ctrl+Alt+D: "show desktop"
+           widgets::MeasureTool::kDistance);
   polyline_action_ = tool(
       tr("Polyline"),
       tr("Measure a polyline's length (click its points, Enter or double click ends; Esc cancels)"),
