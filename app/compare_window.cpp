@@ -1,5 +1,7 @@
 #include "compare_window.h"
 
+#include "dark_chart.h"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
@@ -38,31 +40,13 @@ using QtCharts::QValueAxis;
 
 namespace {
 
-const QColor kText(0xc8, 0xd0, 0xd8);
-const QColor kGrid(0x3a, 0x42, 0x4c);
+const QColor& kText = kChartText;
 const QColor kTranslation(0x4f, 0xc3, 0xf7);
 const QColor kRotation(0xff, 0xb7, 0x4d);
 const QColor kError(0xe0, 0x5d, 0x5d);
 const QColor kSideA(0x81, 0xc7, 0x84);
 const QColor kSideB(0xf0, 0x62, 0x92);
 
-QChart* darkChart(const QString& title) {
-  auto* chart = new QChart;
-  chart->setTitle(title);
-  chart->setBackgroundBrush(QColor(0x1d, 0x22, 0x2a));
-  chart->setTitleBrush(kText);
-  chart->legend()->setLabelColor(kText);
-  chart->legend()->setAlignment(Qt::AlignRight);
-  chart->setMargins(QMargins(2, 2, 2, 2));
-  chart->setBackgroundRoundness(0);
-  QFont tf = chart->titleFont();
-  tf.setPointSizeF(8.5);
-  chart->setTitleFont(tf);
-  QFont small = chart->legend()->font();
-  small.setPointSizeF(7.5);
-  chart->legend()->setFont(small);
-  return chart;
-}
 
 QString sideName(int side) { return side == 0 ? QStringLiteral("A") : QStringLiteral("B"); }
 
@@ -80,30 +64,12 @@ QString kindTitle(session::ComparedMapper k) {
 
 QValueAxis* makeAxis(QChart* chart, Qt::Alignment where, const QString& title,
                      const QColor& colour) {
-  auto* a = new QValueAxis(chart);
-  a->setLabelFormat(QStringLiteral("%.3g"));
+  QValueAxis* a = darkAxis(chart, where, QStringLiteral("%.3g"));
   a->setTitleText(title);
   a->setTitleBrush(colour);
-  QFont f = a->labelsFont();
-  f.setPointSizeF(7.5);
-  a->setLabelsFont(f);
-  a->setTitleFont(f);
-  a->setLabelsColor(kText);
-  a->setGridLineColor(kGrid);
-  a->setLinePenColor(kGrid);
-  chart->addAxis(a, where);
   return a;
 }
 
-// 1, 2 or 5 times a power of ten, at least v (an axis' upper bound).
-double niceCeil(double v) {
-  if (!(v > 0.0)) return 1.0;
-  const double p = std::pow(10.0, std::floor(std::log10(v)));
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * p >= v * 1.0000001) return m * p;
-  }
-  return 10.0 * p;
-}
 
 QTableWidgetItem* cell(const QString& text) {
   auto* it = new QTableWidgetItem(text);
@@ -198,7 +164,8 @@ CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
   auto* cv = new QVBoxLayout(chart_box);
   cv->setContentsMargins(0, 0, 0, 0);
   QChart* chart =
-      darkChart(tr("Trajectory difference A \u2212 B (both aligned at their first pose)"));
+      darkChart(tr("Trajectory difference A \u2212 B (both aligned at their first pose)"),
+                Qt::AlignRight);
   time_axis_ = makeAxis(chart, Qt::AlignBottom, tr("time (s)"), kText);
   translation_axis_ = makeAxis(chart, Qt::AlignLeft, tr("mm"), kTranslation);
   rotation_axis_ = makeAxis(chart, Qt::AlignRight, tr("\u00b0"), kRotation);
@@ -221,7 +188,7 @@ CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
   cv->addWidget(chart_view_, 1);
 
   // Each one's error against the ground truth, per relation (at the relation's end).
-  QChart* errors = darkChart(tr("Error against the ground truth per relation"));
+  QChart* errors = darkChart(tr("Error against the ground truth per relation"), Qt::AlignRight);
   error_time_axis_ = makeAxis(errors, Qt::AlignBottom, tr("time (s)"), kText);
   error_axis_ = makeAxis(errors, Qt::AlignLeft, tr("mm"), kText);
   for (int i = 0; i < 2; ++i) {

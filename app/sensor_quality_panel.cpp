@@ -1,5 +1,7 @@
 #include "sensor_quality_panel.h"
 
+#include "dark_chart.h"
+
 #include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
@@ -33,8 +35,7 @@ constexpr int kRedrawMs = 100;         // redraws are coalesced: at most 10 a se
 constexpr double kDeviceAhead = 90.0;  // LMS100 device angle straight ahead, deg
 const QColor kRawColour(0x4a, 0x8f, 0xd8);
 const QColor kMeanColour(0x38, 0xe0, 0xa0);
-const QColor kText(0xc8, 0xd0, 0xda);
-const QColor kGrid(0x3a, 0x43, 0x50);
+const QColor& kText = kChartText;
 
 double rmseOf(const LaserScan& scan, const filter::WallRmseOptions& o, int* beams) {
   const filter::WallRmseResult r = filter::computeWallRmse({scan}, o);
@@ -42,48 +43,12 @@ double rmseOf(const LaserScan& scan, const filter::WallRmseOptions& o, int* beam
   return r.rmse.empty() ? std::nan("") : r.rmse.front();
 }
 
-QChart* darkChart(const QString& title) {
-  auto* chart = new QChart;
-  chart->setTitle(title);
-  chart->setBackgroundBrush(QColor(0x1d, 0x22, 0x2a));
-  chart->setTitleBrush(kText);
-  chart->legend()->setLabelColor(kText);
-  chart->legend()->setAlignment(Qt::AlignBottom);
-  chart->setMargins(QMargins(2, 2, 2, 2));
-  chart->layout()->setContentsMargins(0, 0, 0, 0);
-  chart->setBackgroundRoundness(0);
-  QFont f = chart->titleFont();
-  f.setPointSizeF(8.5);
-  chart->setTitleFont(f);
-  QFont small = chart->legend()->font();
-  small.setPointSizeF(7.5);
-  chart->legend()->setFont(small);
-  return chart;
-}
 
 // Units go in the chart's title: axis titles would take the little height a dock has.
 QValueAxis* axis(QChart* chart, Qt::Alignment where, const char* format) {
-  auto* a = new QValueAxis(chart);
-  a->setLabelFormat(QString::fromLatin1(format));
-  QFont f = a->labelsFont();
-  f.setPointSizeF(7.5);
-  a->setLabelsFont(f);
-  a->setLabelsColor(kText);
-  a->setGridLineColor(kGrid);
-  a->setLinePenColor(kGrid);
-  chart->addAxis(a, where);
-  return a;
+  return darkAxis(chart, where, QString::fromLatin1(format));
 }
 
-// A "nice" upper bound for an axis: 1, 2 or 5 times a power of ten, at least `v`.
-double niceCeil(double v) {
-  if (!(v > 0.0)) return 1.0;
-  const double p = std::pow(10.0, std::floor(std::log10(v)));
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * p >= v) return m * p;
-  }
-  return 10.0 * p;
-}
 
 // The axis' range with ticks at round values, at most about five (a dock is not tall: QtCharts
 // elides labels that crowd). Ranges that are multiples of the tick interval get fixed ticks,
