@@ -237,7 +237,7 @@ QString SensorPanel::validationMessage() const {
   return {};
 }
 
-bool SensorPanel::apply() {
+bool SensorPanel::readyToSend() {
   if (!available_ || pending_) return false;
   if (!status_ || status_->state != sensor::ClientState::kStreaming) {
     setMessage(tr("Not sent: the device is not streaming yet."), kWarn);
@@ -248,6 +248,11 @@ bool SensorPanel::apply() {
     setMessage(tr("Not sent: %1").arg(why), kBad);
     return false;
   }
+  return true;
+}
+
+bool SensorPanel::apply() {
+  if (!readyToSend()) return false;
   pending_ = true;
   setMessage(tr("Applying\u2026 the scanner pauses while it is reconfigured."), kWarn);
   updateButtons();
@@ -256,16 +261,7 @@ bool SensorPanel::apply() {
 }
 
 bool SensorPanel::saveToDevice() {
-  if (!available_ || pending_) return false;
-  if (!status_ || status_->state != sensor::ClientState::kStreaming) {
-    setMessage(tr("Not sent: the device is not streaming yet."), kWarn);
-    return false;
-  }
-  const QString why = validationMessage();
-  if (!why.isEmpty()) {
-    setMessage(tr("Not sent: %1").arg(why), kBad);
-    return false;
-  }
+  if (!readyToSend()) return false;
   const sensor::DeviceSettings s = formSettings();
   if (confirm_save_) {
     const auto answer = QMessageBox::question(

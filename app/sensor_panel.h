@@ -64,6 +64,9 @@ class SensorPanel : public QWidget {
   void applyRequested(const lidarmap::sensor::DeviceSettings& settings);
 
  private:
+  // False (and says why in the message line) unless a change may be sent now: a device is
+  // available and streaming, no change is pending, and the form is valid.
+  bool readyToSend();
   void formEdited();
   void loadForm(const sensor::ClientStatus& status);
   void updateButtons();
