@@ -24,6 +24,7 @@
 #include "slam/hector_mapper.h"
 #include "slam/occupancy_grid.h"
 #include "slam/particle_filter_mapper.h"
+#include "slam/rbpf_odometry.h"
 #include "slam/rbpf_options.h"
 #include "slam/relation_error.h"
 #include "slam/scan_matcher_odometry.h"
@@ -153,11 +154,12 @@ int runMap(const std::vector<std::string>& argv) {
   if (a.has("resolution")) pf_opts.delta = opts.map_resolution;
   if (a.has("particles")) pf_opts.particles = static_cast<int>(a.getInt("particles", 30, 1, 1000));
   // rbpf's odometry: wheel (the recording's), laser (scan matcher), or laser+wheel (the scan
-  // matcher with the wheel increment as its prior). Default: wheel when present, else laser.
+  // matcher with the wheel increment as its prior). Default: laser+wheel when the recording has
+  // wheel odometry, else laser: between two filter updates the poses are the odometry's, and the
+  // scan matcher's increments are far better than wheels' over a second or two.
   std::string odo_source = a.get("odometry-source", "auto");
-  if (odo_source != "auto" && odo_source != "wheel" && odo_source != "laser" && odo_source != "laser+wheel") {
-    throw UsageError("--odometry-source must be wheel, laser or laser+wheel");
-  }
+  const auto odo_kind = slam::parseRbpfOdometrySource(odo_source);
+  if (!odo_kind) throw UsageError("--odometry-source must be wheel, laser or laser+wheel");
   if (a.has("use-odometry")) opts.use_odometry = true;
   if (auto v = slam::validate(opts); !v) throw UsageError(v.error());
   io::MapSaveOptions save;
@@ -196,15 +198,16 @@ int runMap(const std::vector<std::string>& argv) {
   std::unique_ptr<slam::ScanMatcherOdometry> odo;
   std::unique_ptr<slam::OccupancyGrid> odo_grid;
   std::unique_ptr<slam::ParticleFilterMapper> pf;
+  std::unique_ptr<slam::RbpfOdometry> pf_odo;
   if (mapper == "rbpf") {
     const bool has_wheel = std::any_of(rec->scans.begin(), rec->scans.end(), [](auto& s) { return s.odometry.has_value(); });
-    if (odo_source == "auto") odo_source = has_wheel ? "wheel" : "laser";
-    if (odo_source != "laser" && !has_wheel) {
+    if ((*odo_kind == slam::RbpfOdometrySource::kWheel || *odo_kind == slam::RbpfOdometrySource::kLaserOnWheel) &&
+        !has_wheel) {
       std::fprintf(stderr, "lidarmap-cli map: the recording has no wheel odometry; use --odometry-source laser\n");
       return 1;
     }
     pf = std::make_unique<slam::ParticleFilterMapper>(pf_opts);
-    if (odo_source != "wheel") odo = std::make_unique<slam::ScanMatcherOdometry>(odo_opts);
+    pf_odo = std::make_unique<slam::RbpfOdometry>(*odo_kind, odo_opts);
   } else if (mapper == "hector") {
     hector = std::make_unique<slam::HectorMapper>(opts);
   } else {
@@ -223,15 +226,7 @@ int runMap(const std::vector<std::string>& argv) {
     if (interrupted()) break;
     Pose2D p;
     if (pf) {
-      Pose2D odom_pose;
-      if (odo) {
-        std::optional<Pose2D> prior;
-        if (odo_source == "laser+wheel" && s.odometry && last_odom) prior = last_odom->inverse().compose(*s.odometry);
-        odom_pose = odo->process(s.scan, prior);
-      } else {
-        odom_pose = s.odometry.value_or(last_odom.value_or(Pose2D{}));
-      }
-      p = pf->process(s.scan, odom_pose);
+      p = pf->process(s.scan, pf_odo->process(s.scan, s.odometry));
     } else if (hector) {
       p = hector->process(s.scan, s.odometry);
     } else {
@@ -325,9 +320,10 @@ int runMap(const std::vector<std::string>& argv) {
               opts.map_resolution, peakRssMb());
   if (pf) {
     const auto& st = pf->stats();
-    std::printf(" particles=%d resamplings=%llu updates=%llu odometry=%s map_memory_mb=%.1f", pf_opts.particles,
-                static_cast<unsigned long long>(st.resamplings), static_cast<unsigned long long>(st.updates),
-                odo_source.c_str(), pf->memoryBytes() / 1048576.0);
+    std::printf(" particles=%d resamplings=%llu updates=%llu odometry=%s wheel_fallbacks=%llu map_memory_mb=%.1f",
+                pf_opts.particles, static_cast<unsigned long long>(st.resamplings),
+                static_cast<unsigned long long>(st.updates), pf_odo->describe().c_str(),
+                static_cast<unsigned long long>(pf_odo->wheelFallbacks()), pf->memoryBytes() / 1048576.0);
   } else if (hector) {
     const auto& st = hector->stats();
     std::printf(" map_updates=%llu poor_matches=%llu recoveries=%llu unobservable=%llu",

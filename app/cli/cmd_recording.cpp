@@ -109,9 +109,10 @@ int runSimulate(const std::vector<std::string>& argv) {
         "Writes a simulated LMS100 recording: scans along the world's robot path (stationary in\n"
         "'wall') with the datasheet noise (sigma 12 mm, a systematic error within +-30 mm drawn from\n"
         "the seed, or --systematic), ground truth on /ground_truth and wheel odometry with slip on\n"
-        "/odom (--odom-slip X sets the relative slip of each translation and rotation increment and X rad\n"
-        "of heading error per metre; default 0.02). Scans are quantised to mm as the device sends\n"
-        "them, with raw telegrams.\n");
+        "/odom (--odom-slip X: after 1 m driven the distance error has the sigma X m and the heading\n"
+        "error X rad, after 1 rad turned the heading error X rad, growing with the square root of\n"
+        "the length, whatever the scan rate; default 0.02). Scans are quantised to mm as the device\n"
+        "sends them, with raw telegrams.\n");
     if (!a.help()) throw UsageError("--out is required");
     return 0;
   }

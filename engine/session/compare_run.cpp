@@ -13,6 +13,7 @@
 #include "slam/hector_mapper.h"
 #include "slam/occupancy_grid.h"
 #include "slam/particle_filter_mapper.h"
+#include "slam/rbpf_odometry.h"
 #include "slam/scan_matcher_odometry.h"
 
 namespace lidarmap::session {
@@ -21,16 +22,16 @@ namespace {
 // One configuration's mapper, fed one recorded scan at a time, as `lidarmap-cli map` runs it.
 class ConfiguredMapper {
  public:
-  ConfiguredMapper(const MapperConfig& c, bool has_wheel_odometry) : config_(c) {
+  explicit ConfiguredMapper(const MapperConfig& c) : config_(c) {
     switch (c.kind) {
       case ComparedMapper::kHector:
         hector_ = std::make_unique<slam::HectorMapper>(c.hector);
         break;
       case ComparedMapper::kRbpf:
-        // As the CLI's --odometry-source auto: the wheel odometry when the recording has it,
-        // else laser odometry.
+        // As the CLI's --odometry-source auto: laser odometry, on top of the wheel odometry
+        // where the recording has it.
         pf_ = std::make_unique<slam::ParticleFilterMapper>(c.rbpf);
-        if (!has_wheel_odometry) odo_ = std::make_unique<slam::ScanMatcherOdometry>(c.odometry);
+        pf_odo_ = std::make_unique<slam::RbpfOdometry>(slam::RbpfOdometrySource::kAuto, c.odometry);
         break;
       case ComparedMapper::kOdometry: {
         odo_ = std::make_unique<slam::ScanMatcherOdometry>(c.odometry);
@@ -46,13 +47,7 @@ class ConfiguredMapper {
   Pose2D process(const io::RecordedScan& s) {
     Pose2D p;
     if (pf_) {
-      Pose2D odom_pose;
-      if (odo_) {
-        odom_pose = odo_->process(s.scan);
-      } else {
-        odom_pose = s.odometry.value_or(last_odom_.value_or(Pose2D{}));
-      }
-      p = pf_->process(s.scan, odom_pose);
+      p = pf_->process(s.scan, pf_odo_->process(s.scan, s.odometry));
     } else if (hector_) {
       p = hector_->process(s.scan, s.odometry);
     } else {
@@ -94,7 +89,7 @@ class ConfiguredMapper {
       const auto& st = pf_->stats();
       std::snprintf(buf, sizeof buf,
                     "particles=%d updates=%" PRIu64 " resamplings=%" PRIu64 " odometry=%s",
-                    config_.rbpf.particles, st.updates, st.resamplings, odo_ ? "laser" : "wheel");
+                    config_.rbpf.particles, st.updates, st.resamplings, pf_odo_->describe().c_str());
     } else if (hector_) {
       const auto& st = hector_->stats();
       std::snprintf(buf, sizeof buf,
@@ -113,6 +108,7 @@ class ConfiguredMapper {
   const MapperConfig config_;
   std::unique_ptr<slam::HectorMapper> hector_;
   std::unique_ptr<slam::ParticleFilterMapper> pf_;
+  std::unique_ptr<slam::RbpfOdometry> pf_odo_;
   std::unique_ptr<slam::ScanMatcherOdometry> odo_;
   std::unique_ptr<slam::OccupancyGrid> grid_;
   std::optional<Pose2D> last_odom_, last_update_;
@@ -123,14 +119,14 @@ struct RunOutcome {
   std::string error;  // an exception's message; empty when fine
 };
 
-void runOne(int index, const io::Recording& rec, const CompareOptions& options, bool has_wheel,
+void runOne(int index, const io::Recording& rec, const CompareOptions& options,
             std::atomic<bool>& stop, RunOutcome& out) {
   const MapperConfig& c = options.configs[static_cast<std::size_t>(index)];
   MapperRunResult& r = out.result;
   r.label = c.label;
   r.kind = c.kind;
   try {
-    ConfiguredMapper mapper(c, has_wheel);
+    ConfiguredMapper mapper(c);
     const std::size_t total = rec.scans.size();
     r.trajectory.reserve(total);
     const auto t0 = std::chrono::steady_clock::now();
@@ -232,16 +228,13 @@ Result<CompareResult> compareMappers(const io::Recording& rec, const CompareOpti
   if (rec.scans.empty()) {
     return Result<CompareResult>::failure("the recording " + rec.path + " has no scans to map");
   }
-  const bool has_wheel =
-      std::any_of(rec.scans.begin(), rec.scans.end(),
-                  [](const io::RecordedScan& s) { return s.odometry.has_value(); });
   std::atomic<bool> stop{false};
   std::array<RunOutcome, 2> outcomes;
   {
     // One thread per configuration; each mapper is deterministic and touches only its own state.
-    std::thread a(runOne, 0, std::cref(rec), std::cref(options), has_wheel, std::ref(stop),
+    std::thread a(runOne, 0, std::cref(rec), std::cref(options), std::ref(stop),
                   std::ref(outcomes[0]));
-    std::thread b(runOne, 1, std::cref(rec), std::cref(options), has_wheel, std::ref(stop),
+    std::thread b(runOne, 1, std::cref(rec), std::cref(options), std::ref(stop),
                   std::ref(outcomes[1]));
     a.join();
     b.join();

@@ -302,10 +302,7 @@ void MappingSession::setMapper(MapperKind kind) {
 void MappingSession::makeMapper() {
   mapper_.reset();
   pf_.reset();
-  pf_laser_odometry_.reset();
-  pf_odometry_origin_.reset();
-  pf_started_ = false;
-  pf_last_odometry_ = Pose2D{};
+  pf_odometry_.reset();
   pf_grid_.reset();
   pf_grid_updates_ = 0;
   if (!options_.mapping) return;
@@ -331,25 +328,9 @@ const slam::OccupancyGrid& MappingSession::grid() const {
 }
 
 Pose2D MappingSession::processRbpf(const LaserScan& scan, const std::optional<Pose2D>& odometry) {
-  if (!pf_started_) {
-    // Wheel odometry when the first scan has it (relative to it, so that the first scan's pose is
-    // the origin as with Hector), else laser odometry for the whole run.
-    pf_started_ = true;
-    if (odometry) {
-      pf_odometry_origin_ = odometry;
-    } else {
-      pf_laser_odometry_ = std::make_unique<slam::ScanMatcherOdometry>(options_.laser_odometry);
-    }
-  }
-  Pose2D odom;
-  if (pf_laser_odometry_) {
-    odom = pf_laser_odometry_->process(scan, std::nullopt);
-  } else {
-    // A scan without odometry in a recording that has some: the last odometry pose stands.
-    if (odometry) pf_last_odometry_ = pf_odometry_origin_->inverse().compose(*odometry);
-    odom = pf_last_odometry_;
-  }
-  return pf_->process(scan, odom);
+  // Laser odometry with the wheel increment as prior where the recording has some (RbpfOdometry).
+  if (!pf_odometry_) pf_odometry_ = std::make_unique<slam::RbpfOdometry>(slam::RbpfOdometrySource::kAuto, options_.laser_odometry);
+  return pf_->process(scan, pf_odometry_->process(scan, odometry));
 }
 
 void MappingSession::makeCostmap() {

@@ -25,6 +25,7 @@
 #include "slam/hector_options.h"
 #include "slam/occupancy_grid.h"
 #include "slam/particle_filter_mapper.h"
+#include "slam/rbpf_odometry.h"
 #include "slam/rbpf_options.h"
 #include "slam/scan_matcher_odometry.h"
 
@@ -210,10 +211,7 @@ class MappingSession {
   MapperKind mapper_kind_;
   std::unique_ptr<slam::HectorMapper> mapper_;
   std::unique_ptr<slam::ParticleFilterMapper> pf_;
-  std::unique_ptr<slam::ScanMatcherOdometry> pf_laser_odometry_;  // when there is no wheel odometry
-  std::optional<Pose2D> pf_odometry_origin_;  // the first scan's wheel odometry
-  bool pf_started_ = false;
-  Pose2D pf_last_odometry_;  // relative to pf_odometry_origin_
+  std::unique_ptr<slam::RbpfOdometry> pf_odometry_;  // the filter's odometry
   mutable std::unique_ptr<slam::OccupancyGrid> pf_grid_;  // the best particle's map, as of
   mutable uint64_t pf_grid_updates_ = 0;                  // this many filter updates
   std::vector<StampedPose> trajectory_;

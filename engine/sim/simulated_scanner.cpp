@@ -217,9 +217,12 @@ SimulatedScan SimulatedScanner::scan(uint64_t index, const BeamGeometry& geometr
     const double z_rot = ogauss(orng);
     const double z_drift = ogauss(orng);
     const double trans = std::hypot(d.x, d.y);
-    const double k = 1.0 + on.translation_slip * z_trans;
-    const double rot =
-        d.theta * (1.0 + on.rotation_slip * z_rot) + on.rotation_per_meter * trans * z_drift;
+    // Variances proportional to the increment (not to its square): independent per-scan errors
+    // then add up to the same error per metre at any scan rate.
+    const double trans_err = on.translation_slip * std::sqrt(trans) * z_trans;
+    const double k = trans > 1e-12 ? 1.0 + trans_err / trans : 1.0;
+    const double rot = d.theta + on.rotation_slip * std::sqrt(std::abs(d.theta)) * z_rot +
+                       on.rotation_per_meter * std::sqrt(trans) * z_drift;
     odom_ = odom_.compose({d.x * k, d.y * k, rot});
   }
   have_last_ = true;

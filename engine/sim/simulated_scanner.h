@@ -20,11 +20,16 @@ struct BeamGeometry {
   double scan_period = 0.02;  // s (50 Hz)
 };
 
-// Wheel odometry error model: a multiplicative slip on each increment plus a heading drift.
+// Wheel odometry error model: random-walk errors whose variance grows with the distance driven
+// and the angle turned, so that the error over a stretch of path does not depend on how often
+// odometry is sampled (20 ms at 50 Hz, 40 ms at 25 Hz, ...). After driving 1 m the distance error
+// has the sigma translation_slip * 1 m and the heading error rotation_per_meter rad; after turning
+// 1 rad the heading error has the sigma rotation_slip rad; over longer stretches both grow with the
+// square root of the length.
 struct OdometryNoise {
-  double translation_slip = 0.02;    // relative sigma of each translation increment
-  double rotation_slip = 0.02;       // relative sigma of each rotation increment
-  double rotation_per_meter = 0.01;  // rad of heading error sigma per metre driven
+  double translation_slip = 0.02;    // sigma of the distance error per sqrt(m driven), m
+  double rotation_slip = 0.02;       // sigma of the heading error per sqrt(rad turned), rad
+  double rotation_per_meter = 0.02;  // sigma of the heading error per sqrt(m driven), rad
 };
 
 struct SimOptions {

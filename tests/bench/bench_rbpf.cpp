@@ -6,6 +6,8 @@
 //    (default slip) and gmapping's throttling (linearUpdate 1 m, angularUpdate 0.5 rad). The
 //    scans are simulated outside the timed part. Counters: scans/s, x real time, filter updates,
 //    resamplings, the maps' memory (shared tiles once) and the process's peak RSS (getrusage).
+//    Second argument 1: the filter's odometry is laser odometry on top of the wheel odometry (the
+//    program's default when a recording has wheel odometry), the scan matcher timed with the filter.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
@@ -14,6 +16,7 @@
 
 #include "sim/simulated_scanner.h"
 #include "slam/particle_filter_mapper.h"
+#include "slam/scan_matcher_odometry.h"
 
 using namespace lidarmap;
 
@@ -55,6 +58,7 @@ void BM_RbpfFilterUpdate(benchmark::State& state) {
 
 void BM_RbpfRun(benchmark::State& state) {
   const int particles = static_cast<int>(state.range(0));
+  const bool laser_odometry = state.range(1) != 0;
   const sim::World world = sim::World::builtin("lab");
   const sim::RobotPath path = sim::RobotPath::explore(world, 600.0, 1);
   const sim::BeamGeometry g;
@@ -67,11 +71,20 @@ void BM_RbpfRun(benchmark::State& state) {
   for (auto _ : state) {
     sim::SimulatedScanner sc(world, path);
     slam::ParticleFilterMapper pf(o);
+    slam::ScanMatcherOdometry odo;
+    std::optional<Pose2D> last_wheel;
     seconds = 0;
     for (uint64_t k = 0; k < scans; ++k) {
       const sim::SimulatedScan s = sc.scan(k, g);
       const auto t0 = std::chrono::steady_clock::now();
-      benchmark::DoNotOptimize(pf.process(s.scan, s.odometry));
+      Pose2D odom = s.odometry;
+      if (laser_odometry) {
+        std::optional<Pose2D> prior;
+        if (last_wheel) prior = last_wheel->inverse().compose(s.odometry);
+        last_wheel = s.odometry;
+        odom = odo.process(s.scan, prior);
+      }
+      benchmark::DoNotOptimize(pf.process(s.scan, odom));
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
     state.SetIterationTime(seconds);
@@ -91,8 +104,10 @@ void BM_RbpfRun(benchmark::State& state) {
 
 BENCHMARK(BM_RbpfFilterUpdate)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_RbpfRun)
-    ->Arg(10)
-    ->Arg(30)
+    ->Args({10, 0})
+    ->Args({30, 0})
+    ->Args({10, 1})
+    ->Args({30, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->Iterations(1);

@@ -68,7 +68,7 @@ TEST(CompareRun, TwoParticleFiltersOnTwoThreadsAgree) {
   EXPECT_EQ(r->max_rotation_difference, 0.0);
   ASSERT_TRUE(r->runs[0].map && r->runs[1].map);
   EXPECT_EQ(r->runs[0].map->cells, r->runs[1].map->cells);
-  EXPECT_NE(r->runs[0].stats.find("odometry=wheel"), std::string::npos) << r->runs[0].stats;
+  EXPECT_NE(r->runs[0].stats.find("odometry=laser+wheel"), std::string::npos) << r->runs[0].stats;
 }
 
 TEST(CompareRun, HectorAndLaserOdometryDiffer) {

@@ -86,6 +86,40 @@ TEST(MappingSession, ParticleFilterMapsTheLabAndPublishesItsParticles) {
   EXPECT_EQ(session.particleFilter()->stats().scans, 0u);
 }
 
+TEST(MappingSession, ParticleFilterRunsOnLaserOdometryOnTopOfPoorWheelOdometry) {
+  // Wheel odometry that slips badly (0.1 m of distance sigma per metre driven): the filter's
+  // odometry is the scan matcher's with the wheel increment as prior, so its poses between
+  // updates follow the scans, not the wheels. Scored as the largest error of the motion over
+  // 1 s (50 scans), against the truth.
+  testing::SimRecordingOptions ro;
+  ro.sim.odometry = {0.1, 0.1, 0.1};
+  const auto rec = testing::simulatedRecording("lab", 30.0, ro);
+  SessionOptions o;
+  o.mapper = MapperKind::kRbpf;
+  o.rbpf.particles = 8;
+  o.publish_interval = milliseconds(0);
+  MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0), o);
+  ASSERT_TRUE(session.start());
+  runToEnd(session);
+  const auto traj = session.snapshot()->trajectory;
+  ASSERT_TRUE(traj);
+  ASSERT_EQ(traj->size(), rec->scans.size());
+  auto worst = [&](auto pose_of) {
+    double w = 0.0;
+    for (std::size_t k = 50; k < rec->scans.size(); k += 10) {
+      const Pose2D a = pose_of(k - 50).inverse().compose(pose_of(k));
+      const Pose2D b = rec->scans[k - 50].truth->inverse().compose(*rec->scans[k].truth);
+      w = std::max(w, std::hypot(a.x - b.x, a.y - b.y));
+    }
+    return w;
+  };
+  const double filter = worst([&](std::size_t k) { return (*traj)[k]; });
+  const double wheels = worst([&](std::size_t k) { return *rec->scans[k].odometry; });
+  std::printf("largest 1-s motion error: filter %.4f m, wheel odometry %.4f m\n", filter, wheels);
+  EXPECT_GT(wheels, 0.1);
+  EXPECT_LT(filter, 0.03);
+}
+
 TEST(MappingSession, RejectsBadParticleFilterOptionsAtStart) {
   SessionOptions o;
   o.mapper = MapperKind::kRbpf;

@@ -257,6 +257,39 @@ TEST(SimScannerTest, OdometryStartsAtTruthAndDriftsDeterministically) {
   }
 }
 
+TEST(SimScannerTest, OdometryErrorPerMetreDoesNotDependOnTheScanRate) {
+  // 4 m straight ahead at 0.4 m/s, odometry read at every 20 ms scan or at every fourth one:
+  // over many seeds the spread of the end error is the same, and the distance error's is
+  // translation_slip * sqrt(4 m). (Noise drawn per increment with a sigma proportional to the
+  // increment would shrink with the rate: by sqrt(4) here.)
+  const World lab = World::builtin("lab");
+  const RobotPath path({{-3.0, 0.4}, {1.0, 0.4}}, 0.4);
+  BeamGeometry g;
+  g.count = 1;
+  const uint64_t end = 500;  // 10 s
+  auto spread = [&](uint64_t stride) {
+    double sx = 0.0, sy = 0.0;
+    const int seeds = 80;
+    for (int seed = 0; seed < seeds; ++seed) {
+      SimOptions o = noiseless(1000 * stride + static_cast<uint64_t>(seed));
+      SimulatedScanner sc(lab, path, o);
+      SimulatedScan s;
+      for (uint64_t k = 0; k <= end; k += stride) s = sc.scan(k, g);
+      const Pose2D e = s.truth.inverse().compose(s.odometry);  // robot frame: x along, y across
+      sx += e.x * e.x;
+      sy += e.y * e.y;
+    }
+    return std::pair<double, double>{std::sqrt(sx / seeds), std::sqrt(sy / seeds)};
+  };
+  const auto [x1, y1] = spread(1);
+  const auto [x4, y4] = spread(4);
+  const double expect_x = OdometryNoise{}.translation_slip * std::sqrt(4.0);
+  EXPECT_NEAR(x1, expect_x, 0.25 * expect_x);
+  EXPECT_NEAR(x4, expect_x, 0.25 * expect_x);
+  EXPECT_NEAR(y4 / y1, 1.0, 0.3);
+  EXPECT_GT(y1, 0.01);  // the heading error shows across the track
+}
+
 TEST(SimScannerTest, PeopleWalkInFreeSpaceAndAreSeen) {
   SimOptions o = noiseless(5);
   o.people = 3;

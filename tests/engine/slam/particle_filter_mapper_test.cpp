@@ -151,7 +151,8 @@ TEST(ParticleFilterMapper, FollowsOdometryBetweenUpdatesAndSharesMapsAfterResamp
 TEST(ParticleFilterMapper, TrajectorySpreadsEachCorrectionWithoutJumps) {
   // The live pose (process()'s, the best particle now) jumps at updates when the odometry drifts;
   // the trajectory from the final best particle's ancestry spreads each correction over the
-  // scans before it, so its scan-to-scan motion stays close to the true motion.
+  // scans before it, so its scan-to-scan motion stays close to the odometry's (whose own error
+  // is all that remains between updates).
   sim::SimOptions so;
   so.odometry.translation_slip = 0.05;
   so.odometry.rotation_slip = 0.05;
@@ -162,11 +163,12 @@ TEST(ParticleFilterMapper, TrajectorySpreadsEachCorrectionWithoutJumps) {
   RbpfOptions o;
   o.particles = 10;
   ParticleFilterMapper pf(o);
-  std::vector<Pose2D> live, truth;
+  std::vector<Pose2D> live, truth, odom;
   for (uint64_t k = 0; k < 3000; k += 5) {
     const auto s = sc.scan(k, g);
     live.push_back(pf.process(s.scan, s.odometry));
     truth.push_back(s.truth);
+    odom.push_back(s.odometry);
   }
   const std::vector<Pose2D> traj = pf.trajectory();
   ASSERT_EQ(traj.size(), truth.size());
@@ -175,16 +177,17 @@ TEST(ParticleFilterMapper, TrajectorySpreadsEachCorrectionWithoutJumps) {
     const Pose2D b = truth[k - 1].inverse().compose(truth[k]);
     return std::hypot(a.x - b.x, a.y - b.y);
   };
-  double live_max = 0, traj_max = 0;
+  double live_max = 0, traj_max = 0, odom_max = 0;
   for (std::size_t k = 1; k < truth.size(); ++k) {
     live_max = std::max(live_max, step_error(live, k));
     traj_max = std::max(traj_max, step_error(traj, k));
+    odom_max = std::max(odom_max, step_error(odom, k));
   }
-  std::printf("largest scan-to-scan error: live %.4f m, trajectory %.4f m (%llu updates)\n",
-              live_max, traj_max, static_cast<unsigned long long>(pf.stats().updates));
+  std::printf("largest scan-to-scan error: live %.4f m, trajectory %.4f m, odometry %.4f m (%llu updates)\n",
+              live_max, traj_max, odom_max, static_cast<unsigned long long>(pf.stats().updates));
   EXPECT_GT(pf.stats().updates, 5u);
   EXPECT_LT(traj_max, 0.5 * live_max);
-  EXPECT_LT(traj_max, 0.01);
+  EXPECT_LT(traj_max, odom_max + 0.01);
 }
 
 }  // namespace
