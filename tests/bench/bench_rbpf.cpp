@@ -16,7 +16,7 @@
 
 #include "sim/simulated_scanner.h"
 #include "slam/particle_filter_mapper.h"
-#include "slam/scan_matcher_odometry.h"
+#include "slam/rbpf_odometry.h"
 
 using namespace lidarmap;
 
@@ -71,19 +71,12 @@ void BM_RbpfRun(benchmark::State& state) {
   for (auto _ : state) {
     sim::SimulatedScanner sc(world, path);
     slam::ParticleFilterMapper pf(o);
-    slam::ScanMatcherOdometry odo;
-    std::optional<Pose2D> last_wheel;
+    slam::RbpfOdometry odo(slam::RbpfOdometrySource::kLaserOnWheel);
     seconds = 0;
     for (uint64_t k = 0; k < scans; ++k) {
       const sim::SimulatedScan s = sc.scan(k, g);
       const auto t0 = std::chrono::steady_clock::now();
-      Pose2D odom = s.odometry;
-      if (laser_odometry) {
-        std::optional<Pose2D> prior;
-        if (last_wheel) prior = last_wheel->inverse().compose(s.odometry);
-        last_wheel = s.odometry;
-        odom = odo.process(s.scan, prior);
-      }
+      const Pose2D odom = laser_odometry ? odo.process(s.scan, s.odometry) : s.odometry;
       benchmark::DoNotOptimize(pf.process(s.scan, odom));
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
