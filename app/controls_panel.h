@@ -1,7 +1,9 @@
 #pragma once
 
 #include <QString>
+#include <QStringList>
 #include <QWidget>
+#include <vector>
 
 #include "costmap/layered_costmap.h"
 #include "session/mapping_session.h"
@@ -19,11 +21,14 @@ class QSpinBox;
 namespace lidarmap::app {
 
 // The Controls dock's contents: the software filters before the mapper (range gate min/max in m,
-// mean filter over N scans, sliding or device-like), the map resolution (0.02..0.2 m) and the
-// robot footprint for the costmap (a circle of robot_radius or a costmap_2d polygon string, plus
-// footprint_padding). Filters and footprint apply at once; a new resolution needs a new map, so
-// the panel says so and offers "Restart mapping". It only shows and asks: the window forwards
-// its signals to the worker. (Inflation has its own controls in the Costmap dock.)
+// mean filter over N scans, sliding or device-like), the mapping (the mapper, Hector or the
+// particle filter, the map resolution 0.02..0.2 m and the main options of the mapper chosen) and
+// the robot footprint for the costmap (a circle of robot_radius or a costmap_2d polygon string,
+// plus footprint_padding). Filters and footprint apply at once; a mapping change needs a new map,
+// so the panel lists what is pending and offers "Restart mapping", which applies all of it at
+// once (after session::validate; what it rejects is shown and never sent). It only shows and
+// asks: the window forwards its signals to the worker. (Inflation has its own controls in the
+// Costmap dock.)
 class ControlsPanel : public QWidget {
   Q_OBJECT
 
@@ -33,7 +38,8 @@ class ControlsPanel : public QWidget {
 
   explicit ControlsPanel(QWidget* parent = nullptr);
 
-  // Shows `options` (filters, the resolution in force, the footprint) without emitting.
+  // Shows `options` (filters, the mapper and its options in force, the footprint) without
+  // emitting.
   void setOptions(const session::SessionOptions& options);
   // The filter counts of the snapshot, and the resolution of its map.
   void showSnapshot(const session::Snapshot& snapshot);
@@ -41,29 +47,43 @@ class ControlsPanel : public QWidget {
   // What the controls say now.
   session::ScanFilterOptions scanFilter() const;
   double resolution() const;
-  // The resolution of the mapping in force (the one of the last restart).
-  double activeResolution() const { return active_resolution_; }
-  // A restart is needed for the resolution shown to take effect.
+  // The mapper and the options of both mappers as the controls say now (the fields the panel
+  // does not show as in force).
+  session::MapperSettings mapperSettings() const;
+  // The ones in force (those of the last restart).
+  const session::MapperSettings& activeSettings() const { return active_; }
+  double activeResolution() const { return active_.hector.map_resolution; }
+  // Selects `kind` in the mapper box (without restarting; shows its options).
+  void setMapper(session::MapperKind kind);
+  // The options shown are those of the particle filter (else Hector's).
+  bool showsRbpfOptions() const;
+  // A restart is needed for what the controls say to take effect.
   bool restartPending() const;
+  // "particles 30 → 7"-like entries, one per setting that differs from the one in force.
+  QStringList pendingChanges() const;
+  // Why the settings shown cannot be applied (session::validate), or empty.
+  QString settingsError() const;
   QString noteText() const;
   QString statusText() const;
   QString footprintError() const;
 
  public slots:
-  // What the Restart mapping button does.
-  void restartMapping();
+  // What the Restart mapping button does: applies the settings shown, or refuses (false) when
+  // they are invalid.
+  bool restartMapping();
 
  signals:
   void scanFilterChanged(const lidarmap::session::ScanFilterOptions& options);
   // Only footprint, robot_radius and footprint_padding are meant.
   void footprintChanged(const lidarmap::costmap::CostmapOptions& footprint);
-  // The user asked to restart mapping with this map_resolution (m).
-  void restartRequested(double resolution);
+  // The user asked to restart mapping with these settings (valid; they are now the active ones).
+  void restartRequested(const lidarmap::session::MapperSettings& settings);
 
  private:
   void filterEdited();
   void footprintEdited();
   void updateNote();
+  void showMapperOptions();
 
   QCheckBox* gate_box_ = nullptr;
   QDoubleSpinBox* gate_min_ = nullptr;
@@ -73,7 +93,23 @@ class ControlsPanel : public QWidget {
   QComboBox* mean_mode_ = nullptr;
   QLabel* filter_error_ = nullptr;
   QLabel* filter_status_ = nullptr;
+  QComboBox* mapper_box_ = nullptr;
   QDoubleSpinBox* resolution_spin_ = nullptr;
+  // Hector's options (shown with Hector): their labels and fields.
+  std::vector<QWidget*> hector_rows_;
+  QSpinBox* levels_spin_ = nullptr;
+  QDoubleSpinBox* distance_thresh_spin_ = nullptr;
+  QDoubleSpinBox* angle_thresh_spin_ = nullptr;
+  QDoubleSpinBox* factor_free_spin_ = nullptr;
+  QDoubleSpinBox* factor_occupied_spin_ = nullptr;
+  QCheckBox* use_odometry_box_ = nullptr;
+  // The particle filter's options (shown with it).
+  std::vector<QWidget*> rbpf_rows_;
+  QSpinBox* particles_spin_ = nullptr;
+  QDoubleSpinBox* linear_update_spin_ = nullptr;
+  QDoubleSpinBox* angular_update_spin_ = nullptr;
+  QDoubleSpinBox* resample_spin_ = nullptr;
+  QLabel* settings_error_ = nullptr;
   QLabel* note_ = nullptr;
   QPushButton* restart_button_ = nullptr;
   QComboBox* footprint_kind_ = nullptr;
@@ -81,7 +117,7 @@ class ControlsPanel : public QWidget {
   QLineEdit* polygon_edit_ = nullptr;
   QDoubleSpinBox* padding_spin_ = nullptr;
   QLabel* footprint_error_ = nullptr;
-  double active_resolution_ = 0.05;
+  session::MapperSettings active_;
 };
 
 }  // namespace lidarmap::app

@@ -3,6 +3,10 @@
 #include <QAction>
 #include <QActionGroup>
 #include <QApplication>
+#include <QButtonGroup>
+#include <QHBoxLayout>
+#include <QToolButton>
+#include <QVBoxLayout>
 #include <QCloseEvent>
 #include <QDragEnterEvent>
 #include <QDropEvent>
@@ -31,6 +35,7 @@
 #include <QUndoStack>
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "app_info.h"
 #include "compare_window.h"
@@ -692,8 +697,44 @@ void MainWindow::createScanDock() {
   scan_dock_->setAllowedAreas(Qt::AllDockWidgetAreas);
   scan_dock_->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
                           QDockWidget::DockWidgetClosable);
-  scan_view_->setMinimumSize(260, 240);
-  scan_dock_->setWidget(scan_view_);
+  scan_view_->setMinimumSize(260, 212);  // 240 with the bar above it
+  // Above the view: which scan it shows, raw or as the mapper got it.
+  auto* holder = new QWidget(scan_dock_);
+  auto* column = new QVBoxLayout(holder);
+  column->setContentsMargins(0, 0, 0, 0);
+  column->setSpacing(0);
+  auto* bar = new QWidget(holder);
+  bar->setObjectName(QStringLiteral("scanKindBar"));
+  auto* row = new QHBoxLayout(bar);
+  row->setContentsMargins(6, 3, 6, 3);
+  row->addWidget(new QLabel(tr("Show"), bar));
+  auto* group = new QButtonGroup(bar);
+  using Kind = widgets::ScanView::ScanKind;
+  for (const auto& [name, text, tip, kind] :
+       {std::tuple{"scanRawButton", tr("Raw"), tr("The scan as the source delivered it"),
+                   Kind::Raw},
+        std::tuple{"scanFilteredButton", tr("Filtered"),
+                   tr("The scan as the mapper got it: after the range gate and the mean filter of "
+                      "the Controls dock; rings mark the returns they removed"),
+                   Kind::Filtered}}) {
+    auto* b = new QToolButton(bar);
+    b->setObjectName(QString::fromLatin1(name));
+    b->setText(text);
+    b->setToolTip(tip);
+    b->setCheckable(true);
+    b->setChecked(scan_view_->scanKind() == kind);
+    b->setAutoRaise(true);
+    group->addButton(b);
+    row->addWidget(b);
+    const Kind k = kind;
+    connect(b, &QToolButton::toggled, scan_view_, [this, k](bool on) {
+      if (on) scan_view_->setScanKind(k);
+    });
+  }
+  row->addStretch(1);
+  column->addWidget(bar);
+  column->addWidget(scan_view_, 1);
+  scan_dock_->setWidget(holder);
   addDockWidget(Qt::RightDockWidgetArea, scan_dock_);
   QAction* show = scan_dock_->toggleViewAction();
   show->setText(tr("&Live Scan Panel"));
@@ -908,7 +949,14 @@ void MainWindow::createControlsDock() {
   controls_panel_ = new ControlsPanel(controls_dock_);
   controls_panel_->setObjectName(QStringLiteral("controlsPanel"));
   controls_panel_->setOptions(options_.session);
-  controls_dock_->setWidget(controls_panel_);
+  // Scrolls rather than making the window taller than the screen when the dock is short.
+  auto* scroll = new QScrollArea(controls_dock_);
+  scroll->setObjectName(QStringLiteral("controlsScroll"));
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  scroll->setWidget(controls_panel_);
+  controls_dock_->setWidget(scroll);
   addDockWidget(Qt::RightDockWidgetArea, controls_dock_);
   tabifyDockWidget(costmap_dock_, controls_dock_);
   costmap_dock_->raise();
@@ -928,13 +976,21 @@ void MainWindow::createControlsDock() {
             options_.session.costmap_params.costmap.footprint_padding = c.footprint_padding;
             queue([w = worker_, c] { w->setFootprint(c); });
           });
-  connect(controls_panel_, &ControlsPanel::restartRequested, this, [this, queue](double r) {
-    options_.session.hector.map_resolution = r;
-    options_.session.rbpf.delta = r;  // the particle filter's cells too
-    queue([w = worker_, h = options_.session.hector] { w->restartMapping(h); });
-    map_view_->fit();
-    statusBar()->showMessage(tr("Mapping restarted at %1 m cells").arg(r, 0, 'g', 3), 5000);
-  });
+  // The one way mapping restarts with new settings: the panel's Restart button, and the toolbar's
+  // Mapper box through the panel (onMapperChosen). The toolbar box shows the mapper in force.
+  connect(controls_panel_, &ControlsPanel::restartRequested, this,
+          [this, queue](const session::MapperSettings& m) {
+            options_.session.mapper = m.mapper;
+            options_.session.hector = m.hector;
+            options_.session.rbpf = m.rbpf;
+            mapper_box_->setCurrentIndex(mapper_box_->findData(static_cast<int>(m.mapper)));
+            queue([w = worker_, m] { w->restartMapping(m); });
+            map_view_->fit();
+            statusBar()->showMessage(tr("Mapping restarts from the next scan: %1, %2 m cells")
+                                         .arg(mapper_box_->currentText())
+                                         .arg(m.hector.map_resolution, 0, 'g', 3),
+                                     5000);
+          });
   QAction* show = controls_dock_->toggleViewAction();
   show->setText(tr("C&ontrols Panel"));
   if (QMenu* view = menuBar()->findChild<QMenu*>(QStringLiteral("viewMenu"))) view->addAction(show);
@@ -1168,14 +1224,15 @@ void MainWindow::onMapSaved(const QString& yaml_path, bool ok, const QString& me
 void MainWindow::onMapperChosen(int index) {
   const auto kind = static_cast<session::MapperKind>(mapper_box_->itemData(index).toInt());
   if (kind == options_.session.mapper) return;
-  options_.session.mapper = kind;
-  MappingWorker* worker = worker_;
-  QMetaObject::invokeMethod(
-      worker_, [worker, kind] { worker->setMapper(kind); }, Qt::QueuedConnection);
-  map_view_->fit();
-  statusBar()->showMessage(tr("Mapper: %1. Mapping restarts from the next scan")
-                               .arg(mapper_box_->itemText(index)),
-                           5000);
+  // As choosing it in the Controls dock and pressing Restart mapping there (which applies the
+  // dock's other pending changes too).
+  controls_panel_->setMapper(kind);
+  if (!controls_panel_->restartMapping()) {
+    mapper_box_->setCurrentIndex(mapper_box_->findData(static_cast<int>(options_.session.mapper)));
+    statusBar()->showMessage(
+        tr("Mapper not changed: %1").arg(controls_panel_->settingsError()),
+        8000);
+  }
 }
 
 void MainWindow::resetMap() {
@@ -1209,9 +1266,10 @@ void MainWindow::onSnapshot(std::shared_ptr<const session::Snapshot> snapshot) {
   snapshot_ = std::move(snapshot);
   const session::Snapshot& s = *snapshot_;
   // The view repaints only for a new scan; the labels only change when their text does.
-  if (s.scan && s.scan != shown_scan_) {
+  if (s.scan && (s.scan != shown_scan_ || s.mapped_scan != shown_mapped_scan_)) {
     shown_scan_ = s.scan;
-    scan_view_->setScan(*s.scan);
+    shown_mapped_scan_ = s.mapped_scan;
+    scan_view_->setScans(*s.scan, s.mapped_scan.get());
   }
   // A scan is live only while its source streams; otherwise the last one stays, dimmed (also
   // while a newly opened source has not delivered yet).

@@ -301,6 +301,7 @@ class MainWindow : public QMainWindow {
 
   std::shared_ptr<const session::Snapshot> snapshot_;
   std::shared_ptr<const LaserScan> shown_scan_;  // the scan the view shows (compared by identity)
+  std::shared_ptr<const LaserScan> shown_mapped_scan_;  // ... and the mapper's (filtered) one
   std::shared_ptr<const session::MapImage> shown_map_;
   std::shared_ptr<const std::vector<Pose2D>> shown_trajectory_;
   std::shared_ptr<const session::CostmapImages> shown_costmap_;

@@ -374,15 +374,22 @@ void MappingWorker::setFootprint(const costmap::CostmapOptions& footprint) {
   if (session_) session_->setFootprint(o);
 }
 
-void MappingWorker::restartMapping(const slam::HectorOptions& hector) {
-  if (!slam::validate(hector)) return;
-  session_options_.hector = hector;
-  session_options_.rbpf.delta = hector.map_resolution;  // as MappingSession::restartMapping
+void MappingWorker::restartMapping(const session::MapperSettings& settings) {
+  if (!session::validate(settings)) return;
+  const session::MapperSettings s = session::normalized(settings);
+  session_options_.mapper = s.mapper;
+  session_options_.hector = s.hector;
+  session_options_.rbpf = s.rbpf;
   retained_map_.reset();
   if (session_) {
-    session_->restartMapping(hector);
+    session_->restartMapping(s);
     publish(true);
   }
+}
+
+void MappingWorker::restartMapping(const slam::HectorOptions& hector) {
+  session::MapperSettings s{session_options_.mapper, hector, session_options_.rbpf};
+  restartMapping(s);
 }
 
 void MappingWorker::pump() {

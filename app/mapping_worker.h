@@ -97,9 +97,11 @@ class MappingWorker : public QObject {
   // The robot footprint (CostmapOptions' footprint, robot_radius, footprint_padding) for the
   // costmap of the current session (no restart) and of later ones. Invalid values are ignored.
   void setFootprint(const lidarmap::costmap::CostmapOptions& footprint);
-  // New mapper options (e.g. map_resolution): the current session restarts mapping with them (a
-  // new map from the next scan; the source goes on), later sessions start with them. Invalid
-  // options are ignored.
+  // A mapper and options for both (e.g. map_resolution, particles): the current session
+  // restarts mapping with them (a new map from the next scan; the source goes on), later
+  // sessions start with them. Invalid settings (session::validate) are ignored.
+  void restartMapping(const lidarmap::session::MapperSettings& settings);
+  // The same with new Hector options only (the mapper and the filter's options stay).
   void restartMapping(const lidarmap::slam::HectorOptions& hector);
   // Loads the map_server map at `yaml_path` and makes it the costmap's static layer, for the
   // current session and the ones opened later (instead of the live map). Without a session the

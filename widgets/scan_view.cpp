@@ -48,6 +48,8 @@ const QColor kPanel(0x0b, 0x0d, 0x11, 190);
 
 const QColor kHoverBeam(0xff, 0xff, 0xff, 200);
 const QColor kHoverNoReturn(0xff, 0xff, 0xff, 90);
+// Beams the filters removed (filtered view): hollow rings, red as the panels' errors.
+const QColor kRemoved(0xe0, 0x6c, 0x5c, 200);
 
 double deg(double rad) { return rad * 180.0 / M_PI; }
 
@@ -103,9 +105,17 @@ ScanView::ScanView(QWidget* parent) : QWidget(parent) {
   placeholder_ = tr("No scan yet \u2014 connect a source");
 }
 
-void ScanView::setScan(const LaserScan& scan) {
-  scan_ = scan;
+void ScanView::setScan(const LaserScan& scan) { setScans(scan, nullptr); }
+
+void ScanView::setScans(const LaserScan& raw, const LaserScan* filtered) {
+  scan_ = raw;
   has_scan_ = true;
+  has_filtered_ = filtered != nullptr;
+  filtered_ = filtered ? *filtered : LaserScan();
+  removed_ = 0;
+  if (has_filtered_ && filtered_.size() == scan_.size()) {
+    for (std::size_t i = 0; i < scan_.size(); ++i) removed_ += isRemoved(i) ? 1 : 0;
+  }
   ++scans_received_;
   if (auto_fit_) {
     // Refit only when the data leaves the view or shrinks well inside it.
@@ -116,9 +126,24 @@ void ScanView::setScan(const LaserScan& scan) {
   update();
 }
 
+bool ScanView::isRemoved(std::size_t i) const {
+  return has_filtered_ && filtered_.size() == scan_.size() && i < scan_.size() && scan_.valid(i) &&
+         !filtered_.valid(i);
+}
+
+void ScanView::setScanKind(ScanKind kind) {
+  if (kind == scan_kind_) return;
+  scan_kind_ = kind;
+  updateHover();
+  update();
+}
+
 void ScanView::clearScan() {
   has_scan_ = false;
   scan_ = LaserScan();
+  has_filtered_ = false;
+  filtered_ = LaserScan();
+  removed_ = 0;
   fitted_ = false;
   if (auto_fit_) applyFit(fitScale());
   updateHover();
@@ -160,13 +185,16 @@ void ScanView::setColourMode(ColourMode mode) {
 }
 
 bool ScanView::rssiFallback() const {
+  const LaserScan& scan = shownScan();
   return colour_mode_ == ColourMode::Rssi &&
-         (!has_scan_ || scan_.intensities.size() != scan_.ranges.size());
+         (!has_scan_ || scan.intensities.size() != scan.ranges.size());
 }
 
 void ScanView::updateHover() {
   HoverReadout h;
   h.active = hovering_;
+  h.filtered = showsFiltered();
+  const LaserScan& scan = shownScan();  // the read-out is of the scan shown
   if (hovering_) {
     const QPointF c = toRobot(hover_pos_);
     h.cursor_x = c.x();
@@ -174,31 +202,34 @@ void ScanView::updateHover() {
     h.cursor_range = std::hypot(c.x(), c.y());
     const double bearing = std::atan2(c.y(), c.x());
     h.cursor_bearing_deg = deg(bearing);
-    const double inc = has_scan_ ? std::abs(static_cast<double>(scan_.angle_increment)) : 0.0;
+    const double inc = has_scan_ ? std::abs(static_cast<double>(scan.angle_increment)) : 0.0;
     if (inc > 0.0) {
       h.cursor_dmin_mm = 1000.0 * detect::minDetectableSizeAtRange(h.cursor_range, inc);
       // Nearest beam by bearing; angles in the scan may run either way round.
-      const double step = scan_.angle_increment;
+      const double step = scan.angle_increment;
       // atan2 gives -180..180 deg; a scan may run e.g. 0..360 deg, so try a turn either way.
       for (const double b : {bearing, bearing + 2.0 * M_PI, bearing - 2.0 * M_PI}) {
-        const double k = std::round((b - scan_.angle_min) / step);
-        if (k < 0.0 || k >= static_cast<double>(scan_.size())) continue;
+        const double k = std::round((b - scan.angle_min) / step);
+        if (k < 0.0 || k >= static_cast<double>(scan.size())) continue;
         const auto i = static_cast<std::size_t>(k);
-        const double a = scan_.angle(i);
+        const double a = scan.angle(i);
         if (std::abs(b - a) <= inc / 2.0 + 1e-6) {
           h.on_beam = true;
           h.beam = static_cast<int>(i);
           h.angle_deg = deg(a);
-          if (scan_.valid(i)) {
+          if (scan.valid(i)) {
             h.has_return = true;
-            h.range = scan_.ranges[i];
+            h.range = scan.ranges[i];
             h.x = h.range * std::cos(a);
             h.y = h.range * std::sin(a);
             h.dmin_mm = 1000.0 * detect::minDetectableSizeAtRange(h.range, inc);
+          } else if (h.filtered && isRemoved(i)) {
+            h.removed = true;
+            h.raw_range = scan_.ranges[i];
           }
-          if (scan_.intensities.size() == scan_.ranges.size()) {
+          if (scan.intensities.size() == scan.ranges.size()) {
             h.has_rssi = true;
-            h.rssi = scan_.intensities[i];
+            h.rssi = scan.intensities[i];
           }
           break;
         }
@@ -254,8 +285,9 @@ void ScanView::zoomOut() {
   zoomAbout(QPointF(width() / 2.0, height() / 2.0), 1.0 / (kWheelStep * kWheelStep));
 }
 
-double ScanView::rangeMin() const { return has_scan_ ? scan_.range_min : 0.5; }
-double ScanView::rangeMax() const { return has_scan_ ? scan_.range_max : 20.0; }
+double ScanView::rangeMin() const { return has_scan_ ? shownScan().range_min : 0.5; }
+double ScanView::rangeMax() const { return has_scan_ ? shownScan().range_max : 20.0; }
+double ScanView::rawRangeMax() const { return has_scan_ ? scan_.range_max : 20.0; }
 
 void ScanView::fieldOfView(double& from, double& to) const {
   if (has_scan_ && scan_.size() >= 2) {
@@ -279,7 +311,7 @@ double ScanView::fitScale() const {
       ey = std::max(ey, std::abs(scan_.ranges[i] * std::sin(a)));
     }
   }
-  if (ex <= 0.0 && ey <= 0.0) ex = ey = rangeMax();
+  if (ex <= 0.0 && ey <= 0.0) ex = ey = rawRangeMax();
   ex = std::max(ex, 1.0) * kFitMargin;
   ey = std::max(ey, 1.0) * kFitMargin;
   const double half_w = std::max(40.0, width() / 2.0 - 8.0);
@@ -434,7 +466,7 @@ void ScanView::paintValidBand(QPainter& p) const {
 
 void ScanView::paintRings(QPainter& p) const {
   const QPointF o = toWidget(0, 0);
-  const double rmax = rangeMax();
+  const double rmax = rawRangeMax();
   // The farthest widget corner: rings beyond it are invisible.
   double reach = 0.0;
   for (const QPointF& corner :
@@ -484,7 +516,7 @@ void ScanView::paintRings(QPainter& p) const {
 void ScanView::paintFieldOfView(QPainter& p) const {
   double from = 0, to = 0;
   fieldOfView(from, to);
-  const double r = rangeMax();
+  const double r = rawRangeMax();
   QPen pen(kFov, 1.3, Qt::DashLine);
   pen.setDashPattern({6, 4});
   QFont f = font();
@@ -509,37 +541,38 @@ void ScanView::paintFieldOfView(QPainter& p) const {
 }
 
 void ScanView::paintScan(QPainter& p) const {
+  const LaserScan& scan = shownScan();
   const QColor plain = stale_ ? kPointStale : kPoint;
   const bool coloured = !stale_ && (colour_mode_ == ColourMode::Range ||
                                     (colour_mode_ == ColourMode::Rssi && !rssiFallback()));
   float rssi_max = 0.0f;
   if (coloured && colour_mode_ == ColourMode::Rssi) {
-    for (std::size_t i = 0; i < scan_.size(); ++i) {
-      if (scan_.valid(i)) rssi_max = std::max(rssi_max, scan_.intensities[i]);
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      if (scan.valid(i)) rssi_max = std::max(rssi_max, scan.intensities[i]);
     }
   }
   // Points grouped by colour bin: one drawPoints call per bin.
   auto& bins = bins_;
   for (auto& b : bins) b.clear();  // keeps the capacity (Qt >= 5.7)
-  const double lo = scan_.range_min, hi = scan_.range_max;
+  const double lo = scan.range_min, hi = scan.range_max;
   auto& contour = contour_;
   contour.clear();
   bool have_prev = false;
   QPointF prev;
   float prev_r = 0.0f;
-  for (std::size_t i = 0; i < scan_.size(); ++i) {
-    if (!scan_.valid(i)) {
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (!scan.valid(i)) {
       have_prev = false;
       continue;
     }
-    const float r = scan_.ranges[i];
-    const double a = scan_.angle(i);
+    const float r = scan.ranges[i];
+    const double a = scan.angle(i);
     const QPointF w = toWidget(r * std::cos(a), r * std::sin(a));
     int bin = 0;
     if (coloured) {
       const double t = colour_mode_ == ColourMode::Range
                            ? (hi > lo ? (r - lo) / (hi - lo) : 0.0)
-                           : (rssi_max > 0.0f ? scan_.intensities[i] / rssi_max : 0.0);
+                           : (rssi_max > 0.0f ? scan.intensities[i] / rssi_max : 0.0);
       bin = std::clamp(static_cast<int>(std::lround(t * (kColourBins - 1))), 0, kColourBins - 1);
     }
     bins[bin].push_back(w);
@@ -564,9 +597,26 @@ void ScanView::paintScan(QPainter& p) const {
     p.setPen(QPen(colour, dot, Qt::SolidLine, Qt::RoundCap));
     p.drawPoints(bins[b].constData(), bins[b].size());
   }
+  if (showsFiltered() && removed_ > 0) {
+    // Where the raw scan had the returns the filters removed.
+    auto& removed = removed_points_;
+    removed.clear();
+    for (std::size_t i = 0; i < scan_.size(); ++i) {
+      if (!isRemoved(i)) continue;
+      const double r = scan_.ranges[i], a = scan_.angle(i);
+      removed.push_back(toWidget(r * std::cos(a), r * std::sin(a)));
+    }
+    QColor c = kRemoved;
+    if (stale_) c.setAlpha(90);
+    p.setPen(QPen(c, 1.1));
+    p.setBrush(Qt::NoBrush);
+    const double ring = std::max(2.0, dot * 0.6);
+    for (const QPointF& w : removed) p.drawEllipse(w, ring, ring);
+  }
 }
 
 void ScanView::paintHover(QPainter& p) const {
+  const LaserScan& scan = shownScan();
   const HoverReadout& h = hover_;
   QFont f = font();
   f.setPixelSize(12);
@@ -588,17 +638,27 @@ void ScanView::paintHover(QPainter& p) const {
       p.drawLine(o, hit);
       p.setBrush(Qt::NoBrush);
       p.drawEllipse(hit, 6.0, 6.0);
+    } else if (h.removed) {
+      const QPointF hit = toWidget(h.raw_range * std::cos(a), h.raw_range * std::sin(a));
+      p.setPen(QPen(kRemoved, 1.2, Qt::DashLine));
+      p.drawLine(o, hit);
+      p.setBrush(Qt::NoBrush);
+      p.drawEllipse(hit, 6.0, 6.0);
     } else {
       QPen pen(kHoverNoReturn, 1.2, Qt::DashLine);
       p.setPen(pen);
       p.drawLine(o, toWidget(rangeMax() * std::cos(a), rangeMax() * std::sin(a)));
     }
     title = tr("beam %1 \u00b7 %2").arg(h.beam).arg(signedDeg(h.angle_deg));
+    if (h.filtered) title += tr(" \u00b7 filtered");
     if (h.has_return) {
       lines << tr("range %1 m").arg(h.range, 0, 'f', 3);
       lines << tr("x %1 m   y %2 m").arg(h.x, 0, 'f', 3).arg(h.y, 0, 'f', 3);
       if (h.has_rssi) lines << tr("RSSI %1").arg(h.rssi, 0, 'f', 0);
       lines << tr("D_min %1 mm at %2 m").arg(h.dmin_mm, 0, 'f', 1).arg(h.range, 0, 'f', 2);
+    } else if (h.removed) {
+      lines << tr("removed by the filters");
+      lines << tr("raw range %1 m").arg(h.raw_range, 0, 'f', 3);
     } else {
       lines << tr("no return");
       if (h.has_rssi) lines << tr("RSSI %1").arg(h.rssi, 0, 'f', 0);
@@ -612,7 +672,7 @@ void ScanView::paintHover(QPainter& p) const {
                  .arg(h.cursor_range, 0, 'f', 2);
   }
   lines << tr("step %1\u00b0 \u00b7 2r\u00b7sin(\u03b1/2)")
-               .arg(deg(std::abs(scan_.angle_increment)), 0, 'f', 2);
+               .arg(deg(std::abs(scan.angle_increment)), 0, 'f', 2);
 
   double w = QFontMetricsF(bold).horizontalAdvance(title);
   for (const QString& s : lines) w = std::max(w, fm.horizontalAdvance(s));
@@ -637,6 +697,7 @@ void ScanView::paintHover(QPainter& p) const {
 }
 
 void ScanView::paintLegend(QPainter& p, double top, const QRectF& avoid) const {
+  const LaserScan& scan = shownScan();
   if (colour_mode_ == ColourMode::Plain) return;
   QFont f = font();
   f.setPixelSize(11);
@@ -657,12 +718,12 @@ void ScanView::paintLegend(QPainter& p, double top, const QRectF& avoid) const {
   QString lo_text, hi_text;
   const QString title = range ? tr("range") : tr("RSSI");
   if (range) {
-    lo_text = QStringLiteral("%1 m").arg(scan_.range_min, 0, 'f', 1);
-    hi_text = QStringLiteral("%1 m").arg(scan_.range_max, 0, 'f', 0);
+    lo_text = QStringLiteral("%1 m").arg(scan.range_min, 0, 'f', 1);
+    hi_text = QStringLiteral("%1 m").arg(scan.range_max, 0, 'f', 0);
   } else {
     float mx = 0.0f;
-    for (std::size_t i = 0; i < scan_.size(); ++i) {
-      if (scan_.valid(i)) mx = std::max(mx, scan_.intensities[i]);
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      if (scan.valid(i)) mx = std::max(mx, scan.intensities[i]);
     }
     lo_text = QStringLiteral("0");
     hi_text = QString::number(mx, 'f', 0);
@@ -711,6 +772,7 @@ void ScanView::paintRobot(QPainter& p) const {
 }
 
 void ScanView::paintOverlay(QPainter& p) const {
+  const LaserScan& scan = shownScan();
   QFont f = font();
   f.setPixelSize(12);
   QFont bold = f;
@@ -725,25 +787,31 @@ void ScanView::paintOverlay(QPainter& p) const {
   if (has_scan_) {
     double from = 0, to = 0;
     fieldOfView(from, to);
-    const std::size_t valid = scan_.validCount();
+    const std::size_t valid = scan.validCount();
     double nearest = 0.0;
-    for (std::size_t i = 0; i < scan_.size(); ++i) {
-      if (scan_.valid(i) && (nearest == 0.0 || scan_.ranges[i] < nearest))
-        nearest = scan_.ranges[i];
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      if (scan.valid(i) && (nearest == 0.0 || scan.ranges[i] < nearest))
+        nearest = scan.ranges[i];
     }
-    title = stale_ ? tr("Last scan") : tr("Live scan");
+    title = (stale_ ? tr("Last scan") : tr("Live scan")) +
+            (showsFiltered() ? tr(" \u00b7 filtered") : tr(" \u00b7 raw"));
     lines << tr("%1 beams \u00b7 %2\u00b0 step \u00b7 %3 \u2026 %4")
-                 .arg(scan_.size())
-                 .arg(deg(scan_.angle_increment), 0, 'f', 2)
+                 .arg(scan.size())
+                 .arg(deg(scan.angle_increment), 0, 'f', 2)
                  .arg(signedDeg(deg(from)), signedDeg(deg(to)));
     lines << tr("valid %1 (%2 %) \u00b7 nearest %3")
                  .arg(valid)
-                 .arg(scan_.size() ? 100.0 * valid / scan_.size() : 0.0, 0, 'f', 0)
+                 .arg(scan.size() ? 100.0 * valid / scan.size() : 0.0, 0, 'f', 0)
                  .arg(nearest > 0 ? QStringLiteral("%1 m").arg(nearest, 0, 'f', 2) : tr("\u2014"));
     lines << tr("scan #%1 \u00b7 band %2\u2013%3 m")
-                 .arg(scan_.scan_counter)
-                 .arg(scan_.range_min, 0, 'f', 1)
-                 .arg(scan_.range_max, 0, 'f', 0);
+                 .arg(scan.scan_counter)
+                 .arg(scan.range_min, 0, 'f', 1)
+                 .arg(scan.range_max, 0, 'f', scan.range_max < 10 ? 1 : 0);
+    if (showsFiltered()) {
+      lines << tr("%1 returns removed by the filters (rings)").arg(removed_);
+    } else if (scan_kind_ == ScanKind::Filtered) {
+      lines << tr("no filtered scan (mapping is off or has not started): raw shown");
+    }
   } else {
     title = tr("Scan view");
     lines << tr("robot frame \u00b7 x forward (up) \u00b7 y left");

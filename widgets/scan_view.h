@@ -21,6 +21,14 @@ namespace lidarmap::widgets {
 // zooms or pans, the view fits itself to the data (with hysteresis, so it does not breathe with
 // every scan). It repaints only when a scan arrives, the view changes or the cursor moves.
 // It holds a copy of the scan it shows; it never opens a socket or a file.
+//
+// Raw or filtered: it can be given the scan as the source delivered it and the same scan as the
+// mapper got it (after the software range gate and mean filter), and shows either. The filtered
+// view draws the beams the filters removed (a return in the raw scan, none in the filtered one) as
+// hollow red rings where the raw scan had them, shades the filtered scan's band (the gate's), and
+// its read-out reports the filtered values. Raw is the default: the dock is the sensor's live
+// view (the Sensor and Quality docks read the same raw data), and the filtered scan is missing
+// when mapping is off and arrives at rate/N with the device-mode mean filter.
 class ScanView : public QWidget {
   Q_OBJECT
 
@@ -53,15 +61,40 @@ class ScanView : public QWidget {
     bool has_rssi = false;
     double rssi = 0.0;
     double dmin_mm = 0.0;  // D_min at the beam's range (when has_return)
+    bool filtered = false;  // read from the filtered scan
+    bool removed = false;   // the filters removed this beam's return (filtered only)
+    double raw_range = 0.0;  // m, the raw scan's reading of a removed beam
+  };
+
+  // Which scan is shown.
+  enum class ScanKind {
+    Raw,       // as the source delivered it
+    Filtered,  // as the mapper got it; the raw one while there is none
   };
 
   explicit ScanView(QWidget* parent = nullptr);
 
-  // Shows `scan` and schedules one repaint.
+  // Shows `scan` (raw, with no filtered scan) and schedules one repaint.
   void setScan(const LaserScan& scan);
+  // The raw scan and the one the mapper got from it (nullptr: none, e.g. mapping is off);
+  // schedules one repaint.
+  void setScans(const LaserScan& raw, const LaserScan* filtered);
   void clearScan();
   bool hasScan() const { return has_scan_; }
-  const LaserScan& scan() const { return scan_; }
+  const LaserScan& scan() const { return scan_; }  // the raw scan
+  bool hasFilteredScan() const { return has_filtered_; }
+
+  void setScanKind(ScanKind kind);
+  ScanKind scanKind() const { return scan_kind_; }
+  // The filtered scan is shown (Filtered chosen and there is one).
+  bool showsFiltered() const { return scan_kind_ == ScanKind::Filtered && has_filtered_; }
+  // The scan drawn and read out: the filtered one when showsFiltered(), else the raw one.
+  const LaserScan& shownScan() const { return showsFiltered() ? filtered_ : scan_; }
+  // Beams with a return in the raw scan and none in the filtered one (0 without a filtered scan
+  // of the same size).
+  std::size_t removedBeams() const { return removed_; }
+  // Points drawn as the shown scan's returns (its valid beams).
+  std::size_t drawnPoints() const { return shownScan().validCount(); }
   uint64_t scansReceived() const { return scans_received_; }  // setScan() calls so far
 
   // A stale scan (the source stopped) is drawn dimmed with `reason` shown over it.
@@ -125,8 +158,11 @@ class ScanView : public QWidget {
   void userTookOver();
   // Field of view in robot angles (rad): the scan's, or the LMS100's -135..+135 deg.
   void fieldOfView(double& from, double& to) const;
+  // The shown scan's valid band (the gate's when filtered).
   double rangeMin() const;
   double rangeMax() const;
+  double rawRangeMax() const;  // the raw scan's: rings, axes and field of view reach it
+  bool isRemoved(std::size_t i) const;
 
   void paintBackground(QPainter& p) const;
   void paintValidBand(QPainter& p) const;
@@ -142,6 +178,11 @@ class ScanView : public QWidget {
 
   LaserScan scan_;
   bool has_scan_ = false;
+  LaserScan filtered_;
+  bool has_filtered_ = false;
+  ScanKind scan_kind_ = ScanKind::Raw;
+  std::size_t removed_ = 0;
+  mutable QVector<QPointF> removed_points_;
   uint64_t scans_received_ = 0;
   bool stale_ = false;
   QString stale_reason_;

@@ -396,15 +396,39 @@ Status MappingSession::setStaticMap(std::shared_ptr<const io::OccupancyMap> map)
   return Status::success();
 }
 
-Status MappingSession::restartMapping(const slam::HectorOptions& hector) {
+MapperSettings normalized(MapperSettings settings) {
+  settings.rbpf.delta = settings.hector.map_resolution;
+  return settings;
+}
+
+Status validate(const MapperSettings& settings) {
+  const MapperSettings s = normalized(settings);
+  if (const Status v = slam::validate(s.hector); !v) return Status::failure("Hector: " + v.error());
+  if (const Status v = slam::validate(s.rbpf); !v)
+    return Status::failure("particle filter: " + v.error());
+  return Status::success();
+}
+
+MapperSettings MappingSession::mapperSettings() const {
+  return normalized({mapper_kind_, options_.hector, options_.rbpf});
+}
+
+Status MappingSession::restartMapping(const MapperSettings& settings) {
   if (!options_.mapping) return Status::failure("mapping is off in this session");
-  if (const Status s = slam::validate(hector); !s)
-    return Status::failure("mapper options: " + s.error());
-  options_.hector = hector;
-  // The particle filter's cells (gmapping's delta) follow the same resolution.
-  options_.rbpf.delta = hector.map_resolution;
+  if (const Status s = validate(settings); !s) return Status::failure("mapper options: " + s.error());
+  const MapperSettings s = normalized(settings);
+  options_.mapper = s.mapper;
+  options_.hector = s.hector;
+  options_.rbpf = s.rbpf;
+  mapper_kind_ = s.mapper;
   resetMap();
   return Status::success();
+}
+
+Status MappingSession::restartMapping(const slam::HectorOptions& hector) {
+  MapperSettings s = mapperSettings();
+  s.hector = hector;
+  return restartMapping(s);
 }
 
 Status MappingSession::setScanFilter(const ScanFilterOptions& options) {

@@ -76,6 +76,19 @@ struct SessionOptions {
   PointCloudOptions cloud;
 };
 
+// What a restart of mapping sets: the mapper and the options of both mappers. The particle
+// filter's cells (gmapping's delta) follow hector.map_resolution, so that one map_resolution
+// serves both; `rbpf.delta` is ignored.
+struct MapperSettings {
+  MapperKind mapper = MapperKind::kHector;
+  slam::HectorOptions hector;
+  slam::RbpfOptions rbpf;
+};
+// The settings as a session would run them (rbpf.delta = hector.map_resolution).
+MapperSettings normalized(MapperSettings settings);
+// Checks both mappers' options (slam::validate); the message names the mapper and the option.
+Status validate(const MapperSettings& settings);
+
 // A pose of the trajectory with the stamp of the scan it belongs to (s, the scan's clock).
 struct StampedPose {
   double stamp = 0.0;
@@ -129,9 +142,14 @@ class MappingSession {
   // starts mapping afresh as resetMap() does. Nothing happens when it is the one running.
   void setMapper(MapperKind kind);
   MapperKind mapperKind() const { return mapper_kind_; }
-  // Restarts mapping (as resetMap) with new mapper options, e.g. another map_resolution. Fails,
-  // changing nothing, for options slam::validate rejects or when mapping is off.
+  // Restarts mapping (as resetMap) with another mapper and/or new options for both, e.g. another
+  // map_resolution or number of particles. Fails, changing nothing, for settings validate()
+  // rejects or when mapping is off.
+  Status restartMapping(const MapperSettings& settings);
+  // The same with new Hector options (and map_resolution), keeping the mapper and the rest.
   Status restartMapping(const slam::HectorOptions& hector);
+  // The settings in force.
+  MapperSettings mapperSettings() const;
   // New software filter options, in force from the next scan (the mean filter's window starts
   // empty; no restart). Fails, changing nothing, for invalid options.
   Status setScanFilter(const ScanFilterOptions& options);

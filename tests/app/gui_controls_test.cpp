@@ -1,7 +1,10 @@
 // The Controls dock in the real main window, on a recording replayed at real time: the range gate
 // reaches the scans the mapper uses (far points gone from the snapshot's mapped scan, while the
 // scan as delivered keeps them), a new map resolution asks for a restart and the restarted map has
-// it, and the footprint reaches the costmap without a restart.
+// it, and the footprint reaches the costmap without a restart. The mapper and its options: chosen
+// in the dock (in step with the toolbar's Mapper box), pending until Restart mapping, refused
+// with the options' own message when invalid, and the running filter has the particles asked
+// for. The Live scan dock's Filtered view shows the gated scan the mapper got, Raw the whole one.
 
 #include <QApplication>
 #include <QCheckBox>
@@ -11,13 +14,18 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QSpinBox>
+#include <QStatusBar>
 #include <QTemporaryDir>
+#include <QToolButton>
 #include <QtTest>
 #include <algorithm>
 
 #include "controls_panel.h"
 #include "io/recording_io.h"
 #include "main_window.h"
+#include "map_view.h"
+#include "scan_view.h"
 #include "sim/simulated_scanner.h"
 #include "test_support.h"
 #include "testing/sim_recording.h"
@@ -39,6 +47,14 @@ bool writeLabBag(const QString& path, double seconds) {
 float farthest(const std::shared_ptr<const lidarmap::LaserScan>& s) {
   if (!s) return -1.0f;
   return *std::max_element(s->ranges.begin(), s->ranges.end());
+}
+
+// The farthest valid reading of a scan (0 without one).
+float farthestValid(const lidarmap::LaserScan& s) {
+  float far = 0.0f;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s.valid(i)) far = std::max(far, s.ranges[i]);
+  return far;
 }
 
 template <typename T>
@@ -154,6 +170,155 @@ class GuiControlsTest : public QObject {
     QTest::qWait(400);
     QVERIFY(std::abs(w.lastSnapshot()->costmap->inscribed_radius - 0.3) < 1e-6);
     QVERIFY(w.grab().save(lidarmap::testing::screenshotPath(QStringLiteral("controls_dock.png"))));
+    w.disconnectSource();
+  }
+
+  void mapperAndItsOptionsRestartFromTheControls() {
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    o.replay_speed = 1.0;
+    o.session.publish_interval = std::chrono::milliseconds(100);
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    ControlsPanel* panel = w.controlsPanel();
+    w.controlsDock()->show();
+    w.controlsDock()->raise();
+    auto* toolbar_box = w.findChild<QComboBox*>(QStringLiteral("mapperBox"));
+    auto* mapper = child<QComboBox>(*panel, "controlsMapperBox");
+    auto* particles = child<QSpinBox>(*panel, "particles");
+    auto* restart = child<QPushButton>(*panel, "restartMappingButton");
+    auto* levels = child<QSpinBox>(*panel, "map_multi_res_levels");
+    QVERIFY(toolbar_box && mapper && particles && restart && levels);
+    QCOMPARE(mapper->currentText(), QStringLiteral("Hector"));
+    QVERIFY(!panel->showsRbpfOptions() && levels->isVisible() && !particles->isVisible());
+    QCOMPARE(particles->value(), 30);  // RbpfOptions' default
+    QVERIFY(w.openRecording(bag_));
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot() && w.lastSnapshot()->map, 15000);
+    QVERIFY(!w.lastSnapshot()->particles);
+
+    // The particle filter with 7 particles: pending until the restart, the toolbar unchanged.
+    mapper->setCurrentIndex(mapper->findText(QStringLiteral("Particle filter")));
+    QVERIFY(panel->showsRbpfOptions() && particles->isVisible() && !levels->isVisible());
+    particles->setValue(7);
+    QVERIFY(panel->restartPending() && restart->isEnabled());
+    QVERIFY2(panel->noteText().contains(QStringLiteral("particles 30 \u2192 7")) &&
+                 panel->noteText().contains(QStringLiteral("Particle filter")),
+             qPrintable(panel->noteText()));
+    QCOMPARE(toolbar_box->currentText(), QStringLiteral("Hector"));
+    QTest::qWait(300);
+    QVERIFY(!w.lastSnapshot()->particles);
+    QVERIFY(w.grab().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("controls_mapper_pending.png"))));
+    QTest::mouseClick(restart, Qt::LeftButton);
+    QVERIFY(!panel->restartPending() && !restart->isEnabled());
+    QCOMPARE(toolbar_box->currentText(), QStringLiteral("Particle filter"));  // Controls -> toolbar
+    // The running session's filter has 7 particles, and the map view draws those.
+    const auto seven = [&w] {
+      const auto s = w.lastSnapshot();
+      return s && s->particles && s->particles->size() == 7u &&
+             w.mapView()->particles() == s->particles;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(seven(), 15000);
+    QVERIFY(w.lastSnapshot()->best_particle >= 0 && w.lastSnapshot()->best_particle < 7);
+
+    // An invalid option is refused with the options' own message and never sent; the toolbar
+    // then cannot switch either, and says why.
+    mapper->setCurrentIndex(mapper->findText(QStringLiteral("Hector")));
+    auto* factor_free = child<QDoubleSpinBox>(*panel, "update_factor_free");
+    QVERIFY(factor_free);
+    factor_free->setValue(0.5);  // HectorOptions wants (0, 0.5)
+    auto* error = child<QLabel>(*panel, "mapperSettingsError");
+    QVERIFY(error->isVisible());
+    QVERIFY2(error->text().contains(QStringLiteral("update_factor_free")), qPrintable(error->text()));
+    QVERIFY(!restart->isEnabled());
+    QVERIFY(!panel->restartMapping());
+    const int hector_index = toolbar_box->findText(QStringLiteral("Hector"));
+    toolbar_box->setCurrentIndex(hector_index);
+    emit toolbar_box->activated(hector_index);
+    QCOMPARE(toolbar_box->currentText(), QStringLiteral("Particle filter"));
+    QVERIFY2(w.statusBar()->currentMessage().contains(QStringLiteral("update_factor_free")),
+             qPrintable(w.statusBar()->currentMessage()));
+    QTest::qWait(100);  // the layout settles
+    QVERIFY(w.grab().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("controls_mapper_invalid.png"))));
+    QTest::qWait(300);
+    QVERIFY(seven());
+
+    // Toolbar -> Controls: Hector from the toolbar (with the corrected option) is one restart.
+    factor_free->setValue(0.35);
+    QVERIFY(!error->isVisible());
+    mapper->setCurrentIndex(mapper->findText(QStringLiteral("Particle filter")));
+    QVERIFY(panel->noteText().contains(QStringLiteral("update_factor_free 0.4 \u2192 0.35")));
+    toolbar_box->setCurrentIndex(hector_index);
+    emit toolbar_box->activated(hector_index);
+    QCOMPARE(mapper->currentText(), QStringLiteral("Hector"));
+    QVERIFY(!panel->restartPending());
+    QCOMPARE(panel->activeSettings().hector.update_factor_free, 0.35);
+    QCOMPARE(panel->activeSettings().rbpf.particles, 7);
+    QTRY_VERIFY_WITH_TIMEOUT(!w.lastSnapshot()->particles && !w.mapView()->particles() &&
+                                 w.lastSnapshot()->map && w.lastSnapshot()->has_pose,
+                             15000);
+    QTest::qWait(100);  // the layout settles
+    QVERIFY(w.grab().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("controls_mapper_hector.png"))));
+
+    // The next particle filter starts with the 7 particles set before.
+    const int rbpf_index = toolbar_box->findText(QStringLiteral("Particle filter"));
+    toolbar_box->setCurrentIndex(rbpf_index);
+    emit toolbar_box->activated(rbpf_index);
+    QCOMPARE(mapper->currentText(), QStringLiteral("Particle filter"));
+    QTRY_VERIFY_WITH_TIMEOUT(seven(), 15000);
+    w.disconnectSource();
+  }
+
+  void liveScanShowsRawOrWhatTheMapperGot() {
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    o.replay_speed = 1.0;
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    lidarmap::widgets::ScanView* view = w.scanView();
+    auto* raw_button = w.findChild<QToolButton*>(QStringLiteral("scanRawButton"));
+    auto* filtered_button = w.findChild<QToolButton*>(QStringLiteral("scanFilteredButton"));
+    QVERIFY(view && raw_button && filtered_button);
+    QVERIFY(raw_button->isChecked());
+    QCOMPARE(view->scanKind(), lidarmap::widgets::ScanView::ScanKind::Raw);
+    QVERIFY(w.openRecording(bag_));
+    QTRY_VERIFY_WITH_TIMEOUT(view->hasScan() && farthestValid(view->shownScan()) > 5.5f, 15000);
+
+    // Range gate 0.5..3 m from the Controls dock.
+    ControlsPanel* panel = w.controlsPanel();
+    child<QDoubleSpinBox>(*panel, "rangeGateMax")->setValue(3.0);
+    child<QCheckBox>(*panel, "rangeGateBox")->setChecked(true);
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot()->filter_stats.last_gated > 0 &&
+                                 view->removedBeams() > 0,
+                             5000);
+    // Raw still shows the far beams.
+    QVERIFY(!view->showsFiltered());
+    QVERIFY(farthestValid(view->shownScan()) > 3.5f);
+    QTest::mouseClick(filtered_button, Qt::LeftButton);
+    QVERIFY(filtered_button->isChecked() && !raw_button->isChecked());
+    QVERIFY(view->showsFiltered());
+    // Over several scans: nothing beyond 3 m is drawn, and the removed ones are counted.
+    const uint64_t received = view->scansReceived();
+    QTRY_VERIFY_WITH_TIMEOUT(view->scansReceived() > received + 5, 5000);
+    for (int k = 0; k < 5; ++k) {
+      const float far = farthestValid(view->shownScan());
+      QVERIFY2(far > 0.0f && far <= 3.0f, qPrintable(QString::number(far)));
+      QVERIFY(view->removedBeams() > 0);
+      QCOMPARE(view->drawnPoints() + view->removedBeams(), view->scan().validCount());
+      QTest::qWait(60);
+    }
+    QTest::qWait(100);  // the layout settles
+    QVERIFY(w.grab().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("live_scan_filtered.png"))));
+    QVERIFY(view->grab().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("live_scan_filtered_view.png"))));
+    QTest::mouseClick(raw_button, Qt::LeftButton);
+    QVERIFY(!view->showsFiltered());
+    QVERIFY(farthestValid(view->shownScan()) > 3.5f);
     w.disconnectSource();
   }
 

@@ -7,6 +7,7 @@
 #include <QtTest>
 #include <cstdio>
 
+#include "filter/range_gate.h"
 #include "scan_view.h"
 #include "test_support.h"
 
@@ -35,6 +36,35 @@ LaserScan oneBeamScan(std::size_t beam, float range) {
 }
 
 constexpr double kDeg = M_PI / 180.0;
+
+// A 10 x 6 m room around the sensor (3 m from the back wall, 2 m from the right one), with
+// RSSI falling with range.
+LaserScan roomScan() {
+  LaserScan s = lidarmap::testing::circleScan(0.0f);
+  s.intensities.assign(s.size(), 0.0f);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double a = s.angle(i);
+    const double c = std::cos(a), sn = std::sin(a);
+    double r = 1e9;
+    if (c > 1e-9) r = std::min(r, 7.0 / c);
+    if (c < -1e-9) r = std::min(r, -3.0 / c);
+    if (sn > 1e-9) r = std::min(r, 4.0 / sn);
+    if (sn < -1e-9) r = std::min(r, -2.0 / sn);
+    s.ranges[i] = static_cast<float>(r);
+    s.intensities[i] = static_cast<float>(250.0 / (1.0 + 0.15 * r) + 20.0 * std::sin(7.0 * a));
+  }
+  return s;
+}
+
+// Some pixel within `radius` of `at` is red-dominated (the removed beams' rings).
+bool reddishNear(const QImage& img, const QPoint& at, int radius) {
+  for (int dy = -radius; dy <= radius; ++dy)
+    for (int dx = -radius; dx <= radius; ++dx) {
+      const QRgb c = img.pixel(at + QPoint(dx, dy));
+      if (qRed(c) > 140 && qRed(c) > qGreen(c) + 50) return true;
+    }
+  return false;
+}
 
 // Two pixels of one colour, allowing for antialiasing at a dot's fractional centre.
 bool sameColour(QRgb a, QRgb b) {
@@ -275,6 +305,79 @@ class GuiScanViewTest : public QObject {
     img = v.grab().toImage();
     QVERIFY(!sameColour(img.pixel(at(near_beam)), img.pixel(at(far_beam))));
     QVERIFY(!isScanGreen(img.pixel(at(near_beam))));
+  }
+
+  // Raw | Filtered: the filtered view shows the scan as the engine's range gate left it, marks
+  // the returns it removed at their raw place, and reads out the filtered values.
+  void filteredViewShowsWhatTheGateLeft() {
+    const LaserScan raw = roomScan();
+    LaserScan filtered = raw;
+    lidarmap::filter::RangeGateOptions gate;
+    gate.min_range = 0.5;
+    gate.max_range = 3.0;
+    const std::size_t cleared = lidarmap::filter::RangeGate(gate).apply(filtered);
+    std::size_t beyond = 0, far_beam = 0, near_beam = 0;
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      if (!raw.valid(i)) continue;
+      if (raw.ranges[i] > 3.0f) {
+        ++beyond;
+        if (far_beam == 0 && raw.ranges[i] > 4.0f && raw.ranges[i] < 5.0f) far_beam = i;
+      } else if (near_beam == 0 && raw.ranges[i] < 2.8f) {
+        near_beam = i;
+      }
+    }
+    QVERIFY(beyond > 100 && far_beam > 0 && near_beam > 0);
+    QCOMPARE(cleared, beyond);
+
+    ScanView v;
+    v.resize(800, 600);
+    v.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&v));
+    v.setShowContour(false);
+    v.setScans(raw, &filtered);
+    QCOMPARE(v.scanKind(), ScanView::ScanKind::Raw);  // the default
+    QVERIFY(!v.showsFiltered());
+    QCOMPARE(v.drawnPoints(), raw.validCount());
+    QCOMPARE(v.removedBeams(), beyond);
+    const double fa = raw.angle(far_beam), fr = raw.ranges[far_beam];
+    const QPoint far_at = v.toWidget(fr * std::cos(fa), fr * std::sin(fa)).toPoint();
+    QImage img = v.grab().toImage();
+    QVERIFY(isScanGreen(img.pixel(far_at)));
+    QVERIFY(!reddishNear(img, far_at, 4));
+    QTest::mouseMove(&v, far_at);
+    QVERIFY(v.hoverReadout().has_return && !v.hoverReadout().filtered);
+    QCOMPARE(v.hoverReadout().beam, int(far_beam));
+    QVERIFY(std::abs(v.hoverReadout().range - fr) < 1e-6);
+    QVERIFY(v.grab().toImage().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("scan_view_gated_raw.png"))));
+
+    v.setScanKind(ScanView::ScanKind::Filtered);
+    QVERIFY(v.showsFiltered());
+    QCOMPARE(v.drawnPoints(), raw.validCount() - beyond);
+    for (std::size_t i = 0; i < v.shownScan().size(); ++i)
+      if (v.shownScan().valid(i)) QVERIFY(v.shownScan().ranges[i] <= 3.0f);
+    // The read-out is of the filtered scan: the far beam has no return there, and says why.
+    const ScanView::HoverReadout& h = v.hoverReadout();
+    QVERIFY(h.filtered && h.on_beam && !h.has_return && h.removed);
+    QCOMPARE(h.beam, int(far_beam));
+    QVERIFY(std::abs(h.raw_range - fr) < 1e-6);
+    img = v.grab().toImage();
+    QVERIFY(!isScanGreen(img.pixel(far_at)));
+    QVERIFY(reddishNear(img, far_at, 4));  // drawn distinctly where the raw scan had it
+    QVERIFY(v.grab().toImage().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("scan_view_gated_filtered.png"))));
+    // A kept beam reads out as before.
+    const double na = raw.angle(near_beam), nr = raw.ranges[near_beam];
+    QTest::mouseMove(&v, v.toWidget(nr * std::cos(na), nr * std::sin(na)).toPoint());
+    QVERIFY(v.hoverReadout().has_return && !v.hoverReadout().removed);
+    QCOMPARE(v.hoverReadout().beam, int(near_beam));
+    QVERIFY(std::abs(v.hoverReadout().range - filtered.ranges[near_beam]) < 1e-6);
+
+    // Without a filtered scan (mapping off) the raw one stands in.
+    v.setScan(raw);
+    QVERIFY(!v.showsFiltered());
+    QCOMPARE(v.drawnPoints(), raw.validCount());
+    QCOMPARE(v.removedBeams(), std::size_t{0});
   }
 
   void colourModeScreenshots() {

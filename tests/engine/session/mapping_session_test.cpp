@@ -265,6 +265,60 @@ TEST(MappingSession, ResetMapStartsAfresh) {
   EXPECT_EQ(again->pose.x, 0.0);  // the first scan after the reset is the new origin
 }
 
+TEST(MappingSession, RestartMappingSwitchesTheMapperWithNewOptions) {
+  const auto rec = labRecording(6.0);
+  MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0));
+  ASSERT_TRUE(session.start());
+  for (int i = 0; i < 40; ++i) session.step(milliseconds(50));
+  ASSERT_NE(session.mapper(), nullptr);
+
+  MapperSettings m = session.mapperSettings();
+  EXPECT_EQ(m.mapper, MapperKind::kHector);
+  m.mapper = MapperKind::kRbpf;
+  m.rbpf.particles = 5;
+  m.rbpf.linearUpdate = 0.2;
+  m.hector.map_resolution = 0.1;
+  m.rbpf.delta = 0.3;  // ignored: the filter's cells follow map_resolution
+  ASSERT_TRUE(session.restartMapping(m));
+  EXPECT_EQ(session.mapper(), nullptr);
+  ASSERT_NE(session.particleFilter(), nullptr);
+  EXPECT_EQ(session.mapperKind(), MapperKind::kRbpf);
+  EXPECT_EQ(session.options().rbpf.particles, 5);
+  EXPECT_DOUBLE_EQ(session.options().rbpf.delta, 0.1);
+  EXPECT_DOUBLE_EQ(session.mapperSettings().rbpf.delta, 0.1);
+  EXPECT_FALSE(session.snapshot()->particles);  // a new map
+  for (int i = 0; i < 40; ++i) session.step(milliseconds(50));
+  const auto snap = session.snapshot();
+  ASSERT_TRUE(snap->particles);
+  EXPECT_EQ(snap->particles->size(), 5u);
+  ASSERT_TRUE(snap->map);
+  EXPECT_DOUBLE_EQ(snap->map->resolution, 0.1);
+
+  // Invalid settings of either mapper are refused with the option named; nothing changes.
+  MapperSettings bad = session.mapperSettings();
+  bad.mapper = MapperKind::kHector;
+  bad.hector.update_factor_free = 0.5;
+  Status st = session.restartMapping(bad);
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().find("Hector: update_factor_free"), std::string::npos) << st.error();
+  bad = session.mapperSettings();
+  bad.rbpf.particles = 0;
+  st = session.restartMapping(bad);
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().find("particle filter: particles"), std::string::npos) << st.error();
+  EXPECT_FALSE(validate(bad));
+  EXPECT_EQ(session.mapperKind(), MapperKind::kRbpf);
+  EXPECT_EQ(session.snapshot()->particles->size(), 5u);
+
+  // The Hector-only overload keeps the mapper and the filter's options.
+  slam::HectorOptions h = session.options().hector;
+  h.map_resolution = 0.05;
+  ASSERT_TRUE(session.restartMapping(h));
+  EXPECT_EQ(session.mapperKind(), MapperKind::kRbpf);
+  EXPECT_EQ(session.options().rbpf.particles, 5);
+  EXPECT_DOUBLE_EQ(session.options().rbpf.delta, 0.05);
+}
+
 TEST(MappingSession, MappingOffLeavesTheMapOut) {
   SessionOptions o;
   o.mapping = false;
