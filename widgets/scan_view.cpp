@@ -809,6 +809,8 @@ void ScanView::paintOverlay(QPainter& p) const {
                  .arg(scan.range_max, 0, 'f', scan.range_max < 10 ? 1 : 0);
     if (showsFiltered()) {
       lines << tr("%1 returns removed by the filters (rings)").arg(removed_);
+    } else if (scan_kind_ == ScanKind::Raw && removed_ > 0) {
+      lines << tr("the filters remove %1 of these returns (Filtered)").arg(removed_);
     } else if (scan_kind_ == ScanKind::Filtered) {
       lines << tr("no filtered scan (mapping is off or has not started): raw shown");
     }
