@@ -611,7 +611,9 @@ void ScanView::paintScan(QPainter& p) const {
     p.setPen(QPen(c, 1.1));
     p.setBrush(Qt::NoBrush);
     const double ring = std::max(2.0, dot * 0.6);
-    for (const QPointF& w : removed) p.drawEllipse(w, ring, ring);
+    QPainterPath rings;  // one path: a few hundred rings in one draw call
+    for (const QPointF& w : removed) rings.addEllipse(w, ring, ring);
+    p.drawPath(rings);
   }
 }
 

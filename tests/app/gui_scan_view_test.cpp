@@ -439,6 +439,24 @@ class GuiScanViewTest : public QObject {
         "scan view, 541 beams, range colours, hover label: mouse move (event + read-out) "
         "%.2f us, repaint %.2f ms\n",
         move_us, paint_ms);
+
+    // The filtered view of the room gated at 3 m: a third of the beams drawn as rings.
+    const LaserScan raw = roomScan();
+    LaserScan gated = raw;
+    lidarmap::filter::RangeGate({0.5, 3.0}).apply(gated);
+    const int sets = 2000;
+    t.restart();
+    for (int k = 0; k < sets; ++k) v.setScans(raw, &gated);
+    const double set_us = t.nsecsElapsed() / 1e3 / sets;
+    v.setScanKind(ScanView::ScanKind::Filtered);
+    QVERIFY(v.showsFiltered() && v.removedBeams() > 0);
+    t.restart();
+    for (int k = 0; k < paints; ++k) v.render(&pm);
+    const double filtered_ms = t.nsecsElapsed() / 1e6 / paints;
+    std::printf(
+        "scan view, raw + filtered scans: setScans %.2f us; filtered view with %zu removed "
+        "returns as rings: repaint %.2f ms\n",
+        set_us, v.removedBeams(), filtered_ms);
   }
 
   void staleScanIsKept() {
