@@ -38,3 +38,15 @@ if(LIDARMAP_BUILD_TESTS AND LIDARMAP_BUILD_GUI)
             ${CMAKE_BINARY_DIR}/tests/app/screenshots)
   set_tests_properties(package_deb PROPERTIES LABELS package TIMEOUT 300 RESOURCE_LOCK xvfb)
 endif()
+
+# The install on a clean Debian 12 root (mmdebstrap, apt-get install from the mirror, the programs
+# run in the root): needs root and the apt mirror and takes minutes, so it is not in the default
+# test run. cmake -DLIDARMAP_CLEAN_INSTALL_TEST=ON build && ctest -L clean_install, or by hand:
+# installer/check_clean_install.sh (see its --help).
+option(LIDARMAP_CLEAN_INSTALL_TEST "Add the clean-root install test (needs root and the mirror)" OFF)
+if(LIDARMAP_BUILD_TESTS AND LIDARMAP_CLEAN_INSTALL_TEST)
+  add_test(NAME package_clean_install
+    COMMAND ${CMAKE_CURRENT_LIST_DIR}/check_clean_install.sh --out ${CMAKE_BINARY_DIR}/clean-install)
+  set_tests_properties(package_clean_install PROPERTIES LABELS clean_install TIMEOUT 1800
+    ENVIRONMENT LIDARMAP_BUILD_DIR=${CMAKE_BINARY_DIR})
+endif()
