@@ -194,8 +194,8 @@ ControlsPanel::ControlsPanel(QWidget* parent) : QWidget(parent) {
   row(rbpf_rows_, QStringLiteral("resampleThreshold"), resample_spin_,
       tr("Resample when N_eff = 1 / sum(w\u00b2) falls below this fraction (0..1) of the "
          "particles"));
-  auto* odometry = new QLabel(tr("Odometry: the recording's wheel odometry when its first scan "
-                                 "has some, else laser odometry (scan matching)."),
+  auto* odometry = new QLabel(tr("Odometry: laser odometry (scan matching), seeded with the "
+                                 "recording's wheel odometry where it has some."),
                               map);
   odometry->setObjectName(QStringLiteral("rbpfOdometryNote"));
   odometry->setWordWrap(true);
