@@ -39,6 +39,7 @@
 #include "elided_label.h"
 #include "map_view.h"
 #include "measure_panel.h"
+#include "message_panel.h"
 #include "point_cloud_panel.h"
 #include "point_cloud_view.h"
 #include "scan_view.h"
@@ -163,6 +164,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   connect(worker_, &MappingWorker::recordingProgress, this, &MainWindow::onRecordingProgress);
   connect(worker_, &MappingWorker::recordingStopped, this, &MainWindow::onRecordingStopped);
   connect(worker_, &MappingWorker::sensorApplied, sensor_panel_, &SensorPanel::showApplyResult);
+  createMessagesDock();  // also routes the worker's errors into it
   worker_thread_.start();
 
   // Wide enough for the status bar's figures, but never wider than the screen.
@@ -445,6 +447,11 @@ void MainWindow::createConnectionBar() {
   progress_bar_->setToolTip(tr("Where the replay is in the recording"));
   progress_action_ = bar->addWidget(progress_bar_);
   progress_action_->setVisible(false);
+  cancel_open_action_ = bar->addAction(tr("Cancel"));
+  cancel_open_action_->setObjectName(QStringLiteral("cancelOpenAction"));
+  cancel_open_action_->setToolTip(tr("Stop reading the recording; the source open before goes on"));
+  cancel_open_action_->setVisible(false);
+  connect(cancel_open_action_, &QAction::triggered, this, &MainWindow::cancelOpen);
   setReplaySpeed(options_.replay_speed);
   connect(speed_box_, QOverload<int>::of(&QComboBox::activated), this, &MainWindow::onSpeedChosen);
   bar->addSeparator();
@@ -664,6 +671,7 @@ void MainWindow::onRecordingStopped(const QString& path, bool ok, const QString&
   recording_label_->setVisible(false);
   last_recording_message_ = message;
   statusBar()->showMessage(ok ? message : tr("Recording failed: %1").arg(message), 10000);
+  if (!ok) postMessage(MessageSeverity::kError, tr("Recording"), tr("Recording failed: %1").arg(message));
   updateConnectionUi();
   emit recordingFinished(path, ok, message);
 }
@@ -1041,6 +1049,9 @@ bool MainWindow::connectToSource(const QString& source, const QString& world) {
     const QString message = QString::fromStdString(parsed.error());
     source_label_->setFullText(tr("Cannot connect: %1").arg(message));
     setStyleIfChanged(source_label_, QStringLiteral("color: #e05d5d;"));
+    postMessage(MessageSeverity::kError, tr("Sensor"), tr("Cannot connect: %1").arg(message),
+                tr("Enter HOST:PORT of the scanner (e.g. 192.168.0.1:2111), choose the built-in "
+                   "emulator, or open a recording (Ctrl+O)."));
     return false;
   }
   session::SourceSpec spec = parsed.value();
@@ -1059,6 +1070,8 @@ void MainWindow::requestConnect(const session::SourceSpec& spec) {
   connecting_ = true;
   replay_finished_ = false;
   const bool recording = spec.kind == session::SourceSpec::Kind::kRecording;
+  requested_recording_ = recording;
+  requested_path_ = recording ? QString::fromStdString(spec.path) : QString();
   setStateLabel(recording ? "opening" : "connecting", false,
                 recording ? tr("opening") : tr("connecting"));
   QString what;
@@ -1103,6 +1116,7 @@ void MainWindow::connectFromBar() {
 
 void MainWindow::disconnectSource() {
   connecting_ = false;
+  cancel_open_action_->setVisible(false);
   MappingWorker* worker = worker_;
   worker_->newRequest();  // a recording still being read stops reading
   QMetaObject::invokeMethod(
@@ -1152,15 +1166,10 @@ void MainWindow::onMapSaved(const QString& yaml_path, bool ok, const QString& me
     statusBar()->showMessage(message, 10000);
   } else {
     statusBar()->showMessage(tr("The map was not saved: %1").arg(message), 10000);
-    // Not modal for the application and not waited for: the GUI goes on painting.
-    auto* box = new QMessageBox(
-        QMessageBox::Warning, tr("Save Map"),
-        tr("The map could not be saved as %1.").arg(QDir::toNativeSeparators(yaml_path)),
-        QMessageBox::Ok, this);
-    box->setObjectName(QStringLiteral("saveMapError"));
-    box->setInformativeText(message);
-    box->setAttribute(Qt::WA_DeleteOnClose);
-    box->open();
+    postMessage(MessageSeverity::kError, tr("Map"),
+                tr("The map could not be saved as %1: %2")
+                    .arg(QDir::toNativeSeparators(yaml_path), message),
+                hintFor(QStringLiteral("Export"), message));
   }
   emit mapSaved(yaml_path, ok, message);
 }
@@ -1199,6 +1208,7 @@ void MainWindow::onOpenProgress(const QString& path, double fraction) {
   if (!connecting_) return;
   const QString name = QFileInfo(path).fileName();
   progress_action_->setVisible(true);
+  cancel_open_action_->setVisible(true);
   progress_bar_->setValue(static_cast<int>(std::lround(fraction * 1000.0)));
   progress_bar_->setFormat(tr("reading %1 %").arg(std::lround(fraction * 100.0)));
   source_label_->setFullText(tr("Reading %1\u2026").arg(name));
@@ -1264,6 +1274,7 @@ void MainWindow::onSnapshot(std::shared_ptr<const session::Snapshot> snapshot) {
   updateStatus(s);
   updateMapping(s);
   updateMapBanner();
+  noteSourceStatus(s);
 }
 
 void MainWindow::updateMapping(const session::Snapshot& s) {
@@ -1365,6 +1376,11 @@ void MainWindow::updateStatus(const session::Snapshot& s) {
 
 void MainWindow::onSourceStarted(const QString& description) {
   connecting_ = false;
+  cancel_open_action_->setVisible(false);
+  reported_state_.clear();
+  reported_message_.clear();
+  reported_rejected_ = 0;
+  source_in_trouble_ = false;
   source_open_ = true;
   replay_finished_ = false;
   source_clock_.start();
@@ -1383,6 +1399,14 @@ void MainWindow::onSourceStarted(const QString& description) {
 
 void MainWindow::onSourceFailed(const QString& message) {
   connecting_ = false;
+  cancel_open_action_->setVisible(false);
+  postMessage(MessageSeverity::kError, requestedSourceName(),
+              requested_recording_
+                  ? tr("Could not open %1: %2").arg(QFileInfo(requested_path_).fileName(), message)
+                  : tr("Could not connect: %1").arg(message),
+              hintFor(requestedSourceName() == tr("Recording") ? QStringLiteral("Recording")
+                                                                : QStringLiteral("Sensor"),
+                      message));
   source_open_ = false;
   state_text_ = tr("error");
   state_label_->setText(QStringLiteral("<span style=\"color:%1\">\u25cf</span> %2")
@@ -1451,8 +1475,9 @@ void MainWindow::saveScreenshot() {
   if (grab().save(path, "PNG")) {
     statusBar()->showMessage(tr("Saved %1").arg(QDir::toNativeSeparators(path)), 5000);
   } else {
-    QMessageBox::warning(this, tr("Save Screenshot"),
-                         tr("Could not write %1.").arg(QDir::toNativeSeparators(path)));
+    postMessage(MessageSeverity::kError, tr("Export"),
+                tr("Could not write the screenshot %1.").arg(QDir::toNativeSeparators(path)),
+                problemHint(ProblemKind::kPermissionDenied, QString()));
   }
 }
 

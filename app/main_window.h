@@ -10,6 +10,7 @@
 
 #include "io/map_file.h"
 #include "mapping_worker.h"
+#include "message_hints.h"
 #include "session/mapping_session.h"
 #include "session/snapshot.h"
 #include "session/source_spec.h"
@@ -21,6 +22,7 @@ class QLabel;
 class QMenu;
 class QProgressBar;
 class QToolBar;
+class QToolButton;
 
 namespace lidarmap::widgets {
 class MapView;
@@ -34,6 +36,7 @@ class CostmapPanel;
 class SensorQualityPanel;
 class ElidedLabel;
 class MeasurePanel;
+class MessagePanel;
 class ReplayControls;
 class SensorPanel;
 class PointCloudPanel;
@@ -95,6 +98,12 @@ class MainWindow : public QMainWindow {
   ReplayControls* replayControls() const { return replay_controls_; }
   QToolBar* replayBar() const { return replay_bar_; }
   QDockWidget* pointCloudDock() const { return point_cloud_dock_; }
+  // The Messages dock: errors and warnings from the sensor, files and mapping with what to do
+  // (main_window_messages.cpp). It shows itself on a new error; the status bar's badge counts
+  // the ones not yet seen and opens it.
+  QDockWidget* messagesDock() const { return messages_dock_; }
+  MessagePanel* messagePanel() const { return message_panel_; }
+  QToolButton* messageBadge() const { return message_badge_; }
   PointCloudPanel* pointCloudPanel() const { return point_cloud_panel_; }
   // The status bar's texts, as the user sees them.
   QString stateText() const;
@@ -129,6 +138,9 @@ class MainWindow : public QMainWindow {
   // Connect with what the connection bar says (the Connect button).
   void connectFromBar();
   void disconnectSource();
+  // Stops reading the recording being opened (the toolbar's Cancel next to its progress); the
+  // source open before goes on as it was.
+  void cancelOpen();
   // Replays the recording (ROS 1 bag or CARMEN log) at `path` through the mapper, at the
   // toolbar's speed. What File > Open Recording does after its dialog.
   bool openRecording(const QString& path);
@@ -218,7 +230,17 @@ class MainWindow : public QMainWindow {
   void importStaticMapDialog();
   void onStaticMapImported(const QString& yaml_path, bool ok, const QString& message);
   void finishExport(const QString& what, const QString& path, const QString& error);
-  void showError(const QString& title, const QString& text, const QString& details);
+  // Adds an entry to the Messages dock (an empty hint is looked up, see message_hints.h); a new
+  // error raises the dock.
+  void postMessage(MessageSeverity severity, const QString& source, const QString& text,
+                   const QString& hint = {}, const QString& key = {});
+  void createMessagesDock();
+  void showMessagesDock();  // shows and raises it; its messages count as seen
+  void onOpenFailed(const QString& path, const QString& message);
+  // Turns the source's state changes (connection refused, link lost, reconnecting, telegrams
+  // that did not decode) into messages.
+  void noteSourceStatus(const session::Snapshot& s);
+  QString requestedSourceName() const;  // "Sensor" or "Recording", for the last request
   QString exportDirectory() const;
   void createSensorDock();
   void createReplayBar();
@@ -254,6 +276,17 @@ class MainWindow : public QMainWindow {
   ControlsPanel* controls_panel_ = nullptr;
   QDockWidget* point_cloud_dock_ = nullptr;
   PointCloudPanel* point_cloud_panel_ = nullptr;
+  QDockWidget* messages_dock_ = nullptr;
+  MessagePanel* message_panel_ = nullptr;
+  QToolButton* message_badge_ = nullptr;  // in the status bar
+  QAction* cancel_open_action_ = nullptr;  // next to the reading progress
+  bool requested_recording_ = false;       // the last connect request was a recording
+  QString requested_path_;                 // its file
+  std::string reported_state_;             // what noteSourceStatus last reported
+  std::string reported_message_;
+  uint64_t reported_rejected_ = 0;
+  QElapsedTimer rejected_clock_;  // rejected telegrams are reported at most every few seconds
+  bool source_in_trouble_ = false;  // reported a connection problem not yet resolved
   QComboBox* source_box_ = nullptr;
   QComboBox* world_box_ = nullptr;
   QComboBox* speed_box_ = nullptr;

@@ -5,16 +5,13 @@
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QFutureWatcher>
 #include <QImageWriter>
 #include <QMenu>
-#include <QMessageBox>
-#include <QProgressDialog>
 #include <QSaveFile>
 #include <QStatusBar>
-#include <QtConcurrent>
 
 #include "costmap_panel.h"
+#include "export_task.h"
 #include "main_window.h"
 #include "map_view.h"
 #include "measure_panel.h"
@@ -75,50 +72,25 @@ QString MainWindow::exportDirectory() const {
   return last_map_dir_.isEmpty() ? QDir::homePath() : last_map_dir_;
 }
 
-void MainWindow::showError(const QString& title, const QString& text, const QString& details) {
-  // Not modal for the application and not waited for: the GUI goes on painting.
-  auto* box = new QMessageBox(QMessageBox::Warning, title, text, QMessageBox::Ok, this);
-  box->setObjectName(QStringLiteral("exportError"));
-  box->setInformativeText(details);
-  box->setAttribute(Qt::WA_DeleteOnClose);
-  box->open();
-}
-
 void MainWindow::finishExport(const QString& what, const QString& path, const QString& error) {
   const bool ok = error.isEmpty();
+  const bool cancelled = error == QLatin1String(kCancelledError);
   const QString where = QDir::toNativeSeparators(path);
-  const QString message = ok ? tr("Exported %1 to %2").arg(what, where) : error;
+  QString message = ok ? tr("Exported %1 to %2").arg(what, where) : error;
   if (ok) {
     statusBar()->showMessage(message, 10000);
+  } else if (cancelled) {
+    message = tr("Export of the %1 to %2 cancelled: nothing was written.").arg(what, where);
+    statusBar()->showMessage(message, 10000);
+    postMessage(MessageSeverity::kInfo, tr("Export"), message,
+                tr("The files that were there before are unchanged."));
   } else {
     statusBar()->showMessage(tr("Export failed: %1").arg(error), 10000);
-    showError(tr("Export"), tr("The %1 could not be exported to %2.").arg(what, where), error);
+    postMessage(MessageSeverity::kError, tr("Export"),
+                tr("The %1 could not be exported to %2: %3").arg(what, where, error),
+                hintFor(QStringLiteral("Export"), error));
   }
   emit exportFinished(what, path, ok, message);
-}
-
-// Runs `work` (returning an error text, empty on success) on the thread pool; a busy dialog
-// shows when it takes longer than half a second. The work holds its own copies of the data.
-template <typename Work>
-static void runExport(MainWindow* window, const QString& what, const QString& path, Work work,
-                      std::function<void(const QString&)> done) {
-  auto* watcher = new QFutureWatcher<QString>(window);
-  auto* progress = new QProgressDialog(MainWindow::tr("Exporting the %1\u2026").arg(what),
-                                       QString(), 0, 0, window);
-  progress->setWindowTitle(MainWindow::tr("Export"));
-  progress->setCancelButton(nullptr);  // a file half written is removed, not kept: no cancel
-  progress->setMinimumDuration(500);
-  progress->setWindowModality(Qt::WindowModal);
-  progress->setValue(0);
-  QObject::connect(watcher, &QFutureWatcher<QString>::finished, window,
-                   [watcher, progress, done, path] {
-                     progress->reset();
-                     progress->deleteLater();
-                     done(watcher->result());
-                     watcher->deleteLater();
-                   });
-  watcher->setFuture(QtConcurrent::run(std::move(work)));
-  (void)path;
 }
 
 void MainWindow::exportMapTo(const QString& yaml_path, io::MapMode mode) {
@@ -132,14 +104,15 @@ void MainWindow::exportMapTo(const QString& yaml_path, io::MapMode mode) {
   options.mode = mode;
   options.image_format = mode == io::MapMode::kScale ? "png" : "pgm";
   const std::string path = yaml_path.toStdString();
-  runExport(
-      this, what, yaml_path,
-      [map, options, path]() -> QString {
+  ExportTask::run(
+      this, what,
+      [map, options, path](const ProgressCallback& progress) {
         const io::OccupancyMap grid = session::cropToKnown(*map, session::kSavedMapMargin);
-        const Status s = io::saveMap(grid, path, options);
-        return s ? QString() : QString::fromStdString(s.error());
+        return io::saveMap(grid, path, options, progress);
       },
-      [this, what, yaml_path](const QString& error) { finishExport(what, yaml_path, error); });
+      [this, what, yaml_path](const QString& error, bool) {
+        finishExport(what, yaml_path, error);
+      });
 }
 
 void MainWindow::exportCostmapTo(const QString& directory) {
@@ -151,13 +124,14 @@ void MainWindow::exportCostmapTo(const QString& directory) {
     return;
   }
   const std::string dir = directory.toStdString();
-  runExport(
-      this, what, directory,
-      [costmap, dir]() -> QString {
-        const Status s = session::exportCostmapImages(*costmap, dir);
-        return s ? QString() : QString::fromStdString(s.error());
+  ExportTask::run(
+      this, what,
+      [costmap, dir](const ProgressCallback& progress) {
+        return session::exportCostmapImages(*costmap, dir, progress);
       },
-      [this, what, directory](const QString& error) { finishExport(what, directory, error); });
+      [this, what, directory](const QString& error, bool) {
+        finishExport(what, directory, error);
+      });
 }
 
 void MainWindow::exportViewTo(const QString& png_path) {
@@ -235,10 +209,10 @@ void MainWindow::onStaticMapImported(const QString& yaml_path, bool ok, const QS
     costmap_panel_->setLayerChecked(session::CostLayer::kStatic, true);
   } else {
     statusBar()->showMessage(tr("The map was not imported: %1").arg(message), 10000);
-    showError(
-        tr("Import Map as Static Layer"),
-        tr("%1 could not be used as the static layer.").arg(QDir::toNativeSeparators(yaml_path)),
-        message);
+    postMessage(MessageSeverity::kError, tr("Import"),
+                tr("%1 could not be used as the static layer: %2")
+                    .arg(QDir::toNativeSeparators(yaml_path), message),
+                hintFor(QStringLiteral("Import"), message));
   }
   emit staticMapImported(yaml_path, ok, message);
 }

@@ -39,39 +39,63 @@ MappingWorker::MappingWorker(SourceFactory factory, QObject* parent)
 }
 
 MappingWorker::~MappingWorker() {
+  ++latest_request_;  // a recording being read stops reading
+  open_pool_.waitForDone();
   timer_->stop();
   stopRecording();  // a recording in progress is closed and renamed into place
   session_.reset();  // stops the source and joins its threads
 }
 
-std::unique_ptr<session::ScanSource> MappingWorker::makeDefaultSource(
-    const session::SourceSpec& spec, uint64_t request) {
-  if (spec.kind != session::SourceSpec::Kind::kRecording) return session::makeSource(spec);
+void MappingWorker::openRecordingAsync(const session::SourceSpec& spec, uint64_t request) {
   const QString path = QString::fromStdString(spec.path);
-  session::RecordingSourceOptions o;
-  o.speed = spec.speed;
-  double reported = -1.0;
-  o.progress = [this, request, path, &reported](double fraction) {
-    if (stale(request)) return false;
-    if (fraction >= reported + kProgressStep || fraction >= 1.0) {
-      reported = fraction;
-      emit openProgress(path, fraction);
-    }
-    return true;
-  };
   emit openProgress(path, 0.0);
-  auto player = session::openRecordingSource(spec.path, o);
-  if (!player) throw std::runtime_error(player.error());
-  return std::move(player).value();
+  const std::string file = spec.path;
+  const double speed = spec.speed;
+  open_pool_.start([this, path, file, speed, request] {
+    session::RecordingSourceOptions o;
+    o.speed = speed;
+    double reported = -1.0;
+    o.progress = [this, request, path, &reported](double fraction) {
+      if (stale(request)) return false;
+      if (fraction >= reported + kProgressStep || fraction >= 1.0) {
+        reported = fraction;
+        emit openProgress(path, fraction);  // queued to the window
+      }
+      return true;
+    };
+    auto player = std::make_shared<Result<std::unique_ptr<session::RecordingPlayer>>>(
+        session::openRecordingSource(file, o));
+    QMetaObject::invokeMethod(
+        this, [this, path, request, player] { finishOpen(path, request, std::move(*player)); },
+        Qt::QueuedConnection);
+  });
+}
+
+void MappingWorker::finishOpen(const QString& path, uint64_t request,
+                               Result<std::unique_ptr<session::RecordingPlayer>> player) {
+  if (stale(request)) return;  // cancelled, or a newer request answers
+  if (!player) {
+    const QString message = QString::fromStdString(player.error());
+    if (session_) {
+      emit openFailed(path, message);  // the source that was open goes on
+    } else {
+      emit sourceFailed(message);
+    }
+    return;
+  }
+  startSession(std::move(player).value());
 }
 
 void MappingWorker::connectToSource(const session::SourceSpec& spec, uint64_t request) {
   if (stale(request)) return;  // a newer request is queued behind this one
-  closeSession();
-  retained_map_.reset();  // the new source starts a new map
+  if (!factory_ && spec.kind == session::SourceSpec::Kind::kRecording) {
+    openRecordingAsync(spec, request);
+    return;
+  }
+  closeSession();  // its map is kept (retained_map_) until a new source has started
   std::unique_ptr<session::ScanSource> source;
   try {
-    source = factory_ ? factory_(spec) : makeDefaultSource(spec, request);
+    source = factory_ ? factory_(spec) : session::makeSource(spec);
   } catch (const std::exception& e) {
     if (stale(request)) return;  // cancelled for a newer request, which will answer
     emit sourceFailed(QString::fromStdString(e.what()));
@@ -81,17 +105,50 @@ void MappingWorker::connectToSource(const session::SourceSpec& spec, uint64_t re
     emit sourceFailed(tr("No scan source for \"%1\"").arg(QString::fromStdString(spec.text())));
     return;
   }
+  startSession(std::move(source));
+}
+
+void MappingWorker::startSession(std::unique_ptr<session::ScanSource> source) {
+  closeSession();
   session_ = std::make_unique<session::MappingSession>(std::move(source), session_options_);
   const Status s = session_->start();
   publish(true);
   if (!s) {
-    session_.reset();
+    session_.reset();  // the map of the source before can still be saved
     emit sourceFailed(QString::fromStdString(s.error()));
     return;
   }
+  retained_map_.reset();  // the new source makes a new map
   emit sourceStarted(QString::fromStdString(session_->snapshot()->source));
+  reportRecordingIssues();
   serveSensor(true);
   timer_->start();
+}
+
+void MappingWorker::reportRecordingIssues() {
+  session::RecordingPlayer* player = session_ ? session_->recordingPlayer() : nullptr;
+  if (!player) return;
+  const io::Recording& rec = player->recording();
+  if (!rec.truncated && rec.skipped == 0) return;
+  const QString name = QFileInfo(QString::fromStdString(rec.path)).fileName();
+  QString text = rec.truncated ? tr("%1 is cut short: ").arg(name) : name + QStringLiteral(": ");
+  text += tr("the %1 scans up to %2 s are loaded").arg(rec.scans.size()).arg(rec.duration(), 0,
+                                                                            'f', 1);
+  if (rec.skipped > 0) {
+    text += tr("; %1 records could not be read and were skipped").arg(rec.skipped);
+    if (!rec.issues.empty())
+      text += tr(" (first, record or line %1: %2)")
+                  .arg(rec.issues.front().line_or_record)
+                  .arg(QString::fromStdString(rec.issues.front().message));
+  }
+  emit sourceWarning(text + QLatin1Char('.'));
+}
+
+bool MappingWorker::acceptOptions(const char* what, const Status& s) {
+  if (s) return true;
+  emit optionsRejected(
+      tr("%1 not applied: %2").arg(QLatin1String(what), QString::fromStdString(s.error())));
+  return false;
 }
 
 void MappingWorker::disconnectSource() {
@@ -350,13 +407,13 @@ void MappingWorker::setInflation(double inflation_radius, double cost_scaling_fa
   costmap::InflationOptions o = session_options_.costmap_params.inflation_layer;
   o.inflation_radius = inflation_radius;
   o.cost_scaling_factor = cost_scaling_factor;
-  if (!costmap::validate(o)) return;
+  if (!acceptOptions("Inflation", costmap::validate(o))) return;
   session_options_.costmap_params.inflation_layer = o;
   if (session_) session_->setInflation(inflation_radius, cost_scaling_factor);
 }
 
 void MappingWorker::setScanFilter(const session::ScanFilterOptions& options) {
-  if (!session::validate(options)) return;
+  if (!acceptOptions("Scan filter", session::validate(options))) return;
   session_options_.scan_filter = options;
   if (session_) {
     session_->setScanFilter(options);
@@ -369,13 +426,13 @@ void MappingWorker::setFootprint(const costmap::CostmapOptions& footprint) {
   o.footprint = footprint.footprint;
   o.robot_radius = footprint.robot_radius;
   o.footprint_padding = footprint.footprint_padding;
-  if (!costmap::validate(o)) return;
+  if (!acceptOptions("Footprint", costmap::validate(o))) return;
   session_options_.costmap_params.costmap = o;
   if (session_) session_->setFootprint(o);
 }
 
 void MappingWorker::restartMapping(const slam::HectorOptions& hector) {
-  if (!slam::validate(hector)) return;
+  if (!acceptOptions("Mapper options", slam::validate(hector))) return;
   session_options_.hector = hector;
   session_options_.rbpf.delta = hector.map_resolution;  // as MappingSession::restartMapping
   retained_map_.reset();

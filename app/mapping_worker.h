@@ -5,6 +5,7 @@
 #include <QObject>
 #include <QSize>
 #include <QString>
+#include <QThreadPool>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -16,6 +17,7 @@
 #include "sensor/lms100_client.h"
 #include "session/map_image.h"
 #include "session/mapping_session.h"
+#include "session/recording_player.h"
 #include "session/scan_source.h"
 #include "session/snapshot.h"
 #include "session/source_spec.h"
@@ -50,7 +52,8 @@ class MappingWorker : public QObject {
   static constexpr std::chrono::milliseconds kStepTimeout{10};
 
   // `factory` makes the source a spec names; the default is session::makeSource, except that it
-  // reads recordings with progress reports and can be cancelled (see newRequest). Tests pass
+  // reads recordings off the worker's thread with progress reports, can be cancelled (see
+  // newRequest) and keeps the current source going until the recording is read. Tests pass
   // their own to drive the window without a device.
   explicit MappingWorker(SourceFactory factory = {}, QObject* parent = nullptr);
   ~MappingWorker() override;
@@ -89,17 +92,17 @@ class MappingWorker : public QObject {
   void setMapper(session::MapperKind kind);
   // New inflation_radius (m) and cost_scaling_factor (1/m): the current session applies them at
   // its next costmap update, and the sessions opened later start with them. Invalid values
-  // (the inflation layer's validate) are ignored.
+  // (the inflation layer's validate) change nothing and are answered with optionsRejected.
   void setInflation(double inflation_radius, double cost_scaling_factor);
   // The software range gate and mean filter: the current session applies them from its next
-  // scan, later sessions start with them. Invalid options are ignored.
+  // scan, later sessions start with them. Invalid options: optionsRejected.
   void setScanFilter(const lidarmap::session::ScanFilterOptions& options);
   // The robot footprint (CostmapOptions' footprint, robot_radius, footprint_padding) for the
-  // costmap of the current session (no restart) and of later ones. Invalid values are ignored.
+  // costmap of the current session (no restart) and of later ones. Invalid values: optionsRejected.
   void setFootprint(const lidarmap::costmap::CostmapOptions& footprint);
   // New mapper options (e.g. map_resolution): the current session restarts mapping with them (a
   // new map from the next scan; the source goes on), later sessions start with them. Invalid
-  // options are ignored.
+  // options: optionsRejected.
   void restartMapping(const lidarmap::slam::HectorOptions& hector);
   // Loads the map_server map at `yaml_path` and makes it the costmap's static layer, for the
   // current session and the ones opened later (instead of the live map). Without a session the
@@ -121,6 +124,14 @@ class MappingWorker : public QObject {
   void snapshotReady(std::shared_ptr<const lidarmap::session::Snapshot> snapshot);
   void sourceStarted(QString description);
   void sourceFailed(QString message);  // start() failed; the source is closed again
+  // Reading the recording at `path` failed while another source is open: that one goes on as
+  // before (no sourceFailed then; without an open source the answer is sourceFailed).
+  void openFailed(QString path, QString message);
+  // Something the user should know about the source that opened (a recording cut short, records
+  // skipped); it plays all the same.
+  void sourceWarning(QString message);
+  // A change of options was refused (invalid values): nothing changed; `message` says why.
+  void optionsRejected(QString message);
   void sourceStopped();                // disconnected, or the source finished
   // Reading a recording: `fraction` 0..1 of `path`.
   void openProgress(QString path, double fraction);
@@ -144,15 +155,23 @@ class MappingWorker : public QObject {
   void pump();
 
  private:
-  std::unique_ptr<session::ScanSource> makeDefaultSource(const session::SourceSpec& spec,
-                                                         uint64_t request);
+  // Reads a recording on open_pool_ while the current source goes on; finishOpen takes over on
+  // the worker's thread.
+  void openRecordingAsync(const session::SourceSpec& spec, uint64_t request);
+  void finishOpen(const QString& path, uint64_t request,
+                  Result<std::unique_ptr<session::RecordingPlayer>> player);
+  // Opens a session on `source` (closing the current one) and answers sourceStarted/Failed.
+  void startSession(std::unique_ptr<session::ScanSource> source);
+  void reportRecordingIssues();
+  // Emits optionsRejected for a failed validate(); true when `s` is fine.
+  bool acceptOptions(const char* what, const Status& s);
   bool stale(uint64_t request) const { return request != 0 && request != latest_request_; }
   void publish(bool force);
   void closeSession();
   // Sends the sensor status when due (or `force`d) and answers a finished apply.
   void serveSensor(bool force);
 
-  SourceFactory factory_;  // empty: makeDefaultSource
+  SourceFactory factory_;  // empty: session::makeSource, recordings via openRecordingAsync
   session::SessionOptions session_options_;
   std::unique_ptr<session::MappingSession> session_;
   // The map of the session closed last (saved on request until a new source opens).
@@ -162,6 +181,7 @@ class MappingWorker : public QObject {
   // Held so that its address cannot be reused by a newer snapshot: compared by identity.
   std::shared_ptr<const session::Snapshot> last_published_;
   std::atomic<uint64_t> latest_request_{0};
+  QThreadPool open_pool_;  // one thread: reads the recording being opened
   // An applySensorSettings under way (valid() while it is).
   std::future<Status> sensor_apply_;
   bool sensor_apply_saves_ = false;

@@ -4,14 +4,14 @@
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QFutureWatcher>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLocale>
+#include <QPointer>
 #include <QPushButton>
 #include <QVBoxLayout>
-#include <QtConcurrent>
 
+#include "export_task.h"
 #include "io/pcd_file.h"
 #include "point_cloud_view.h"
 
@@ -95,17 +95,18 @@ void PointCloudPanel::exportPcdTo(const QString& path) {
     return;
   }
   export_button_->setEnabled(false);
-  auto* watcher = new QFutureWatcher<QString>(this);
-  connect(watcher, &QFutureWatcher<QString>::finished, this, [this, watcher, path] {
-    export_button_->setEnabled(true);
-    emit pcdExported(path, watcher->result());
-    watcher->deleteLater();
-  });
   const std::string file = path.toStdString();
-  watcher->setFuture(QtConcurrent::run([cloud, file]() -> QString {
-    const Status s = io::writePcd(file, *cloud);
-    return s ? QString() : QString::fromStdString(s.error());
-  }));
+  QPointer<PointCloudPanel> self(this);
+  ExportTask::run(
+      window(), tr("point cloud"),
+      [cloud, file](const ProgressCallback& progress) {
+        return io::writePcd(file, *cloud, progress);
+      },
+      [self, path](const QString& error, bool) {
+        if (!self) return;
+        self->export_button_->setEnabled(true);
+        emit self->pcdExported(path, error);
+      });
 }
 
 }  // namespace lidarmap::app

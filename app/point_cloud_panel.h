@@ -34,7 +34,8 @@ class PointCloudPanel : public QWidget {
   const std::shared_ptr<const PointCloud>& cloud() const { return cloud_; }
   QString statusText() const;
 
-  // Writes the newest cloud as a binary PCD on the thread pool; answers with pcdExported.
+  // Writes the newest cloud as a binary PCD on the thread pool, with a progress dialog whose
+  // Cancel leaves no file (ExportTask); answers with pcdExported (error "cancelled" then).
   void exportPcdTo(const QString& path);
   // Asks for a file name, then exportPcdTo.
   void exportPcdDialog();

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <system_error>
 
@@ -11,11 +12,16 @@ namespace lidarmap {
 
 std::string errnoText(int err) { return std::error_code(err, std::generic_category()).message(); }
 
-PendingFile::~PendingFile() {
+PendingFile::~PendingFile() { discard(); }
+
+void PendingFile::discard() {
   if (!temp_.empty()) ::unlink(temp_.c_str());
+  temp_.clear();
 }
 
-Status PendingFile::write(const std::string& final_path, const std::string& bytes) {
+Status PendingFile::write(const std::string& final_path, const std::string& bytes,
+                          const ProgressCallback& progress) {
+  discard();  // a second write replaces the first
   final_ = final_path;
   const std::filesystem::path p(final_path);
   const std::string name = "." + p.filename().string() + ".tmp-XXXXXX";
@@ -28,7 +34,9 @@ Status PendingFile::write(const std::string& final_path, const std::string& byte
   ::fchmod(fd, 0644);  // mkstemp makes 0600; maps and costmaps are meant to be shared
   std::size_t done = 0;
   while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    const std::size_t want = progress ? std::min(kChunkBytes, bytes.size() - done)
+                                      : bytes.size() - done;
+    const ssize_t n = ::write(fd, bytes.data() + done, want);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       const int err = errno;
@@ -36,6 +44,11 @@ Status PendingFile::write(const std::string& final_path, const std::string& byte
       return Status::failure("cannot write " + temp_ + ": " + errnoText(err));
     }
     done += static_cast<std::size_t>(n);
+    if (progress && !progress(static_cast<double>(done) / static_cast<double>(bytes.size()))) {
+      ::close(fd);
+      discard();
+      return cancelledStatus();
+    }
   }
   if (::fsync(fd) != 0) {
     const int err = errno;

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <string>
 
+#include "common/progress.h"
 #include "common/result.h"
 
 namespace lidarmap {
@@ -18,12 +19,19 @@ class PendingFile {
   PendingFile& operator=(const PendingFile&) = delete;
   ~PendingFile();
 
-  // Creates the temporary file, writes `bytes` and syncs them.
-  Status write(const std::string& final_path, const std::string& bytes);
+  // Creates the temporary file, writes `bytes` and syncs them. With `progress`, writes in chunks
+  // of kChunkBytes and reports the fraction written after each; when it returns false the
+  // temporary file is removed and the status is cancelledStatus().
+  Status write(const std::string& final_path, const std::string& bytes,
+               const ProgressCallback& progress = {});
   // Renames the temporary file onto the final path.
   Status commit();
 
+ static constexpr std::size_t kChunkBytes = std::size_t{1} << 20;  // 1 MiB
+
  private:
+  void discard();  // removes the temporary file, if any
+
   std::string final_;
   std::string temp_;
 };

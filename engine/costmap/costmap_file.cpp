@@ -118,6 +118,22 @@ Status saveCostmap(const Costmap2D& costmap, const std::string& yaml_path) {
                        yamlText(costmap, image.filename().string()));
 }
 
+Result<std::vector<EncodedFile>> encodeCostmap(const Costmap2D& costmap,
+                                               const std::string& yaml_path) {
+  using R = Result<std::vector<EncodedFile>>;
+  if (!endsWith(yaml_path, ".yaml") && !endsWith(yaml_path, ".yml")) {
+    return R::failure("cannot save costmap " + yaml_path + ": the name must end in .yaml");
+  }
+  if (costmap.sizeX() <= 0 || costmap.sizeY() <= 0) {
+    return R::failure("cannot save costmap " + yaml_path + ": the costmap is empty");
+  }
+  const fs::path image = fs::path(yaml_path).replace_extension("pgm");
+  std::vector<EncodedFile> files;
+  files.push_back({image.string(), encodePgm(costmap)});
+  files.push_back({yaml_path, yamlText(costmap, image.filename().string())});
+  return R(std::move(files));
+}
+
 Result<Costmap2D> loadCostmap(const std::string& yaml_path) {
   using R = Result<Costmap2D>;
   auto fail = [&](const std::string& what) {
@@ -175,8 +191,18 @@ Result<Costmap2D> loadCostmap(const std::string& yaml_path) {
 
 Status saveCostmapColour(const Costmap2D& costmap, const std::string& png_path,
                          bool transparent_free) {
+  Result<EncodedFile> png = encodeCostmapColour(costmap, png_path, transparent_free);
+  if (!png) return Status::failure(png.error());
+  PendingFile file;
+  if (Status s = file.write(png_path, png->bytes); !s) return s;
+  return file.commit();
+}
+
+Result<EncodedFile> encodeCostmapColour(const Costmap2D& costmap, const std::string& png_path,
+                                        bool transparent_free) {
+  using R = Result<EncodedFile>;
   if (costmap.sizeX() <= 0 || costmap.sizeY() <= 0) {
-    return Status::failure("cannot save " + png_path + ": the costmap is empty");
+    return R::failure("cannot save " + png_path + ": the costmap is empty");
   }
   cv::Mat bgra(costmap.sizeY(), costmap.sizeX(), CV_8UC4);
   Rgba lut[256];
@@ -192,14 +218,12 @@ Status saveCostmapColour(const Costmap2D& costmap, const std::string& png_path,
   std::vector<uint8_t> bytes;
   try {
     if (!cv::imencode(".png", bgra, bytes)) {
-      return Status::failure("cannot encode " + png_path + " as PNG");
+      return R::failure("cannot encode " + png_path + " as PNG");
     }
   } catch (const cv::Exception& e) {
-    return Status::failure("cannot encode " + png_path + " as PNG: " + e.what());
+    return R::failure("cannot encode " + png_path + " as PNG: " + e.what());
   }
-  PendingFile file;
-  if (Status s = file.write(png_path, std::string(bytes.begin(), bytes.end())); !s) return s;
-  return file.commit();
+  return R(EncodedFile{png_path, std::string(bytes.begin(), bytes.end())});
 }
 
 Status exportCostmapLayers(const LayeredCostmap& costmap, const std::string& directory) {

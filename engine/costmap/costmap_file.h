@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "common/result.h"
 #include "costmap/costmap_2d.h"
@@ -34,6 +35,18 @@ Result<Costmap2D> loadCostmap(const std::string& yaml_path);
 // Writes a colour PNG (costColour) of the costmap, top row first.
 Status saveCostmapColour(const Costmap2D& costmap, const std::string& png_path,
                          bool transparent_free = true);
+
+// A file's path and contents, made but not written: for writers that stage several files and
+// rename them into place together (session/costmap_export).
+struct EncodedFile {
+  std::string path;
+  std::string bytes;
+};
+// What saveCostmap writes (the PGM, then the YAML) and what saveCostmapColour writes, as bytes.
+Result<std::vector<EncodedFile>> encodeCostmap(const Costmap2D& costmap,
+                                               const std::string& yaml_path);
+Result<EncodedFile> encodeCostmapColour(const Costmap2D& costmap, const std::string& png_path,
+                                        bool transparent_free = true);
 
 // Writes the master as master.pgm/.yaml/.png and every layer that has a grid as
 // <layer name>.pgm/.yaml/.png (static, obstacle, inflation) into `directory`, which is created

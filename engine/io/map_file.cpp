@@ -642,7 +642,7 @@ void OccupancyMap::cellToWorld(int x, int y, double& wx, double& wy) const {
 }
 
 Status saveMap(const OccupancyMap& map, const std::string& yaml_path,
-               const MapSaveOptions& options) {
+               const MapSaveOptions& options, const ProgressCallback& progress) {
   MapSaveOptions o = options;
   std::transform(o.image_format.begin(), o.image_format.end(), o.image_format.begin(),
                  [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
@@ -659,6 +659,7 @@ Status saveMap(const OccupancyMap& map, const std::string& yaml_path,
 
   std::vector<uint8_t> grey, alpha;
   rasterize(map, o, with_alpha, grey, alpha);
+  if (!keepGoing(progress, 0.1)) return cancelledStatus();
   Result<std::string> encoded =
       png ? encodePng(map.width, map.height, grey, alpha)
           : Result<std::string>(
@@ -667,11 +668,16 @@ Status saveMap(const OccupancyMap& map, const std::string& yaml_path,
   if (!encoded)
     return Status::failure("cannot save map image " + image.string() + ": " + encoded.error());
 
+  if (!keepGoing(progress, 0.3)) return cancelledStatus();
+
   PendingFile image_file, yaml_file;
-  if (Status s = image_file.write(image.string(), *encoded); !s) return s;
+  if (Status s = image_file.write(image.string(), *encoded, progressPart(progress, 0.3, 0.95));
+      !s)
+    return s;
   if (Status s = yaml_file.write(yaml_path, yamlText(map, o, image.filename().string())); !s) {
     return s;
   }
+  if (!keepGoing(progress, 1.0)) return cancelledStatus();
   // Image first: the YAML that is in place always names a complete image.
   if (Status s = image_file.commit(); !s) return s;
   if (Status s = yaml_file.commit(); !s) return s;

@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "common/progress.h"
 #include "common/result.h"
 
 namespace lidarmap::io {
@@ -95,8 +96,11 @@ struct MapSaveOptions {
 // with the format's extension (map.yaml -> map.pgm). Both files are written under temporary names
 // in the same directory, synced and renamed into place, image first: a crash leaves the old map,
 // or the new image with the old YAML, never a partial file. Failures name the file and cause.
+// `progress` hears the fraction done between the steps and for each MiB of the image written;
+// when it returns false nothing is renamed into place, the temporary files are removed and the
+// status is cancelled().
 Status saveMap(const OccupancyMap& map, const std::string& yaml_path,
-               const MapSaveOptions& options = {});
+               const MapSaveOptions& options = {}, const ProgressCallback& progress = {});
 
 // The YAML contents, with the image path resolved.
 struct MapMetadata {

@@ -18,7 +18,8 @@ constexpr std::size_t kFieldCount = 5;
 
 }  // namespace
 
-Status writePcd(const std::string& path, const PointCloud& cloud) {
+Status writePcd(const std::string& path, const PointCloud& cloud,
+                const ProgressCallback& progress) {
   const std::filesystem::path p(path);
   std::error_code ec;
   if (p.has_parent_path() && !std::filesystem::is_directory(p.parent_path(), ec))
@@ -53,13 +54,23 @@ Status writePcd(const std::string& path, const PointCloud& cloud) {
   const std::size_t header = bytes.size();
   bytes.resize(header + cloud.size() * blob.point_step);
   char* out = bytes.data() + header;
-  cloud.forEach([&out](const CloudPoint& q) {
-    const float v[kFieldCount] = {q.x, q.y, q.z, q.intensity, q.time};
-    std::memcpy(out, v, sizeof(v));
-    out += sizeof(v);
+  constexpr double kPacking = 0.3;  // the share of the work that packing has in the reports
+  const std::size_t n = cloud.size();
+  std::size_t packed = 0;
+  bool stop = false;
+  cloud.forEachSpan(0, [&](const CloudPoint* q, std::size_t count) {
+    if (stop) return;
+    for (std::size_t i = 0; i < count; ++i) {
+      const float v[kFieldCount] = {q[i].x, q[i].y, q[i].z, q[i].intensity, q[i].time};
+      std::memcpy(out, v, sizeof(v));
+      out += sizeof(v);
+    }
+    packed += count;
+    stop = !keepGoing(progress, kPacking * static_cast<double>(packed) / static_cast<double>(n));
   });
+  if (stop) return cancelledStatus();
   PendingFile file;
-  if (Status s = file.write(path, bytes); !s) return s;
+  if (Status s = file.write(path, bytes, progressPart(progress, kPacking, 1.0)); !s) return s;
   if (Status s = file.commit(); !s) return s;
   syncDirectory(p.parent_path());
   return Status::success();

@@ -1,6 +1,10 @@
 #include "session/costmap_export.h"
 
 #include <filesystem>
+#include <memory>
+#include <vector>
+
+#include "common/pending_file.h"
 
 #include "costmap/costmap_file.h"
 #include "costmap/layered_costmap.h"
@@ -16,12 +20,15 @@ costmap::Costmap2D costmapFromImage(const CostImage& image) {
   return grid;
 }
 
-Status exportCostmapImages(const CostmapImages& images, const std::string& directory) {
+Status exportCostmapImages(const CostmapImages& images, const std::string& directory,
+                           const ProgressCallback& progress) {
   static const char* const kNames[kCostLayerCount] = {"static", "obstacle", "inflation", "master"};
+  constexpr double kEncoding = 0.4;  // the share of encoding in the reports
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
   if (ec) return Status::failure("cannot create " + directory + ": " + ec.message());
-  int written = 0;
+  // Every file in memory first, then written under temporary names, then renamed together.
+  std::vector<costmap::EncodedFile> files;
   for (std::size_t k = 0; k < kCostLayerCount; ++k) {
     const std::shared_ptr<const CostImage>& image = images.layers[k];
     if (!image || image->width <= 0 || image->height <= 0) continue;
@@ -29,11 +36,33 @@ Status exportCostmapImages(const CostmapImages& images, const std::string& direc
       return Status::failure(std::string("the ") + kNames[k] + " layer's image is inconsistent");
     const costmap::Costmap2D grid = costmapFromImage(*image);
     const std::filesystem::path base = std::filesystem::path(directory) / kNames[k];
-    if (Status s = costmap::saveCostmap(grid, base.string() + ".yaml"); !s) return s;
-    if (Status s = costmap::saveCostmapColour(grid, base.string() + ".png"); !s) return s;
-    ++written;
+    auto raw = costmap::encodeCostmap(grid, base.string() + ".yaml");
+    if (!raw) return Status::failure(raw.error());
+    auto colour = costmap::encodeCostmapColour(grid, base.string() + ".png");
+    if (!colour) return Status::failure(colour.error());
+    for (costmap::EncodedFile& f : *raw) files.push_back(std::move(f));
+    files.push_back(std::move(colour).value());
+    if (!keepGoing(progress, kEncoding * static_cast<double>(k + 1) / kCostLayerCount))
+      return cancelledStatus();
   }
-  if (written == 0) return Status::failure("there is no costmap to export yet");
+  if (files.empty()) return Status::failure("there is no costmap to export yet");
+  std::size_t total = 0, written = 0;
+  for (const costmap::EncodedFile& f : files) total += f.bytes.size();
+  std::vector<std::unique_ptr<PendingFile>> pending;
+  for (const costmap::EncodedFile& f : files) {
+    const double from = kEncoding + (1.0 - kEncoding) * static_cast<double>(written) / total;
+    written += f.bytes.size();
+    const double to = kEncoding + (1.0 - kEncoding) * static_cast<double>(written) / total;
+    pending.push_back(std::make_unique<PendingFile>());
+    if (Status s = pending.back()->write(f.path, f.bytes, progressPart(progress, from, to)); !s)
+      return s;
+    // Small files are written in one piece: ask after each as well.
+    if (!keepGoing(progress, to)) return cancelledStatus();
+  }
+  // In file order: each layer's PGM before the YAML that names it.
+  for (const std::unique_ptr<PendingFile>& f : pending)
+    if (Status s = f->commit(); !s) return s;
+  syncDirectory(directory);
   return Status::success();
 }
 

@@ -2,11 +2,12 @@
 // room is mapped, the map is exported in the three map_server modes, the costmap layers and a
 // PNG of the view are exported, and the exported map is loaded back as the costmap's static
 // layer (after the replay, and while one runs), whose cells must be the exported map's.
-// Failures show a message and change nothing.
+// Failures show an entry in the Messages dock and change nothing.
 
 #include <QApplication>
 #include <QImage>
 #include <QMessageBox>
+#include <QDockWidget>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -16,6 +17,7 @@
 #include "io/map_file.h"
 #include "io/recording_io.h"
 #include "main_window.h"
+#include "message_panel.h"
 #include "map_view.h"
 #include "session/map_image.h"
 #include "sim/simulated_scanner.h"
@@ -188,12 +190,16 @@ class GuiExportTest : public QObject {
     QVERIFY(!imported.first().at(1).toBool());
     QVERIFY(imported.first().at(2).toString().contains(QStringLiteral("missing.yaml")));
     QCOMPARE(w.lastSnapshot()->costmap, before);
-    closeErrorBox(w);
+    expectError(w, QStringLiteral("Import"), QStringLiteral("missing.yaml"));
     exported.clear();
     w.exportMapTo(QStringLiteral("/nonexistent-dir/map.yaml"), MapMode::kTrinary);
     QTRY_COMPARE_WITH_TIMEOUT(exported.count(), 1, 10000);
     QVERIFY(!exported.first().at(2).toBool());
-    closeErrorBox(w);
+    expectError(w, QStringLiteral("Export"), QStringLiteral("/nonexistent-dir/map.yaml"));
+    // The folder that is not there is named in what to do.
+    QVERIFY2(w.messagePanel()->entry(w.messagePanel()->count() - 1).hint.contains(
+                 QStringLiteral("folder")),
+             qPrintable(w.messagePanel()->entry(w.messagePanel()->count() - 1).hint));
   }
 
   // Imported while a replay maps: the session's static layer keeps the imported map instead of
@@ -231,12 +237,18 @@ class GuiExportTest : public QObject {
   }
 
  private:
-  void closeErrorBox(MainWindow& w) {
-    auto* box = w.findChild<QMessageBox*>(QStringLiteral("exportError"));
-    QVERIFY(box);
-    QTRY_VERIFY(box->isVisible());
-    box->close();
-    QTest::qWait(20);
+  // The newest entry of the Messages dock is an error from `source` naming `what`, with what to
+  // do, and the dock shows (no pop-up).
+  void expectError(MainWindow& w, const QString& source, const QString& what) {
+    lidarmap::app::MessagePanel* panel = w.messagePanel();
+    QTRY_VERIFY(panel->count() > 0);
+    const lidarmap::app::MessageEntry e = panel->entry(panel->count() - 1);
+    QCOMPARE(int(e.severity), int(lidarmap::app::MessageSeverity::kError));
+    QCOMPARE(e.source, source);
+    QVERIFY2(e.text.contains(what), qPrintable(e.text));
+    QVERIFY2(!e.hint.isEmpty(), qPrintable(e.text));
+    QTRY_VERIFY(w.messagesDock()->isVisible());
+    QVERIFY(w.findChildren<QMessageBox*>().isEmpty());
   }
 
   void saveShot(MainWindow& w, const QString& name) {

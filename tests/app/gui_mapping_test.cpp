@@ -6,6 +6,7 @@
 #include <QComboBox>
 #include <QFileInfo>
 #include <QMessageBox>
+#include <QDockWidget>
 #include <QSignalSpy>
 #include <QStatusBar>
 #include <QTemporaryDir>
@@ -15,6 +16,7 @@
 #include "io/map_file.h"
 #include "io/recording_io.h"
 #include "main_window.h"
+#include "message_panel.h"
 #include "map_view.h"
 #include "session/map_image.h"
 #include "sim/simulated_scanner.h"
@@ -223,11 +225,15 @@ class GuiMappingTest : public QObject {
     QVERIFY2(w.lastSaveMessage().contains(QStringLiteral("no map")),
              qPrintable(w.lastSaveMessage()));
     QVERIFY(!QFileInfo::exists(dir_.filePath(QStringLiteral("nothing.yaml"))));
-    // The message box is open but the event loop runs (we got here); close it.
-    auto* box = w.findChild<QMessageBox*>(QStringLiteral("saveMapError"));
-    QVERIFY(box);
-    QTRY_VERIFY(box->isVisible());
-    box->close();
+    // The reason is in the Messages dock with what to do, not in a pop-up.
+    lidarmap::app::MessagePanel* panel = w.messagePanel();
+    QTRY_COMPARE(panel->count(), 1);
+    QCOMPARE(int(panel->entry(0).severity), int(lidarmap::app::MessageSeverity::kError));
+    QCOMPARE(panel->entry(0).source, QStringLiteral("Map"));
+    QVERIFY2(panel->entry(0).hint.contains(QStringLiteral("connect a source")),
+             qPrintable(panel->entry(0).hint));
+    QTRY_VERIFY(w.messagesDock()->isVisible());
+    QVERIFY(w.findChildren<QMessageBox*>().isEmpty());
   }
 
   void aMissingRecordingFailsWithItsName() {

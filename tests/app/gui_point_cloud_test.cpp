@@ -18,6 +18,7 @@
 #include "io/pcd_file.h"
 #include "io/recording_io.h"
 #include "main_window.h"
+#include "message_panel.h"
 #include "point_cloud_panel.h"
 #include "point_cloud_view.h"
 #include "sim/simulated_scanner.h"
@@ -188,13 +189,16 @@ class GuiPointCloudTest : public QObject {
       QCOMPARE((*back)[i].time, (*engine)[i].time);
     }
 
-    // A folder that does not exist: the export fails with the reason, in a message box.
+    // A folder that does not exist: the export fails with the reason, in the Messages dock.
     panel->exportPcdTo(dir_.filePath(QStringLiteral("missing/cloud.pcd")));
     QTRY_COMPARE_WITH_TIMEOUT(exported.count(), 2, 10000);
     QVERIFY(!exported.at(1).at(2).toBool());
     QVERIFY2(exported.at(1).at(3).toString().contains(QStringLiteral("does not exist")),
              qPrintable(exported.at(1).at(3).toString()));
-    for (QMessageBox* m : w.findChildren<QMessageBox*>()) m->close();
+    QVERIFY(w.findChildren<QMessageBox*>().isEmpty());
+    QTRY_VERIFY(w.messagePanel()->count() > 0);
+    QVERIFY(w.messagePanel()->entry(w.messagePanel()->count() - 1).text.contains(
+        QStringLiteral("missing/cloud.pcd")));
 
     // A map reset empties the view.
     w.resetMap();

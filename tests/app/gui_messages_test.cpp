@@ -1,0 +1,383 @@
+// The Messages dock and cancellable long operations, in the real main window: a connection to a
+// closed port shows an error with what to do; a garbage recording shows an error and the replay
+// that was running goes on; a recording cut short opens with a warning; cancelling the opening
+// of a recording leaves the source before as it was; map, costmap and point-cloud exports
+// cancelled part-way (held after their first chunk is on disk, then the dialog's Cancel) leave
+// no file and no temporary file behind.
+
+#include <QApplication>
+#include <QDockWidget>
+#include <QFile>
+#include <QProgressDialog>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QToolButton>
+#include <QtTest>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <condition_variable>
+#include <mutex>
+
+#include "export_task.h"
+#include "main_window.h"
+#include "message_panel.h"
+#include "point_cloud_panel.h"
+#include "test_support.h"
+#include "testing/sim_recording.h"
+#include "theme.h"
+
+using lidarmap::app::ExportTask;
+using lidarmap::app::MainWindow;
+using lidarmap::app::MainWindowOptions;
+using lidarmap::app::MessageEntry;
+using lidarmap::app::MessagePanel;
+using lidarmap::app::MessageSeverity;
+
+namespace {
+
+// Holds the next export on its thread at its first progress report above `after` until
+// release(), so that a test can look at the folder part-way and press Cancel. Installed with
+// ExportTask's test hook; keep it alive until the export has answered.
+class ExportHold {
+ public:
+  explicit ExportHold(double after) {
+    ExportTask::setProgressHook([this, after](const QString&, double fraction) {
+      if (fraction <= after) return;
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (held_once_) return;
+      held_once_ = true;
+      reached_fraction_ = fraction;
+      cv_.notify_all();
+      cv_.wait(lock, [this] { return released_; });
+    });
+  }
+  ~ExportHold() {
+    release();
+    ExportTask::setProgressHook({});
+  }
+  bool reached() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return held_once_;
+  }
+  double reachedFraction() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return reached_fraction_;
+  }
+  void release() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    released_ = true;
+    cv_.notify_all();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool held_once_ = false;
+  bool released_ = false;
+  double reached_fraction_ = 0.0;
+};
+
+// A TCP port on 127.0.0.1 that nobody listens on: bound, then closed again (0 on failure).
+quint16 closedPort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return 0;
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  quint16 port = 0;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
+    port = ntohs(a.sin_port);
+  ::close(fd);
+  return port;
+}
+
+QStringList filesIn(const QString& dir) {
+  return QDir(dir).entryList(QDir::Files | QDir::Hidden | QDir::NoDotAndDotDot, QDir::Name);
+}
+
+// The newest entry of `severity` from `source`, or a default entry.
+MessageEntry newest(MessagePanel* panel, MessageSeverity severity, const QString& source) {
+  for (int i = panel->count() - 1; i >= 0; --i) {
+    const MessageEntry e = panel->entry(i);
+    if (e.severity == severity && e.source == source) return e;
+  }
+  return {};
+}
+
+}  // namespace
+
+class GuiMessagesTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void initTestCase() {
+    lidarmap::app::applyDarkTheme(*qApp);
+    QVERIFY(dir_.isValid());
+    bag_ = dir_.filePath(QStringLiteral("room.bag"));
+    QVERIFY(lidarmap::testing::writeSimulatedBag(bag_.toStdString(), "room", 20.0));
+  }
+
+  void closedPortShowsAnErrorWithWhatToDo() {
+    // A port that nobody listens on: bound, then closed again.
+    const quint16 port = closedPort();
+    QVERIFY(port != 0);
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(!w.messagesDock()->isVisible());  // nothing to say yet
+    QVERIFY(w.connectToSource(QStringLiteral("127.0.0.1:%1").arg(port), QString()));
+    MessagePanel* panel = w.messagePanel();
+    QTRY_VERIFY_WITH_TIMEOUT(
+        !newest(panel, MessageSeverity::kError, QStringLiteral("Sensor")).text.isEmpty(), 10000);
+    const MessageEntry e = newest(panel, MessageSeverity::kError, QStringLiteral("Sensor"));
+    QVERIFY2(e.text.contains(QStringLiteral("refused"), Qt::CaseInsensitive), qPrintable(e.text));
+    QVERIFY2(e.text.contains(QString::number(port)), qPrintable(e.text));
+    QVERIFY2(e.hint.contains(QStringLiteral("2111")) && e.hint.contains(QStringLiteral("192.168.0.1")),
+             qPrintable(e.hint));
+    // The dock raised itself for the error.
+    QTRY_VERIFY(w.messagesDock()->isVisible());
+    // The client keeps retrying (with back-off): one entry, not one per attempt.
+    QTest::qWait(3000);
+    int sensor_errors = 0;
+    for (int i = 0; i < panel->count(); ++i)
+      sensor_errors += panel->entry(i).source == QStringLiteral("Sensor") &&
+                       panel->entry(i).severity == MessageSeverity::kError;
+    QCOMPARE(sensor_errors, 1);
+    // The same message again is counted on its entry.
+    const int before = panel->count();
+    QVERIFY(panel->post(MessageSeverity::kWarning, QStringLiteral("Sensor"),
+                        QStringLiteral("LMS100: link lost: connection reset by peer")));
+    QVERIFY(!panel->post(MessageSeverity::kWarning, QStringLiteral("Sensor"),
+                         QStringLiteral("LMS100: link lost: connection reset by peer")));
+    QCOMPARE(panel->count(), before + 1);
+    QCOMPARE(panel->entry(before).repeats, 2);
+    QVERIFY(panel->entry(before).hint.contains(QStringLiteral("reconnects by itself")));
+    // A warning shows too, and the text copies with its hint.
+    panel->post(MessageSeverity::kWarning, QStringLiteral("Sensor"),
+                QStringLiteral("LMS100: 3 telegrams could not be decoded and were skipped"));
+    QVERIFY(panel->text(false).contains(QStringLiteral("What to do: ")));
+    QTest::qWait(100);
+    saveShot(w, QStringLiteral("messages_connection_refused.png"));
+    saveShot(*w.messagesDock(), QStringLiteral("messages_dock.png"));
+    // Cleared: empty, and the badge goes.
+    panel->clear();
+    QCOMPARE(panel->count(), 0);
+    QVERIFY(!w.messageBadge()->isVisible());
+    w.disconnectSource();
+    QTRY_VERIFY(!w.sourceOpen());
+  }
+
+  void hiddenDockCountsInTheBadge() {
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    // A bad source text: an error, the dock shows; closed again, a warning shows in the badge.
+    QVERIFY(!w.connectToSource(QStringLiteral("scanner:port"), QString()));
+    QTRY_VERIFY(w.messagesDock()->isVisible());
+    QVERIFY(w.messagePanel()->entry(0).hint.contains(QStringLiteral("HOST:PORT")));
+    w.messagesDock()->hide();
+    w.messagePanel()->post(MessageSeverity::kWarning, QStringLiteral("Recording"),
+                           QStringLiteral("x.bag is cut short: the 10 scans up to 0.2 s are loaded."));
+    QTRY_VERIFY(w.messageBadge()->isVisible());
+    QVERIFY2(w.messageBadge()->text().contains(QStringLiteral("1 warning")),
+             qPrintable(w.messageBadge()->text()));
+    QTest::mouseClick(w.messageBadge(), Qt::LeftButton);
+    QTRY_VERIFY(w.messagesDock()->isVisible());
+    QTRY_VERIFY(!w.messageBadge()->isVisible());
+  }
+
+  void badRecordingsKeepTheReplayGoing() {
+    // Garbage named like a bag, and a bag cut to 60 % of its length.
+    const QString garbage = dir_.filePath(QStringLiteral("garbage.bag"));
+    {
+      QFile f(garbage);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      QByteArray junk;
+      for (int i = 0; i < 200000; ++i) junk.append(static_cast<char>((i * 7919 + 13) % 251));
+      f.write(junk);
+    }
+    const QString cut = dir_.filePath(QStringLiteral("cut.bag"));
+    QVERIFY(QFile::copy(bag_, cut));
+    {
+      QFile f(cut);
+      QVERIFY(f.resize(f.size() * 6 / 10));
+    }
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.setReplaySpeed(1.0);
+    QVERIFY(w.openRecording(bag_));
+    QTRY_VERIFY_WITH_TIMEOUT(w.sourceOpen() && w.lastSnapshot() && w.lastSnapshot()->map &&
+                                 w.lastSnapshot()->total_scans > 20,
+                             15000);
+    const QString title = w.windowTitle();
+    const std::shared_ptr<const lidarmap::session::Snapshot> before = w.lastSnapshot();
+
+    QVERIFY(w.openRecording(garbage));
+    MessagePanel* panel = w.messagePanel();
+    QTRY_VERIFY_WITH_TIMEOUT(
+        newest(panel, MessageSeverity::kError, QStringLiteral("Recording"))
+            .text.contains(QStringLiteral("garbage.bag")),
+        15000);
+    const MessageEntry e = newest(panel, MessageSeverity::kError, QStringLiteral("Recording"));
+    QVERIFY2(!e.hint.isEmpty(), qPrintable(e.text));
+    QVERIFY2(e.text.contains(QStringLiteral("goes on")), qPrintable(e.text));
+    // The replay that was running goes on with its map: same source, more scans, the same map
+    // growing (not a new one).
+    QVERIFY(w.sourceOpen());
+    QCOMPARE(w.windowTitle(), title);
+    const uint64_t scans = w.lastSnapshot()->total_scans;
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot()->total_scans > scans + 10, 10000);
+    QVERIFY(w.lastSnapshot()->map);
+    QCOMPARE(w.lastSnapshot()->source, before->source);
+    QVERIFY(w.lastSnapshot()->map->known_cells >= before->map->known_cells);
+    QVERIFY(w.stateText() != QStringLiteral("error"));
+    saveShot(w, QStringLiteral("messages_garbage_recording.png"));
+
+    // Cut short: it opens, with a warning saying how much was loaded.
+    QVERIFY(w.openRecording(cut));
+    QTRY_VERIFY_WITH_TIMEOUT(
+        newest(panel, MessageSeverity::kWarning, QStringLiteral("Recording"))
+            .text.contains(QStringLiteral("cut short")),
+        15000);
+    const MessageEntry warning =
+        newest(panel, MessageSeverity::kWarning, QStringLiteral("Recording"));
+    QVERIFY2(warning.text.contains(QStringLiteral("scans up to")) &&
+                 warning.text.contains(QStringLiteral("are loaded")),
+             qPrintable(warning.text));
+    QVERIFY2(warning.hint.contains(QStringLiteral("cut short")), qPrintable(warning.hint));
+    QTRY_VERIFY(w.sourceOpen());
+    QTRY_VERIFY(w.windowTitle().contains(QStringLiteral("cut.bag")));
+    w.disconnectSource();
+    QTRY_VERIFY(!w.sourceOpen());
+  }
+
+  void cancellingAnOpeningLeavesTheSourceBefore() {
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.setReplaySpeed(1.0);
+    QVERIFY(w.openRecording(bag_));
+    QTRY_VERIFY_WITH_TIMEOUT(w.sourceOpen() && w.lastSnapshot() &&
+                                 w.lastSnapshot()->total_scans > 10,
+                             15000);
+    const QString title = w.windowTitle();
+    const QString other = dir_.filePath(QStringLiteral("other.bag"));
+    QVERIFY(QFile::copy(bag_, other) || QFile::exists(other));
+    QVERIFY(w.openRecording(other));
+    w.cancelOpen();  // whether the reading has begun or not, it must not take over
+    QTRY_VERIFY(!newest(w.messagePanel(), MessageSeverity::kInfo, QStringLiteral("Recording"))
+                     .text.isEmpty());
+    QVERIFY(newest(w.messagePanel(), MessageSeverity::kInfo, QStringLiteral("Recording"))
+                .text.contains(QStringLiteral("cancelled")));
+    const uint64_t scans = w.lastSnapshot()->total_scans;
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot()->total_scans > scans + 10, 10000);
+    QTest::qWait(500);  // a reading that finished anyway would have taken over by now
+    QCOMPARE(w.windowTitle(), title);
+    QVERIFY(w.sourceOpen());
+    w.disconnectSource();
+    QTRY_VERIFY(!w.sourceOpen());
+  }
+
+  void exportsCancelledPartWayLeaveNothing() {
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.setReplaySpeed(0.0);
+    QVERIFY(w.openRecording(bag_));
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot() && w.lastSnapshot()->source_status.finished &&
+                                 !w.sourceOpen(),
+                             30000);
+    QVERIFY(w.lastSnapshot()->cloud && w.lastSnapshot()->cloud->size() > 1000);
+    QVERIFY(w.lastSnapshot()->costmap);
+    QSignalSpy exported(&w, &MainWindow::exportFinished);
+    const QString cut_dir = dir_.filePath(QStringLiteral("cancelled"));
+    QVERIFY(QDir().mkpath(cut_dir));
+
+    struct Case {
+      const char* what;
+      std::function<void()> start;
+      const char* folder;  // where the files would go
+    };
+    const QString costmap_dir = dir_.filePath(QStringLiteral("cancelled/costmap"));
+    const std::vector<Case> cases = {
+        {"map", [&] { w.exportMapTo(cut_dir + QStringLiteral("/map.yaml"),
+                                    lidarmap::io::MapMode::kTrinary); }, "cancelled"},
+        {"costmap layers", [&] { w.exportCostmapTo(costmap_dir); }, "cancelled/costmap"},
+        {"point cloud",
+         [&] { w.pointCloudPanel()->exportPcdTo(cut_dir + QStringLiteral("/cloud.pcd")); },
+         "cancelled"},
+    };
+    for (const Case& c : cases) {
+      const QString folder = dir_.filePath(QLatin1String(c.folder));
+      exported.clear();
+      // Hold the export once it has written its first chunk (past the encoding share).
+      ExportHold hold(0.4);
+      c.start();
+      QTRY_VERIFY_WITH_TIMEOUT(hold.reached(), 10000);
+      // Part-way: a temporary file is on disk, nothing under a final name.
+      const QStringList part = filesIn(folder);
+      QVERIFY2(!part.isEmpty(), c.what);
+      for (const QString& f : part)
+        QVERIFY2(f.startsWith(QLatin1Char('.')) && f.contains(QStringLiteral(".tmp-")),
+                 qPrintable(f));
+      auto* dialog = w.findChild<QProgressDialog*>(QStringLiteral("exportProgress"));
+      QVERIFY(dialog);
+      QTRY_VERIFY_WITH_TIMEOUT(dialog->isVisible(), 3000);  // after half a second
+      if (QLatin1String(c.what) == QLatin1String("map"))
+        saveShot(*dialog, QStringLiteral("messages_export_progress.png"));
+      QPushButton* cancel = dialog->findChild<QPushButton*>();
+      QVERIFY(cancel);
+      QTest::mouseClick(cancel, Qt::LeftButton);
+      hold.release();
+      QTRY_COMPARE_WITH_TIMEOUT(exported.count(), 1, 10000);
+      QVERIFY(!exported.first().at(2).toBool());
+      QVERIFY2(exported.first().at(3).toString().contains(QStringLiteral("cancelled")),
+               qPrintable(exported.first().at(3).toString()));
+      // Nothing at all in the folder: no file, no temporary file.
+      QVERIFY2(filesIn(folder).isEmpty(), qPrintable(filesIn(folder).join(QLatin1Char(' '))));
+      const MessageEntry info = newest(w.messagePanel(), MessageSeverity::kInfo,
+                                       QStringLiteral("Export"));
+      QVERIFY2(info.text.contains(QLatin1String(c.what)), qPrintable(info.text));
+      QTRY_VERIFY(!w.findChild<QProgressDialog*>(QStringLiteral("exportProgress")));
+    }
+    // The app is as before: an export without cancelling still works.
+    exported.clear();
+    w.exportMapTo(cut_dir + QStringLiteral("/map.yaml"), lidarmap::io::MapMode::kTrinary);
+    QTRY_COMPARE_WITH_TIMEOUT(exported.count(), 1, 10000);
+    QVERIFY2(exported.first().at(2).toBool(), qPrintable(exported.first().at(3).toString()));
+    QCOMPARE(filesIn(cut_dir), (QStringList{QStringLiteral("map.pgm"), QStringLiteral("map.yaml")}));
+    w.messagesDock()->show();
+    QTest::qWait(100);
+    saveShot(w, QStringLiteral("messages_after_cancels.png"));
+  }
+
+ private:
+  void saveShot(QWidget& w, const QString& name) {
+    const QString shot = lidarmap::testing::screenshotPath(name);
+    QVERIFY2(w.grab().save(shot, "PNG"), qPrintable(shot));
+    qInfo("screenshot: %s", qPrintable(shot));
+  }
+
+  QTemporaryDir dir_;
+  QString bag_;
+};
+
+QTEST_MAIN(GuiMessagesTest)
+#include "gui_messages_test.moc"
