@@ -3,6 +3,7 @@
 #include <QDateTime>
 #include <QDir>
 #include <QFileInfo>
+#include <QThreadPool>
 #include <QTimer>
 #include <exception>
 #include <stdexcept>
@@ -32,7 +33,11 @@ void MappingWorker::registerMetaTypes() {
 }
 
 MappingWorker::MappingWorker(SourceFactory factory, QObject* parent)
-    : QObject(parent), factory_(std::move(factory)), timer_(new QTimer(this)) {
+    : QObject(parent),
+      factory_(std::move(factory)),
+      timer_(new QTimer(this)),
+      open_pool_(new QThreadPool(this)) {
+  open_pool_->setMaxThreadCount(1);
   registerMetaTypes();
   timer_->setInterval(0);
   connect(timer_, &QTimer::timeout, this, &MappingWorker::pump);
@@ -40,7 +45,7 @@ MappingWorker::MappingWorker(SourceFactory factory, QObject* parent)
 
 MappingWorker::~MappingWorker() {
   ++latest_request_;  // a recording being read stops reading
-  open_pool_.waitForDone();
+  open_pool_->waitForDone();
   timer_->stop();
   stopRecording();  // a recording in progress is closed and renamed into place
   session_.reset();  // stops the source and joins its threads
@@ -51,7 +56,7 @@ void MappingWorker::openRecordingAsync(const session::SourceSpec& spec, uint64_t
   emit openProgress(path, 0.0);
   const std::string file = spec.path;
   const double speed = spec.speed;
-  open_pool_.start([this, path, file, speed, request] {
+  open_pool_->start([this, path, file, speed, request] {
     session::RecordingSourceOptions o;
     o.speed = speed;
     double reported = -1.0;

@@ -5,7 +5,6 @@
 #include <QObject>
 #include <QSize>
 #include <QString>
-#include <QThreadPool>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -22,6 +21,7 @@
 #include "session/snapshot.h"
 #include "session/source_spec.h"
 
+class QThreadPool;
 class QTimer;
 
 Q_DECLARE_METATYPE(std::shared_ptr<const lidarmap::session::Snapshot>)
@@ -181,7 +181,7 @@ class MappingWorker : public QObject {
   // Held so that its address cannot be reused by a newer snapshot: compared by identity.
   std::shared_ptr<const session::Snapshot> last_published_;
   std::atomic<uint64_t> latest_request_{0};
-  QThreadPool open_pool_;  // one thread: reads the recording being opened
+  QThreadPool* open_pool_ = nullptr;  // child (moves with the worker): reads recordings
   // An applySensorSettings under way (valid() while it is).
   std::future<Status> sensor_apply_;
   bool sensor_apply_saves_ = false;

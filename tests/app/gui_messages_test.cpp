@@ -23,6 +23,8 @@
 #include <mutex>
 
 #include "export_task.h"
+#include "io/map_file.h"
+#include "io/recording_io.h"
 #include "main_window.h"
 #include "message_panel.h"
 #include "point_cloud_panel.h"
@@ -121,6 +123,50 @@ class GuiMessagesTest : public QObject {
     QVERIFY(dir_.isValid());
     bag_ = dir_.filePath(QStringLiteral("room.bag"));
     QVERIFY(lidarmap::testing::writeSimulatedBag(bag_.toStdString(), "room", 20.0));
+  }
+
+  // The hint table on the engine's own error texts: each names what to do, the YAML one the key.
+  void hintsFitTheEnginesErrors() {
+    using lidarmap::app::classifyProblem;
+    using lidarmap::app::hintFor;
+    using lidarmap::app::ProblemKind;
+    const QString yaml = dir_.filePath(QStringLiteral("bad.yaml"));
+    {
+      QFile f(yaml);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write("image: bad.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
+              "free_thresh: 0.196\nnegate: 0\ncolour: blue\n");
+    }
+    const auto loaded = lidarmap::io::loadMap(yaml.toStdString());
+    QVERIFY(!loaded);
+    const QString yaml_error = QString::fromStdString(loaded.error());
+    QCOMPARE(int(classifyProblem(QStringLiteral("Import"), yaml_error)),
+             int(ProblemKind::kMapYamlInvalid));
+    QVERIFY2(hintFor(QStringLiteral("Import"), yaml_error).contains(QStringLiteral("'colour'")),
+             qPrintable(hintFor(QStringLiteral("Import"), yaml_error)));
+    const auto missing = lidarmap::io::openRecording(dir_.filePath(QStringLiteral("no.bag")).toStdString());
+    QVERIFY(!missing);
+    QCOMPARE(int(classifyProblem(QStringLiteral("Recording"), QString::fromStdString(missing.error()))),
+             int(ProblemKind::kFileMissing));
+    lidarmap::io::OccupancyMap m;
+    m.width = m.height = 4;
+    m.data.assign(16, 0);
+    const auto saved = lidarmap::io::saveMap(m, "/nonexistent-dir/x.yaml");
+    QVERIFY(!saved);
+    QCOMPARE(int(classifyProblem(QStringLiteral("Export"), QString::fromStdString(saved.error()))),
+             int(ProblemKind::kFolderMissing));
+    QCOMPARE(int(classifyProblem(QStringLiteral("Sensor"),
+                                 QStringLiteral("no scan for 2034 ms: the scanner stopped answering"))),
+             int(ProblemKind::kScannerSilent));
+    QCOMPARE(int(classifyProblem(QStringLiteral("Sensor"),
+                                 QStringLiteral("connection to 10.0.0.9:2111 timed out after 2000 ms"))),
+             int(ProblemKind::kConnectionTimedOut));
+    QCOMPARE(int(classifyProblem(QStringLiteral("Export"),
+                                 QStringLiteral("cannot write /x/.m.pgm.tmp-1: No space left on device"))),
+             int(ProblemKind::kDiskFull));
+    QCOMPARE(int(classifyProblem(QStringLiteral("Sensor"), QStringLiteral("all is well"))),
+             int(ProblemKind::kUnknown));
+    QVERIFY(hintFor(QStringLiteral("Sensor"), QStringLiteral("all is well")).isEmpty());
   }
 
   void closedPortShowsAnErrorWithWhatToDo() {

@@ -416,6 +416,30 @@ class MappingWorkerTest : public QObject {
     QCOMPARE(lastOf(snaps)->source_status.state, std::string("error"));
   }
 
+  // Invalid options are refused with the reason, never dropped silently; valid ones are not.
+  void invalidOptionsAreReported() {
+    FakeSourceOptions o;
+    WorkerOnThread w([o](const SourceSpec&) { return std::make_unique<FakeSource>(o); });
+    QSignalSpy rejected(w.worker, &MappingWorker::optionsRejected);
+    MappingWorker* worker = w.worker;
+    lidarmap::slam::HectorOptions bad;
+    bad.map_resolution = -0.05;
+    QMetaObject::invokeMethod(
+        worker, [worker, bad] { worker->restartMapping(bad); }, Qt::QueuedConnection);
+    QTRY_COMPARE(rejected.count(), 1);
+    const QString why = rejected.first().at(0).toString();
+    QVERIFY2(why.contains(QStringLiteral("map_resolution")), qPrintable(why));
+    QMetaObject::invokeMethod(
+        worker, [worker] { worker->setInflation(-1.0, 10.0); }, Qt::QueuedConnection);
+    QTRY_COMPARE(rejected.count(), 2);
+    QVERIFY2(rejected.at(1).at(0).toString().contains(QStringLiteral("inflation_radius")),
+             qPrintable(rejected.at(1).at(0).toString()));
+    QMetaObject::invokeMethod(
+        worker, [worker] { worker->setInflation(0.5, 3.0); }, Qt::QueuedConnection);
+    QTest::qWait(100);
+    QCOMPARE(rejected.count(), 2);
+  }
+
   void factoryExceptionIsReported() {
     WorkerOnThread w([](const SourceSpec&) -> std::unique_ptr<ScanSource> {
       throw std::runtime_error("cannot make it");
