@@ -1395,6 +1395,9 @@ void MainWindow::onSourceStarted(const QString& description) {
   source_label_->setFullText(description);
   updateConnectionUi();
   updateMapBanner();
+  // The session's first snapshot came just before this; a source that is already in trouble
+  // (connection refused) may not publish another one for a while.
+  if (snapshot_) noteSourceStatus(*snapshot_);
 }
 
 void MainWindow::onSourceFailed(const QString& message) {

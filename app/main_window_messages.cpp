@@ -170,12 +170,13 @@ void MainWindow::noteSourceStatus(const session::Snapshot& s) {
   const session::SourceStatus& st = s.source_status;
   if (!source_open_ || s.replay.active) return;  // a recording's problems come when it opens
   const QString device = QString::fromStdString(s.source);
-  const bool trouble = (st.state == "reconnecting" || st.state == "error") && !st.message.empty();
+  const bool trouble = st.state == "reconnecting" || st.state == "error";
   if (trouble && (st.state != reported_state_ || st.message != reported_message_)) {
     reported_state_ = st.state;
     reported_message_ = st.message;
     source_in_trouble_ = true;
-    const QString message = QString::fromStdString(st.message);
+    const QString message = st.message.empty() ? tr("the link failed (no reason given)")
+                                               : QString::fromStdString(st.message);
     // "LMS100 at HOST:PORT" once: the connection errors name the address themselves.
     const QString address = device.section(QStringLiteral(" at "), 1);
     const QString who = !address.isEmpty() && message.contains(address)

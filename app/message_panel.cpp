@@ -27,7 +27,9 @@ enum Role {
   kKeyRole,
 };
 
-constexpr int kLookBack = 8;  // how many of the newest entries a repeat is looked for in
+// A repeat is counted on the newest entry only, so that the list stays in the order things
+// happened (lost, connected again, lost: three entries).
+constexpr int kLookBack = 1;
 
 QString severityName(MessageSeverity s) {
   switch (s) {

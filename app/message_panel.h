@@ -36,8 +36,8 @@ class MessagePanel : public QWidget {
   explicit MessagePanel(QWidget* parent = nullptr);
 
   // Adds a message; an empty `hint` is looked up in the hint table (message_hints). The same
-  // severity, source and `key` (default: the text) as an entry among the last few updates that
-  // entry (its text, time and repeat count) instead. Returns true for a new entry.
+  // severity, source and `key` (default: the text) as the newest entry updates that entry (its
+  // text, time and repeat count) instead. Returns true for a new entry.
   bool post(MessageSeverity severity, const QString& source, const QString& text,
             const QString& hint = {}, const QString& key = {});
 

@@ -28,6 +28,7 @@
 #include "main_window.h"
 #include "message_panel.h"
 #include "point_cloud_panel.h"
+#include "sensor/lms100_emulator.h"
 #include "test_support.h"
 #include "testing/sim_recording.h"
 #include "theme.h"
@@ -83,20 +84,22 @@ class ExportHold {
   double reached_fraction_ = 0.0;
 };
 
-// A TCP port on 127.0.0.1 that nobody listens on: bound, then closed again (0 on failure).
+// A TCP port on 127.0.0.1 that nobody listens on, below Linux's ephemeral range (32768 on): a
+// client connecting to a free ephemeral port can be given that same port as its own and connect
+// to itself. 0 when none is free.
 quint16 closedPort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) return 0;
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  quint16 port = 0;
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0 &&
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0)
-    port = ntohs(a.sin_port);
-  ::close(fd);
-  return port;
+  for (quint16 port = 29111; port < 29311; ++port) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (fd < 0) return 0;
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(port);
+    const bool free = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+    ::close(fd);
+    if (free) return port;
+  }
+  return 0;
 }
 
 QStringList filesIn(const QString& dir) {
@@ -217,6 +220,41 @@ class GuiMessagesTest : public QObject {
     panel->clear();
     QCOMPARE(panel->count(), 0);
     QVERIFY(!w.messageBadge()->isVisible());
+    w.disconnectSource();
+    QTRY_VERIFY(!w.sourceOpen());
+  }
+
+  // The emulator drops the link once, then stops: the lost link, the reconnection and the
+  // refused reconnects each show, with what to do.
+  void emulatorDroppingTheLinkIsReported() {
+    lidarmap::sensor::EmulatorOptions eo;
+    eo.port = 0;
+    eo.world = "room";
+    eo.faults.drop_link_after_scans = 100;
+    lidarmap::sensor::Lms100Emulator emulator(eo);
+    const lidarmap::Status up = emulator.start();
+    QVERIFY2(up.ok(), up.error().c_str());
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.connectToSource(QStringLiteral("127.0.0.1:%1").arg(emulator.port()), QString()));
+    MessagePanel* panel = w.messagePanel();
+    QTRY_VERIFY_WITH_TIMEOUT(
+        !newest(panel, MessageSeverity::kError, QStringLiteral("Sensor")).text.isEmpty(), 15000);
+    const MessageEntry lost = newest(panel, MessageSeverity::kError, QStringLiteral("Sensor"));
+    QVERIFY2(lost.text.contains(QStringLiteral("link lost")), qPrintable(lost.text));
+    QVERIFY2(lost.hint.contains(QStringLiteral("reconnects by itself")), qPrintable(lost.hint));
+    QTRY_VERIFY_WITH_TIMEOUT(newest(panel, MessageSeverity::kInfo, QStringLiteral("Sensor"))
+                                 .text.contains(QStringLiteral("connected again")),
+                             15000);
+    emulator.stop();
+    QTRY_VERIFY_WITH_TIMEOUT(newest(panel, MessageSeverity::kError, QStringLiteral("Sensor"))
+                                 .text.contains(QStringLiteral("refused"), Qt::CaseInsensitive),
+                             15000);
+    QTest::qWait(100);
+    saveShot(w, QStringLiteral("messages_link_lost.png"));
     w.disconnectSource();
     QTRY_VERIFY(!w.sourceOpen());
   }
