@@ -1,5 +1,6 @@
 #include "export_task.h"
 
+#include <QCoreApplication>
 #include <QFutureWatcher>
 #include <QMutex>
 #include <QPointer>
@@ -51,21 +52,21 @@ void ExportTask::run(QWidget* parent, const QString& what, Work work, Done done)
     stop->store(true);
     dialog->setLabelText(QObject::tr("Cancelling\u2026"));
   });
-  // Reports are queued to the dialog, which lives until the work has returned.
-  QPointer<QProgressDialog> shown(dialog);
+  // A window closed while its export runs stops the export (no file is left either).
+  QObject::connect(dialog, &QObject::destroyed, [stop] { stop->store(true); });
+  QPointer<QProgressDialog> shown(dialog);  // read on the GUI thread only
   ProgressHook test_hook;
   {
     QMutexLocker lock(&hook_mutex);
     test_hook = hook();
   }
   auto last = std::make_shared<std::atomic<int>>(-1);
-  const ProgressCallback progress = [stop, dialog, shown, last, test_hook,
-                                     what](double fraction) {
+  const ProgressCallback progress = [stop, shown, last, test_hook, what](double fraction) {
     if (test_hook) test_hook(what, fraction);
     const int step = static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * kSteps));
     if (last->exchange(step) != step) {
       QMetaObject::invokeMethod(
-          dialog,
+          qApp,
           [shown, step] {
             if (shown && !shown->wasCanceled()) shown->setValue(step);
           },

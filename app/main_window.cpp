@@ -1057,6 +1057,7 @@ bool MainWindow::connectToSource(const QString& source, const QString& world) {
   session::SourceSpec spec = parsed.value();
   if (spec.kind == session::SourceSpec::Kind::kEmulator) spec.world = world.toStdString();
   if (spec.kind == session::SourceSpec::Kind::kRecording) spec.speed = replaySpeed();
+  source_text_before_ = source_box_->currentText();  // shown again when an opening fails
   if (source_box_->currentText() != source) source_box_->setEditText(source);
   if (!world.isEmpty() && world_box_->currentText() != world) {
     if (world_box_->findText(world) < 0) world_box_->addItem(world);

@@ -282,6 +282,7 @@ class MainWindow : public QMainWindow {
   QAction* cancel_open_action_ = nullptr;  // next to the reading progress
   bool requested_recording_ = false;       // the last connect request was a recording
   QString requested_path_;                 // its file
+  QString source_text_before_;  // the connection bar's text before the last request
   std::string reported_state_;             // what noteSourceStatus last reported
   std::string reported_message_;
   uint64_t reported_rejected_ = 0;

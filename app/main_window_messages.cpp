@@ -2,6 +2,7 @@
 // to do about them, and the status bar's badge that counts the ones not yet seen.
 
 #include <QAction>
+#include <QComboBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QFileInfo>
@@ -16,6 +17,7 @@
 #include "elided_label.h"
 #include "main_window.h"
 #include "map_view.h"
+#include "measure_panel.h"
 #include "message_panel.h"
 #include "scan_view.h"
 
@@ -98,6 +100,10 @@ void MainWindow::createMessagesDock() {
   connect(worker_, &MappingWorker::optionsRejected, this, [this](const QString& message) {
     postMessage(MessageSeverity::kError, tr("Mapping"), message);
   });
+  connect(measure_panel_, &MeasurePanel::exported, this,
+          [this](const QString&, bool ok, const QString& message) {
+            if (!ok) postMessage(MessageSeverity::kError, tr("Export"), message);
+          });
   connect(worker_, &MappingWorker::sensorApplied, this,
           [this](bool ok, const QString& message, bool) {
             if (!ok) postMessage(MessageSeverity::kError, tr("Sensor"), message);
@@ -138,6 +144,7 @@ void MainWindow::onOpenFailed(const QString& path, const QString& message) {
                   .arg(QFileInfo(path).fileName(),
                        message.endsWith(QLatin1Char('.')) ? message : message + QLatin1Char('.')),
               hintFor(QStringLiteral("Recording"), message));
+  source_box_->setEditText(source_text_before_);  // what goes on, not what failed
   if (snapshot_) updateStatus(*snapshot_);
   updateConnectionUi();
   updateMapBanner();
@@ -154,6 +161,7 @@ void MainWindow::cancelOpen() {
               source_open_ ? tr("Nothing changed: the source open before goes on.")
                            : tr("Nothing changed; open it again when you need it."));
   if (source_open_ && snapshot_) {
+    source_box_->setEditText(source_text_before_);
     updateStatus(*snapshot_);
   } else {
     setStateLabel("disconnected", false, tr("disconnected"));

@@ -6,6 +6,7 @@
 // no file and no temporary file behind.
 
 #include <QApplication>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QFile>
 #include <QProgressDialog>
@@ -322,6 +323,11 @@ class GuiMessagesTest : public QObject {
     // growing (not a new one).
     QVERIFY(w.sourceOpen());
     QCOMPARE(w.windowTitle(), title);
+    // The connection bar names what goes on again, not the file that failed.
+    auto* source_box = w.findChild<QComboBox*>(QStringLiteral("sourceBox"));
+    QVERIFY(source_box);
+    QVERIFY2(source_box->currentText().endsWith(QStringLiteral("room.bag")),
+             qPrintable(source_box->currentText()));
     const uint64_t scans = w.lastSnapshot()->total_scans;
     QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot()->total_scans > scans + 10, 10000);
     QVERIFY(w.lastSnapshot()->map);
