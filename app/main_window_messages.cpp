@@ -76,8 +76,7 @@ void MainWindow::createMessagesDock() {
     message_badge_->setIcon(MessagePanel::severityIcon(worst));
     QStringList parts;
     if (errors > 0) parts << (errors == 1 ? tr("1 error") : tr("%1 errors").arg(errors));
-    if (warnings > 0)
-      parts << (warnings == 1 ? tr("1 warning") : tr("%1 warnings").arg(warnings));
+    if (warnings > 0) parts << (warnings == 1 ? tr("1 warning") : tr("%1 warnings").arg(warnings));
     message_badge_->setText(parts.join(QStringLiteral(", ")));
     message_badge_->setStyleSheet(QStringLiteral("QToolButton { color: %1; font-weight: bold; }")
                                       .arg(MessagePanel::severityColour(worst).name()));
@@ -190,12 +189,11 @@ void MainWindow::noteSourceStatus(const session::Snapshot& s) {
     const QString who = !address.isEmpty() && message.contains(address)
                             ? device.section(QStringLiteral(" at "), 0, 0)
                             : device;
-    const QString text =
-        st.state == "error"
-            ? tr("%1: %2. The connection was given up.").arg(who, message)
-            : tr("%1: %2. Reconnecting\u2026").arg(who, message);
-    postMessage(MessageSeverity::kError, tr("Sensor"), text, hintFor(QStringLiteral("Sensor"), message),
-                withoutDigits(text));
+    const QString text = st.state == "error"
+                             ? tr("%1: %2. The connection was given up.").arg(who, message)
+                             : tr("%1: %2. Reconnecting\u2026").arg(who, message);
+    postMessage(MessageSeverity::kError, tr("Sensor"), text,
+                hintFor(QStringLiteral("Sensor"), message), withoutDigits(text));
   } else if (!trouble) {
     reported_state_ = st.state;  // a failure after this one is reported (and counted) again
     reported_message_.clear();

@@ -76,8 +76,8 @@ class MessageDelegate : public QStyledItemDelegate {
                 l.source);
     p->setFont(option.font);
     p->setPen(QColor(0xe4, 0xe8, 0xee));
-    p->drawText(QRect(r.left() + l.text_x, r.top() + kPad, l.text_w, l.text_h),
-                Qt::TextWordWrap, l.text);
+    p->drawText(QRect(r.left() + l.text_x, r.top() + kPad, l.text_w, l.text_h), Qt::TextWordWrap,
+                l.text);
     if (!l.hint.isEmpty()) {
       QFont italic = option.font;
       italic.setItalic(true);
@@ -321,8 +321,9 @@ void MessagePanel::updateSummary() {
     warnings += s == MessageSeverity::kWarning;
   }
   if (list_->count() == 0) {
-    summary_->setText(tr("No messages. Errors from the sensor, files and mapping appear here "
-                         "with what to do about them."));
+    summary_->setText(
+        tr("No messages. Errors from the sensor, files and mapping appear here "
+           "with what to do about them."));
   } else {
     const auto counted = [](int n, const QString& one, const QString& many) {
       return n == 1 ? one : many.arg(n);

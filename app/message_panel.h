@@ -17,9 +17,9 @@ namespace lidarmap::app {
 struct MessageEntry {
   QDateTime time;  // of the last occurrence
   MessageSeverity severity = MessageSeverity::kInfo;
-  QString source;  // "Sensor", "Recording", "Export", "Import", "Map", "Mapping"
-  QString text;    // what happened
-  QString hint;    // what to do about it (may be empty)
+  QString source;   // "Sensor", "Recording", "Export", "Import", "Map", "Mapping"
+  QString text;     // what happened
+  QString hint;     // what to do about it (may be empty)
   int repeats = 1;  // the same message again is counted, not listed again
 };
 

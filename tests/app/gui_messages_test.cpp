@@ -5,6 +5,11 @@
 // cancelled part-way (held after their first chunk is on disk, then the dialog's Cancel) leave
 // no file and no temporary file behind.
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <QApplication>
 #include <QComboBox>
 #include <QDockWidget>
@@ -15,11 +20,6 @@
 #include <QTemporaryDir>
 #include <QToolButton>
 #include <QtTest>
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <condition_variable>
 #include <mutex>
 
@@ -138,8 +138,9 @@ class GuiMessagesTest : public QObject {
     {
       QFile f(yaml);
       QVERIFY(f.open(QIODevice::WriteOnly));
-      f.write("image: bad.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
-              "free_thresh: 0.196\nnegate: 0\ncolour: blue\n");
+      f.write(
+          "image: bad.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
+          "free_thresh: 0.196\nnegate: 0\ncolour: blue\n");
     }
     const auto loaded = lidarmap::io::loadMap(yaml.toStdString());
     QVERIFY(!loaded);
@@ -148,10 +149,12 @@ class GuiMessagesTest : public QObject {
              int(ProblemKind::kMapYamlInvalid));
     QVERIFY2(hintFor(QStringLiteral("Import"), yaml_error).contains(QStringLiteral("'colour'")),
              qPrintable(hintFor(QStringLiteral("Import"), yaml_error)));
-    const auto missing = lidarmap::io::openRecording(dir_.filePath(QStringLiteral("no.bag")).toStdString());
+    const auto missing =
+        lidarmap::io::openRecording(dir_.filePath(QStringLiteral("no.bag")).toStdString());
     QVERIFY(!missing);
-    QCOMPARE(int(classifyProblem(QStringLiteral("Recording"), QString::fromStdString(missing.error()))),
-             int(ProblemKind::kFileMissing));
+    QCOMPARE(
+        int(classifyProblem(QStringLiteral("Recording"), QString::fromStdString(missing.error()))),
+        int(ProblemKind::kFileMissing));
     lidarmap::io::OccupancyMap m;
     m.width = m.height = 4;
     m.data.assign(16, 0);
@@ -159,14 +162,17 @@ class GuiMessagesTest : public QObject {
     QVERIFY(!saved);
     QCOMPARE(int(classifyProblem(QStringLiteral("Export"), QString::fromStdString(saved.error()))),
              int(ProblemKind::kFolderMissing));
-    QCOMPARE(int(classifyProblem(QStringLiteral("Sensor"),
-                                 QStringLiteral("no scan for 2034 ms: the scanner stopped answering"))),
-             int(ProblemKind::kScannerSilent));
-    QCOMPARE(int(classifyProblem(QStringLiteral("Sensor"),
-                                 QStringLiteral("connection to 10.0.0.9:2111 timed out after 2000 ms"))),
-             int(ProblemKind::kConnectionTimedOut));
-    QCOMPARE(int(classifyProblem(QStringLiteral("Export"),
-                                 QStringLiteral("cannot write /x/.m.pgm.tmp-1: No space left on device"))),
+    QCOMPARE(
+        int(classifyProblem(QStringLiteral("Sensor"),
+                            QStringLiteral("no scan for 2034 ms: the scanner stopped answering"))),
+        int(ProblemKind::kScannerSilent));
+    QCOMPARE(
+        int(classifyProblem(QStringLiteral("Sensor"),
+                            QStringLiteral("connection to 10.0.0.9:2111 timed out after 2000 ms"))),
+        int(ProblemKind::kConnectionTimedOut));
+    QCOMPARE(int(classifyProblem(
+                 QStringLiteral("Export"),
+                 QStringLiteral("cannot write /x/.m.pgm.tmp-1: No space left on device"))),
              int(ProblemKind::kDiskFull));
     QCOMPARE(int(classifyProblem(QStringLiteral("Sensor"), QStringLiteral("all is well"))),
              int(ProblemKind::kUnknown));
@@ -190,8 +196,9 @@ class GuiMessagesTest : public QObject {
     const MessageEntry e = newest(panel, MessageSeverity::kError, QStringLiteral("Sensor"));
     QVERIFY2(e.text.contains(QStringLiteral("refused"), Qt::CaseInsensitive), qPrintable(e.text));
     QVERIFY2(e.text.contains(QString::number(port)), qPrintable(e.text));
-    QVERIFY2(e.hint.contains(QStringLiteral("2111")) && e.hint.contains(QStringLiteral("192.168.0.1")),
-             qPrintable(e.hint));
+    QVERIFY2(
+        e.hint.contains(QStringLiteral("2111")) && e.hint.contains(QStringLiteral("192.168.0.1")),
+        qPrintable(e.hint));
     // The dock raised itself for the error.
     QTRY_VERIFY(w.messagesDock()->isVisible());
     // The client keeps retrying (with back-off): one entry, not one per attempt.
@@ -271,8 +278,9 @@ class GuiMessagesTest : public QObject {
     QTRY_VERIFY(w.messagesDock()->isVisible());
     QVERIFY(w.messagePanel()->entry(0).hint.contains(QStringLiteral("HOST:PORT")));
     w.messagesDock()->hide();
-    w.messagePanel()->post(MessageSeverity::kWarning, QStringLiteral("Recording"),
-                           QStringLiteral("x.bag is cut short: the 10 scans up to 0.2 s are loaded."));
+    w.messagePanel()->post(
+        MessageSeverity::kWarning, QStringLiteral("Recording"),
+        QStringLiteral("x.bag is cut short: the 10 scans up to 0.2 s are loaded."));
     QTRY_VERIFY(w.messageBadge()->isVisible());
     QVERIFY2(w.messageBadge()->text().contains(QStringLiteral("1 warning")),
              qPrintable(w.messageBadge()->text()));
@@ -312,10 +320,9 @@ class GuiMessagesTest : public QObject {
 
     QVERIFY(w.openRecording(garbage));
     MessagePanel* panel = w.messagePanel();
-    QTRY_VERIFY_WITH_TIMEOUT(
-        newest(panel, MessageSeverity::kError, QStringLiteral("Recording"))
-            .text.contains(QStringLiteral("garbage.bag")),
-        15000);
+    QTRY_VERIFY_WITH_TIMEOUT(newest(panel, MessageSeverity::kError, QStringLiteral("Recording"))
+                                 .text.contains(QStringLiteral("garbage.bag")),
+                             15000);
     const MessageEntry e = newest(panel, MessageSeverity::kError, QStringLiteral("Recording"));
     QVERIFY2(!e.hint.isEmpty(), qPrintable(e.text));
     QVERIFY2(e.text.contains(QStringLiteral("goes on")), qPrintable(e.text));
@@ -338,10 +345,9 @@ class GuiMessagesTest : public QObject {
 
     // Cut short: it opens, with a warning saying how much was loaded.
     QVERIFY(w.openRecording(cut));
-    QTRY_VERIFY_WITH_TIMEOUT(
-        newest(panel, MessageSeverity::kWarning, QStringLiteral("Recording"))
-            .text.contains(QStringLiteral("cut short")),
-        15000);
+    QTRY_VERIFY_WITH_TIMEOUT(newest(panel, MessageSeverity::kWarning, QStringLiteral("Recording"))
+                                 .text.contains(QStringLiteral("cut short")),
+                             15000);
     const MessageEntry warning =
         newest(panel, MessageSeverity::kWarning, QStringLiteral("Recording"));
     QVERIFY2(warning.text.contains(QStringLiteral("scans up to")) &&
@@ -362,9 +368,8 @@ class GuiMessagesTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     w.setReplaySpeed(1.0);
     QVERIFY(w.openRecording(bag_));
-    QTRY_VERIFY_WITH_TIMEOUT(w.sourceOpen() && w.lastSnapshot() &&
-                                 w.lastSnapshot()->total_scans > 10,
-                             15000);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        w.sourceOpen() && w.lastSnapshot() && w.lastSnapshot()->total_scans > 10, 15000);
     const QString title = w.windowTitle();
     const QString other = dir_.filePath(QStringLiteral("other.bag"));
     QVERIFY(QFile::copy(bag_, other) || QFile::exists(other));
@@ -391,9 +396,8 @@ class GuiMessagesTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&w));
     w.setReplaySpeed(0.0);
     QVERIFY(w.openRecording(bag_));
-    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot() && w.lastSnapshot()->source_status.finished &&
-                                 !w.sourceOpen(),
-                             30000);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        w.lastSnapshot() && w.lastSnapshot()->source_status.finished && !w.sourceOpen(), 30000);
     QVERIFY(w.lastSnapshot()->cloud && w.lastSnapshot()->cloud->size() > 1000);
     QVERIFY(w.lastSnapshot()->costmap);
     QSignalSpy exported(&w, &MainWindow::exportFinished);
@@ -407,8 +411,11 @@ class GuiMessagesTest : public QObject {
     };
     const QString costmap_dir = dir_.filePath(QStringLiteral("cancelled/costmap"));
     const std::vector<Case> cases = {
-        {"map", [&] { w.exportMapTo(cut_dir + QStringLiteral("/map.yaml"),
-                                    lidarmap::io::MapMode::kTrinary); }, "cancelled"},
+        {"map",
+         [&] {
+           w.exportMapTo(cut_dir + QStringLiteral("/map.yaml"), lidarmap::io::MapMode::kTrinary);
+         },
+         "cancelled"},
         {"costmap layers", [&] { w.exportCostmapTo(costmap_dir); }, "cancelled/costmap"},
         {"point cloud",
          [&] { w.pointCloudPanel()->exportPcdTo(cut_dir + QStringLiteral("/cloud.pcd")); },
@@ -442,8 +449,8 @@ class GuiMessagesTest : public QObject {
                qPrintable(exported.first().at(3).toString()));
       // Nothing at all in the folder: no file, no temporary file.
       QVERIFY2(filesIn(folder).isEmpty(), qPrintable(filesIn(folder).join(QLatin1Char(' '))));
-      const MessageEntry info = newest(w.messagePanel(), MessageSeverity::kInfo,
-                                       QStringLiteral("Export"));
+      const MessageEntry info =
+          newest(w.messagePanel(), MessageSeverity::kInfo, QStringLiteral("Export"));
       QVERIFY2(info.text.contains(QLatin1String(c.what)), qPrintable(info.text));
       QTRY_VERIFY(!w.findChild<QProgressDialog*>(QStringLiteral("exportProgress")));
     }
@@ -452,7 +459,8 @@ class GuiMessagesTest : public QObject {
     w.exportMapTo(cut_dir + QStringLiteral("/map.yaml"), lidarmap::io::MapMode::kTrinary);
     QTRY_COMPARE_WITH_TIMEOUT(exported.count(), 1, 10000);
     QVERIFY2(exported.first().at(2).toBool(), qPrintable(exported.first().at(3).toString()));
-    QCOMPARE(filesIn(cut_dir), (QStringList{QStringLiteral("map.pgm"), QStringLiteral("map.yaml")}));
+    QCOMPARE(filesIn(cut_dir),
+             (QStringList{QStringLiteral("map.pgm"), QStringLiteral("map.yaml")}));
     w.messagesDock()->show();
     QTest::qWait(100);
     saveShot(w, QStringLiteral("messages_after_cancels.png"));
