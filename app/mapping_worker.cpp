@@ -6,6 +6,7 @@
 #include <QThreadPool>
 #include <QTimer>
 #include <exception>
+#include <mutex>
 #include <stdexcept>
 #include <utility>
 
@@ -21,7 +22,18 @@ namespace {
 constexpr qint64 kPublishIntervalMs = (1000 + MappingWorker::kMaxPublishHz - 1) /
                                       MappingWorker::kMaxPublishHz;  // 34 ms: at most 30 Hz
 constexpr double kProgressStep = 0.02;  // report reading progress in steps of 2 %
+
+std::mutex open_hook_mutex;
+std::function<void(double)>& openHook() {
+  static std::function<void(double)> hook;
+  return hook;
+}
 }  // namespace
+
+void MappingWorker::setOpenProgressHook(std::function<void(double fraction)> hook) {
+  std::lock_guard<std::mutex> lock(open_hook_mutex);
+  openHook() = std::move(hook);
+}
 
 void MappingWorker::registerMetaTypes() {
   static const int id = qRegisterMetaType<std::shared_ptr<const session::Snapshot>>(
@@ -56,11 +68,17 @@ void MappingWorker::openRecordingAsync(const session::SourceSpec& spec, uint64_t
   emit openProgress(path, 0.0);
   const std::string file = spec.path;
   const double speed = spec.speed;
-  open_pool_->start([this, path, file, speed, request] {
+  std::function<void(double)> hook;
+  {
+    std::lock_guard<std::mutex> lock(open_hook_mutex);
+    hook = openHook();
+  }
+  open_pool_->start([this, path, file, speed, request, hook] {
     session::RecordingSourceOptions o;
     o.speed = speed;
     double reported = -1.0;
-    o.progress = [this, request, path, &reported](double fraction) {
+    o.progress = [this, request, path, &reported, &hook](double fraction) {
+      if (hook) hook(fraction);
       if (stale(request)) return false;
       if (fraction >= reported + kProgressStep || fraction >= 1.0) {
         reported = fraction;

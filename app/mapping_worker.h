@@ -58,6 +58,11 @@ class MappingWorker : public QObject {
   explicit MappingWorker(SourceFactory factory = {}, QObject* parent = nullptr);
   ~MappingWorker() override;
 
+  // For tests: called on the reading thread with every progress report of a recording being
+  // opened, before the request is looked at (e.g. to hold the reading part-way until the test
+  // has pressed Cancel). Empty: none.
+  static void setOpenProgressHook(std::function<void(double fraction)> hook);
+
   // Registers the types that cross threads in signals. Called by the constructor; idempotent.
   static void registerMetaTypes();
 

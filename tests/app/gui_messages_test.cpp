@@ -10,6 +10,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <QAction>
 #include <QApplication>
 #include <QComboBox>
 #include <QDockWidget>
@@ -384,6 +385,66 @@ class GuiMessagesTest : public QObject {
     QTest::qWait(500);  // a reading that finished anyway would have taken over by now
     QCOMPARE(w.windowTitle(), title);
     QVERIFY(w.sourceOpen());
+    w.disconnectSource();
+    QTRY_VERIFY(!w.sourceOpen());
+  }
+
+  // Cancelled part-way: the reading is held at its first progress report past 0 until the
+  // toolbar's Cancel was pressed; the replay that was running goes on as it was.
+  void openingCancelledPartWayLeavesTheSourceBefore() {
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.setReplaySpeed(1.0);
+    QVERIFY(w.openRecording(bag_));
+    QTRY_VERIFY_WITH_TIMEOUT(
+        w.sourceOpen() && w.lastSnapshot() && w.lastSnapshot()->total_scans > 10, 15000);
+    const QString title = w.windowTitle();
+    std::mutex m;
+    std::condition_variable cv;
+    bool reached = false, released = false;
+    double held_at = 0.0;
+    lidarmap::app::MappingWorker::setOpenProgressHook([&](double fraction) {
+      if (fraction <= 0.0) return;
+      std::unique_lock<std::mutex> lock(m);
+      if (reached) return;
+      reached = true;
+      held_at = fraction;
+      cv.notify_all();
+      cv.wait(lock, [&] { return released; });
+    });
+    const auto release = [&] {
+      std::lock_guard<std::mutex> lock(m);
+      released = true;
+      cv.notify_all();
+    };
+    QVERIFY(w.openRecording(dir_.filePath(QStringLiteral("room.bag"))));
+    QTRY_VERIFY_WITH_TIMEOUT(
+        [&] {
+          std::lock_guard<std::mutex> lock(m);
+          return reached;
+        }(),
+        10000);
+    QVERIFY(held_at > 0.0 && held_at < 1.0);
+    auto* cancel = w.findChild<QAction*>(QStringLiteral("cancelOpenAction"));
+    QVERIFY(cancel);
+    QTRY_VERIFY(cancel->isVisible());  // next to the reading progress
+    saveShot(w, QStringLiteral("messages_open_progress.png"));
+    cancel->trigger();
+    release();
+    QVERIFY(!cancel->isVisible());
+    const MessageEntry info =
+        newest(w.messagePanel(), MessageSeverity::kInfo, QStringLiteral("Recording"));
+    QVERIFY2(info.text.contains(QStringLiteral("cancelled")), qPrintable(info.text));
+    const uint64_t scans = w.lastSnapshot()->total_scans;
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot()->total_scans > scans + 10, 10000);
+    QTest::qWait(300);  // the reading, if it went on, would have taken over by now
+    QCOMPARE(w.windowTitle(), title);
+    QVERIFY(w.sourceOpen());
+    QVERIFY(w.lastSnapshot()->total_scans > scans);  // the same replay, not one from scan 1
+    lidarmap::app::MappingWorker::setOpenProgressHook({});
     w.disconnectSource();
     QTRY_VERIFY(!w.sourceOpen());
   }
