@@ -1408,8 +1408,7 @@ void MainWindow::onSourceFailed(const QString& message) {
               requested_recording_
                   ? tr("Could not open %1: %2").arg(QFileInfo(requested_path_).fileName(), message)
                   : tr("Could not connect: %1").arg(message),
-              hintFor(requestedSourceName() == tr("Recording") ? QStringLiteral("Recording")
-                                                                : QStringLiteral("Sensor"),
+              hintFor(requested_recording_ ? QStringLiteral("Recording") : QStringLiteral("Sensor"),
                       message));
   source_open_ = false;
   state_text_ = tr("error");

@@ -18,6 +18,7 @@
 #include <QProgressDialog>
 #include <QPushButton>
 #include <QSignalSpy>
+#include <QStatusBar>
 #include <QTemporaryDir>
 #include <QToolButton>
 #include <QtTest>
@@ -285,6 +286,8 @@ class GuiMessagesTest : public QObject {
     QTRY_VERIFY(w.messageBadge()->isVisible());
     QVERIFY2(w.messageBadge()->text().contains(QStringLiteral("1 warning")),
              qPrintable(w.messageBadge()->text()));
+    QTest::qWait(50);
+    saveShot(*w.statusBar(), QStringLiteral("messages_badge.png"));
     QTest::mouseClick(w.messageBadge(), Qt::LeftButton);
     QTRY_VERIFY(w.messagesDock()->isVisible());
     QTRY_VERIFY(!w.messageBadge()->isVisible());
