@@ -5,6 +5,7 @@
 
 #include <QElapsedTimer>
 #include <QFileInfo>
+#include <QSemaphore>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QThread>
@@ -528,12 +529,17 @@ class MappingWorkerTest : public QObject {
     });
     QSignalSpy started(w.worker, &MappingWorker::sourceStarted);
     MappingWorker* worker = w.worker;
+    // Hold the worker's thread until all five requests are made, so that it serves them only
+    // when the last one is current (otherwise it may serve the first while it still is).
+    QSemaphore hold;
+    QMetaObject::invokeMethod(worker, [&hold] { hold.acquire(); }, Qt::QueuedConnection);
     for (int i = 0; i < 5; ++i) {
       const uint64_t id = worker->newRequest();
       QMetaObject::invokeMethod(
           worker, [worker, id] { worker->connectToSource(SourceSpec{}, id); },
           Qt::QueuedConnection);
     }
+    hold.release();
     QTRY_COMPARE(started.count(), 1);
     QTest::qWait(100);
     QCOMPARE(started.count(), 1);
