@@ -99,6 +99,18 @@ void MainWindow::createMessagesDock() {
   connect(worker_, &MappingWorker::optionsRejected, this, [this](const QString& message) {
     postMessage(MessageSeverity::kError, tr("Mapping"), message);
   });
+  connect(worker_, &MappingWorker::staticMapWarning, this,
+          [this](const QString& yaml_path, const QString& message) {
+            const QString hint =
+                message.contains(QStringLiteral("thresh"))
+                    ? tr("The map is in use as loaded. If it was saved by map_saver, set "
+                         "free_thresh to 0.196 and occupied_thresh to 0.65 in its YAML (the "
+                         "map_server defaults) and import it again.")
+                    : tr("The map is in use as loaded; check in the map view that walls and "
+                         "free space look right.");
+            postMessage(MessageSeverity::kWarning, tr("Import"),
+                        tr("%1: %2").arg(QDir::toNativeSeparators(yaml_path), message), hint);
+          });
   connect(measure_panel_, &MeasurePanel::exported, this,
           [this](const QString&, bool ok, const QString& message) {
             if (!ok) postMessage(MessageSeverity::kError, tr("Export"), message);

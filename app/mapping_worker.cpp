@@ -528,8 +528,10 @@ void MappingWorker::importStaticMap(const QString& yaml_path) {
                         .arg(map->width)
                         .arg(map->height)
                         .arg(map->resolution * 100.0, 0, 'g', 3);
-  for (const std::string& w : loaded->warnings)
+  for (const std::string& w : loaded->warnings) {
     message += QStringLiteral("; ") + QString::fromStdString(w);
+    emit staticMapWarning(yaml_path, QString::fromStdString(w));
+  }
   if (preview) {  // no session: publish the costmap of the map alone
     auto next = last_published_ ? std::make_shared<session::Snapshot>(*last_published_)
                                 : std::make_shared<session::Snapshot>();

@@ -139,6 +139,10 @@ class MappingWorker : public QObject {
   void sourceWarning(QString message);
   // A change of options was refused (invalid values): nothing changed; `message` says why.
   void optionsRejected(QString message);
+  // A map imported as the static layer loaded, but with something to know (the loader's
+  // warnings, e.g. free_thresh reading map_saver's unknown grey as free); one signal each,
+  // before staticMapImported.
+  void staticMapWarning(QString yaml_path, QString message);
   void sourceStopped();                // disconnected, or the source finished
   // Reading a recording: `fraction` 0..1 of `path`.
   void openProgress(QString path, double fraction);

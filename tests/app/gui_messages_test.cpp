@@ -293,6 +293,51 @@ class GuiMessagesTest : public QObject {
     QTRY_VERIFY(!w.messageBadge()->isVisible());
   }
 
+  // A map that loads with a warning (free_thresh 0.25 reads map_saver's unknown grey as free):
+  // it is imported all the same, and the warning is listed with what to do; a clean one is not.
+  void importWarningsAreListed() {
+    const QString pgm = dir_.filePath(QStringLiteral("grey.pgm"));
+    {
+      QFile f(pgm);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      QByteArray px(20 * 10, char(205));
+      for (int i = 0; i < 20; ++i) px[i] = char(0);     // a wall along the first row
+      for (int i = 40; i < 200; ++i) px[i] = char(254);  // free below
+      f.write("P5\n20 10\n255\n");
+      f.write(px);
+    }
+    auto writeYaml = [&](const QString& name, double free_thresh) {
+      const QString path = dir_.filePath(name);
+      QFile y(path);
+      if (!y.open(QIODevice::WriteOnly)) return QString();
+      y.write(QStringLiteral("image: grey.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\n"
+                             "negate: 0\noccupied_thresh: 0.65\nfree_thresh: %1\n")
+                  .arg(free_thresh)
+                  .toUtf8());
+      return path;
+    };
+    const QString trap = writeYaml(QStringLiteral("trap.yaml"), 0.25);
+    const QString clean = writeYaml(QStringLiteral("clean.yaml"), 0.196);
+    QVERIFY(!trap.isEmpty() && !clean.isEmpty());
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QSignalSpy imported(&w, &MainWindow::staticMapImported);
+    w.importStaticMap(clean);
+    QTRY_COMPARE_WITH_TIMEOUT(imported.count(), 1, 10000);
+    QVERIFY(imported.last().at(1).toBool());
+    QCOMPARE(w.messagePanel()->count(), 0);
+    w.importStaticMap(trap);
+    QTRY_COMPARE_WITH_TIMEOUT(imported.count(), 2, 10000);
+    QVERIFY(imported.last().at(1).toBool());  // imported all the same
+    const MessageEntry e = newest(w.messagePanel(), MessageSeverity::kWarning, QStringLiteral("Import"));
+    QVERIFY2(e.text.contains(QStringLiteral("free_thresh 0.25")), qPrintable(e.text));
+    QVERIFY2(e.hint.contains(QStringLiteral("0.196")), qPrintable(e.hint));
+    QTRY_VERIFY(w.messageBadge()->isVisible() || w.messagesDock()->isVisible());
+  }
+
   void badRecordingsKeepTheReplayGoing() {
     // Garbage named like a bag, and a bag cut to 60 % of its length.
     const QString garbage = dir_.filePath(QStringLiteral("garbage.bag"));
