@@ -111,13 +111,17 @@ int runMap(const std::vector<std::string>& argv) {
         "--mapper odometry (laser odometry alone, for comparison) laser_scan_matcher's (kf_dist_linear,\n"
         "kf_dist_angular, max_iterations, ...); with --mapper rbpf (the gmapping-style particle filter)\n"
         "gmapping's (particles, delta, sigma, srr, srt, str, stt, linearUpdate, resampleThreshold, ...).\n"
+        "--odometry-source: what the particle filter runs on; by default (auto) laser odometry seeded\n"
+        "with the recording's wheel odometry where it has some, the wheels' increment taking over for a\n"
+        "scan where the scan matcher disagrees (laser+wheel; the same without wheels: laser).\n"
         "--costmap DIR also writes the layered costmap of the final map (static layer), the last scan\n"
         "(obstacle layer) and the inflation, as raw-cost PGM + YAML and PNG (lab robot by default).\n"
         "--pcd writes the registered scans as a binary PCD point cloud (fields x y z intensity time,\n"
         "map frame; z = V m per second of time, 0.05 by default, 0 = flat; one point per S m voxel,\n"
         "0.05 by default), as the GUI's 3D View shows it.\n"
         "Ends with a line 'RESULT scans=... seconds=... scans_per_s=... map_cells=WxH resolution=...\n"
-        "peak_rss_mb=... poor_matches=... recoveries=...' for scripts.\n");
+        "peak_rss_mb=... poor_matches=... recoveries=...' for scripts (rbpf: particles=...\n"
+        "resamplings=... updates=... odometry=... wheel_fallbacks=... map_memory_mb=...).\n");
     if (!a.help()) throw UsageError("--input is required");
     return 0;
   }
