@@ -19,6 +19,11 @@ gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 if(LIDARMAP_BUILD_GUI)
   add_subdirectory(app)
+  # Widget helpers that need no display (QtTest, no Xvfb).
+  add_executable(view_transform_test widgets/view_transform_test.cpp)
+  set_target_properties(view_transform_test PROPERTIES AUTOMOC ON)
+  target_link_libraries(view_transform_test PRIVATE lidarmap_widgets Qt5::Test)
+  add_test(NAME view_transform_test COMMAND view_transform_test)
 endif()
 add_subdirectory(bench)
 add_subdirectory(fuzz)

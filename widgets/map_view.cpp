@@ -23,7 +23,6 @@ namespace {
 
 constexpr double kMinScale = 0.2;     // px/m: 1 km in 200 px
 constexpr double kMaxScale = 4000.0;  // px/m: a 5 cm cell is 200 px
-constexpr double kWheelStep = 1.2;    // zoom factor per wheel notch
 constexpr double kFitMargin = 1.12;   // a fit leaves 12 % around the content
 constexpr int kCoarsestSide = 256;    // the pyramid ends at a level this small
 // A level conversion that took longer than this (ms) makes the next new revision wait
@@ -57,15 +56,6 @@ const QColor kAxisY(0x30, 0xb0, 0x50);
 const QColor kText(0xd4, 0xda, 0xe3);
 const QColor kTextDim(0x8d, 0x97, 0xa5);
 const QColor kPanel(0x0b, 0x0d, 0x11, 200);
-
-// A "nice" step (1, 2 or 5 times a power of ten) of at least `min_value`.
-double niceStep(double min_value) {
-  const double p = std::pow(10.0, std::floor(std::log10(std::max(min_value, 1e-6))));
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * p >= min_value) return m * p;
-  }
-  return 10.0 * p;
-}
 
 QString metres(double m) {
   if (std::abs(m) < 1.0 && m != 0.0) return QStringLiteral("%1 cm").arg(m * 100.0, 0, 'f', 0);
@@ -202,7 +192,7 @@ const QColor kObjectMoving(0xff, 0xd2, 0x3f);
 
 }  // namespace
 
-MapView::MapView(QWidget* parent) : QWidget(parent) {
+MapView::MapView(QWidget* parent) : QWidget(parent), view_(kMinScale, kMaxScale) {
   setAttribute(Qt::WA_OpaquePaintEvent);
   setMouseTracking(true);
   setFocusPolicy(Qt::StrongFocus);
@@ -350,7 +340,7 @@ void MapView::clear() {
   has_pose_ = false;
   trajectory_.reset();
   rebuildPath();
-  auto_fit_ = true;
+  view_.setAutoFit(true);
   fitted_ = false;
   update();
 }
@@ -378,13 +368,10 @@ void MapView::setShowPath(bool on) {
 }
 
 QPointF MapView::toWidget(double x, double y) const {
-  return {width() / 2.0 + (x - centre_.x()) * scale_, height() / 2.0 - (y - centre_.y()) * scale_};
+  return view_.toWidget(QPointF(x, y), size());
 }
 
-QPointF MapView::toWorld(const QPointF& w) const {
-  return {centre_.x() + (w.x() - width() / 2.0) / scale_,
-          centre_.y() - (w.y() - height() / 2.0) / scale_};
-}
+QPointF MapView::toWorld(const QPointF& w) const { return view_.toPlane(w, size()); }
 
 QRectF MapView::visibleWorld() const {
   const QPointF a = toWorld(QPointF(0, 0));
@@ -458,7 +445,7 @@ QRectF MapView::contentBox() const {
 }
 
 void MapView::autoFitIfNeeded() {
-  if (!auto_fit_) return;
+  if (!view_.autoFit()) return;
   const QRectF box = contentBox();
   if (box.isNull()) return;
   if (!fitted_) {
@@ -467,7 +454,7 @@ void MapView::autoFitIfNeeded() {
   }
   // Refit when the content leaves the view (less a small border) or fills well under half of it.
   const QRectF view = visibleWorld();
-  const double border = 12.0 / scale_;
+  const double border = 12.0 / view_.scale();
   const QRectF inner = view.adjusted(border, border, -border, -border);
   const bool outside = !inner.contains(box);
   const bool small = box.width() < 0.45 * view.width() && box.height() < 0.45 * view.height() &&
@@ -478,59 +465,48 @@ void MapView::autoFitIfNeeded() {
 void MapView::applyFit() {
   const QRectF box = contentBox();
   if (box.isNull()) {
-    centre_ = QPointF();
-    scale_ = std::clamp(std::min(width(), height()) / (2.0 * kMinFitExtent), kMinScale, kMaxScale);
+    view_.setView(std::min(width(), height()) / (2.0 * kMinFitExtent), QPointF());
     return;
   }
-  const double w = std::max(box.width() * kFitMargin, kMinFitExtent);
-  const double h = std::max(box.height() * kFitMargin, kMinFitExtent);
-  scale_ =
-      std::clamp(std::min(std::max(40.0, width() - 16.0) / w, std::max(40.0, height() - 16.0) / h),
-                 kMinScale, kMaxScale);
-  centre_ = box.center();
+  const QSizeF extent(std::max(box.width() * kFitMargin, kMinFitExtent),
+                      std::max(box.height() * kFitMargin, kMinFitExtent));
+  const QSizeF room(std::max(40.0, width() - 16.0), std::max(40.0, height() - 16.0));
+  view_.setView(view_.fitScale(extent, room), box.center());
   fitted_ = true;
 }
 
 void MapView::fit() {
-  auto_fit_ = true;
+  view_.setAutoFit(true);
   applyFit();
   update();
   emit viewChanged();
 }
 
 void MapView::zoomIn() {
-  zoomAbout(QPointF(width() / 2.0, height() / 2.0), kWheelStep * kWheelStep);
+  using V = ViewTransform;
+  zoomAbout(QPointF(width() / 2.0, height() / 2.0), V::kWheelStep * V::kWheelStep);
 }
 
 void MapView::zoomOut() {
-  zoomAbout(QPointF(width() / 2.0, height() / 2.0), 1.0 / (kWheelStep * kWheelStep));
+  using V = ViewTransform;
+  zoomAbout(QPointF(width() / 2.0, height() / 2.0), 1.0 / (V::kWheelStep * V::kWheelStep));
 }
 
 void MapView::zoomAbout(const QPointF& pos, double factor) {
-  const double next = std::clamp(scale_ * factor, kMinScale, kMaxScale);
-  if (next == scale_) return;
-  // Keep the world point under `pos` where it is.
-  const QPointF world = toWorld(pos);
-  scale_ = next;
-  centre_ = QPointF(world.x() - (pos.x() - width() / 2.0) / scale_,
-                    world.y() + (pos.y() - height() / 2.0) / scale_);
-  userTookOver();
+  if (!view_.zoomAbout(pos, factor, size())) return;
   update();
   emit viewChanged();
 }
-
-void MapView::userTookOver() { auto_fit_ = false; }
 
 // ---- events ----
 
 void MapView::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
-  if (auto_fit_) applyFit();
+  if (view_.autoFit()) applyFit();
 }
 
 void MapView::wheelEvent(QWheelEvent* event) {
-  const double notches = event->angleDelta().y() / 120.0;
-  if (notches != 0.0) zoomAbout(event->position(), std::pow(kWheelStep, notches));
+  zoomAbout(event->position(), ViewTransform::wheelFactor(event->angleDelta().y()));
   event->accept();
 }
 
@@ -543,9 +519,8 @@ void MapView::mousePressEvent(QMouseEvent* event) {
     event->accept();
     return;
   }
-  if (event->button() == Qt::LeftButton || event->button() == Qt::MiddleButton) {
-    dragging_ = true;
-    drag_last_ = event->localPos();
+  if (ViewTransform::isPanButton(event->button())) {
+    view_.beginDrag(event->localPos());
     setCursor(Qt::ClosedHandCursor);
     event->accept();
     return;
@@ -559,22 +534,14 @@ void MapView::mouseMoveEvent(QMouseEvent* event) {
   measure_->hover(hover_pos_, true);
   const QPointF from_press = event->localPos() - press_pos_;
   if (std::abs(from_press.x()) + std::abs(from_press.y()) > 4.0) press_moved_ = true;
-  if (dragging_) {
-    const QPointF delta = event->localPos() - drag_last_;
-    drag_last_ = event->localPos();
-    if (!delta.isNull()) {
-      centre_ += QPointF(-delta.x() / scale_, delta.y() / scale_);
-      userTookOver();
-      emit viewChanged();
-    }
-  }
+  if (view_.dragTo(event->localPos())) emit viewChanged();
   emit cursorMoved(toWorld(hover_pos_));
   update();
 }
 
 void MapView::mouseReleaseEvent(QMouseEvent* event) {
-  if (dragging_ && (event->button() == Qt::LeftButton || event->button() == Qt::MiddleButton)) {
-    dragging_ = false;
+  if (view_.dragging() && ViewTransform::isPanButton(event->button())) {
+    view_.endDrag();
     setCursor(Qt::CrossCursor);
     if (event->button() == Qt::LeftButton && !press_moved_) measure_->click(event->localPos());
     event->accept();
@@ -688,7 +655,7 @@ void MapView::paintMap(QPainter& p) {
     bool can_wait = map_ && imaged_ && !levels_.empty();
     if (can_wait) {
       std::size_t k = 0;
-      while (k + 1 < levels_.size() && levels_[k].cells * imaged_->resolution * scale_ < 1.0) ++k;
+      while (k + 1 < levels_.size() && levels_[k].cells * imaged_->resolution * view_.scale() < 1.0) ++k;
       can_wait = !levels_[k].image.isNull();
     }
     if (!can_wait || conversionDue()) rebuildImages();
@@ -696,7 +663,7 @@ void MapView::paintMap(QPainter& p) {
   if (!imaged_ || levels_.empty()) return;
   const session::MapImage& m = *imaged_;
   // The level whose pixels are at least one screen pixel (or the coarsest).
-  const double cell_px = m.resolution * scale_;
+  const double cell_px = m.resolution * view_.scale();
   std::size_t k = 0;
   while (k + 1 < levels_.size() && levels_[k].cells * cell_px < 1.0) ++k;
   const Level& level = levels_[k];
@@ -741,7 +708,7 @@ void MapView::paintCostLayers(QPainter& p) {
     bool can_wait = c != o.imaged && o.imaged && !o.levels.empty();
     if (can_wait) {  // as for the map: the older costs may show a little longer
       std::size_t l = 0;
-      while (l + 1 < o.levels.size() && (1 << l) * o.imaged->resolution * scale_ < 1.0) ++l;
+      while (l + 1 < o.levels.size() && (1 << l) * o.imaged->resolution * view_.scale() < 1.0) ++l;
       can_wait = !o.levels[l].isNull();
     }
     if (c != o.imaged && (!can_wait || conversionDue())) {
@@ -753,7 +720,7 @@ void MapView::paintCostLayers(QPainter& p) {
     // The level whose pixels are at least one screen pixel (or the coarsest), built at the first
     // paint that needs it; its pixels keep the highest cost they cover, so thin lethal lines stay.
     std::size_t level = 0;
-    while (level + 1 < o.levels.size() && (1 << level) * shown.resolution * scale_ < 1.0) ++level;
+    while (level + 1 < o.levels.size() && (1 << level) * shown.resolution * view_.scale() < 1.0) ++level;
     const int factor = 1 << level;
     QImage& image = o.levels[level];
     if (image.isNull()) {
@@ -777,7 +744,7 @@ void MapView::paintCostLayers(QPainter& p) {
     const QPointF tl = toWidget(shown.origin_x + x0 * r, top - y0 * r);
     const QPointF br = toWidget(shown.origin_x + x1 * r, top - y1 * r);
     // Filtered only when even the coarsest level is shrunk.
-    p.setRenderHint(QPainter::SmoothPixmapTransform, r * scale_ < 1.0);
+    p.setRenderHint(QPainter::SmoothPixmapTransform, r * view_.scale() < 1.0);
     p.drawImage(QRectF(tl, br), image, QRectF(x0, y0, x1 - x0, y1 - y0));
     p.setRenderHint(QPainter::SmoothPixmapTransform, false);
     o.drawn = true;
@@ -806,12 +773,12 @@ void MapView::paintObjects(QPainter& p) const {
   const QFontMetricsF fm(f);
   const QRectF clip = QRectF(rect()).adjusted(-20, -20, 20, 20);
   // Labels only when there is room for them (not for a cloud of legs seen from far away).
-  const bool labels = scale_ >= 40.0;
+  const bool labels = view_.scale() >= 40.0;
   for (const session::SeenObject& o : *objects_) {
     const QPointF c = toWidget(o.x, o.y);
     if (!clip.contains(c)) continue;
     // The object's true size, but never smaller than a few pixels.
-    const double radius = std::max(o.diameter / 2.0 * scale_, 4.0);
+    const double radius = std::max(o.diameter / 2.0 * view_.scale(), 4.0);
     const QColor colour = o.moving ? kObjectMoving : kObjectStatic;
     p.setPen(QPen(QColor(0, 0, 0, 160), o.moving ? 4.0 : 3.0));
     p.setBrush(Qt::NoBrush);
@@ -839,7 +806,7 @@ void MapView::paintObjects(QPainter& p) const {
 }
 
 void MapView::paintGrid(QPainter& p) const {
-  const double step = niceStep(70.0 / scale_);  // lines at least 70 px apart
+  const double step = ViewTransform::niceStep(70.0 / view_.scale());  // lines at least 70 px apart
   const QRectF view = visibleWorld();
   QPen pen(kGrid, 1.0);
   pen.setCosmetic(true);
@@ -886,7 +853,7 @@ void MapView::paintGrid(QPainter& p) const {
 void MapView::paintOriginAxes(QPainter& p) const {
   const QPointF o = toWidget(0, 0);
   if (!rect().adjusted(-40, -40, 40, 40).contains(o.toPoint())) return;
-  const double len = std::clamp(0.5 * scale_, 18.0, 42.0);  // half a metre, readable
+  const double len = std::clamp(0.5 * view_.scale(), 18.0, 42.0);  // half a metre, readable
   const auto arrow = [&](const QPointF& dir, const QColor& c) {
     const QPointF tip = o + dir * len;
     const QPointF n(-dir.y(), dir.x());
@@ -1062,8 +1029,8 @@ void MapView::paintOverlay(QPainter& p) const {
 
   // Bottom right: a scale bar.
   {
-    const double bar_m = niceStep(90.0 / scale_);
-    const double bar_px = bar_m * scale_;
+    const double bar_m = ViewTransform::niceStep(90.0 / view_.scale());
+    const double bar_px = bar_m * view_.scale();
     const QString text = metres(bar_m);
     const double bw = std::max(bar_px, fm.horizontalAdvance(text)) + 2 * pad;
     const QRectF box(width() - pad - bw, height() - pad - (line + 14), bw, line + 14);

@@ -17,6 +17,7 @@
 #include "session/cost_image.h"
 #include "session/map_image.h"
 #include "session/seen_object.h"
+#include "view_transform.h"
 
 class QTimer;
 
@@ -113,8 +114,8 @@ class MapView : public QWidget {
   // Pyramid levels of the current image (0 before the first paint with a map).
   int imageLevels() const { return static_cast<int>(levels_.size()); }
 
-  double pixelsPerMetre() const { return scale_; }
-  bool autoFit() const { return auto_fit_; }
+  double pixelsPerMetre() const { return view_.scale(); }
+  bool autoFit() const { return view_.autoFit(); }
   // World (m) <-> widget pixels.
   QPointF toWidget(double x, double y) const;
   QPointF toWorld(const QPointF& widget_pos) const;
@@ -180,7 +181,6 @@ class MapView : public QWidget {
   void autoFitIfNeeded();
   void applyFit();
   void zoomAbout(const QPointF& widget_pos, double factor);
-  void userTookOver();
   QRectF visibleWorld() const;
 
   void paintBackground(QPainter& p);
@@ -225,13 +225,9 @@ class MapView : public QWidget {
   bool show_grid_ = true;
   bool show_path_ = true;
 
-  double scale_ = 20.0;  // pixels per metre
-  QPointF centre_;       // world point at the widget's centre
-  bool auto_fit_ = true;
+  ViewTransform view_;   // the world frame is its view plane as is
   bool fitted_ = false;  // a fit to content has been applied since the last clear()
 
-  bool dragging_ = false;
-  QPointF drag_last_;
   bool hovering_ = false;
   QPointF hover_pos_;
 

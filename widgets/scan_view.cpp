@@ -27,7 +27,6 @@ constexpr double kDefaultFovFrom = -135.0 * M_PI / 180.0;
 constexpr double kDefaultFovTo = 135.0 * M_PI / 180.0;
 constexpr double kMinScale = 1.0;     // px/m: 20 m fits in 40 px
 constexpr double kMaxScale = 8000.0;  // px/m: 1 mm is 8 px
-constexpr double kWheelStep = 1.2;    // zoom factor per wheel notch
 constexpr double kFitMargin = 1.08;   // fit leaves 8 % around the data
 
 // Palette of the view (dark, like an instrument display).
@@ -68,15 +67,6 @@ QColor ramp(const std::array<QRgb, 5>& stops, double t) {
                           a.blueF() + f * (b.blueF() - a.blueF()));
 }
 
-// A "nice" step (1, 2 or 5 times a power of ten) of at least `min_value`.
-double niceStep(double min_value) {
-  const double p = std::pow(10.0, std::floor(std::log10(std::max(min_value, 1e-6))));
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * p >= min_value) return m * p;
-  }
-  return 10.0 * p;
-}
-
 QString metres(double m) {
   if (m < 1.0) return QStringLiteral("%1 cm").arg(m * 100.0, 0, 'f', 0);
   return QStringLiteral("%1 m").arg(m, 0, 'f', m == std::floor(m) ? 0 : 1);
@@ -97,7 +87,7 @@ void drawPanel(QPainter& p, const QRectF& r) {
 
 }  // namespace
 
-ScanView::ScanView(QWidget* parent) : QWidget(parent) {
+ScanView::ScanView(QWidget* parent) : QWidget(parent), view_(kMinScale, kMaxScale) {
   setAttribute(Qt::WA_OpaquePaintEvent);
   setMouseTracking(true);
   setFocusPolicy(Qt::StrongFocus);
@@ -117,10 +107,11 @@ void ScanView::setScans(const LaserScan& raw, const LaserScan* filtered) {
     for (std::size_t i = 0; i < scan_.size(); ++i) removed_ += isRemoved(i) ? 1 : 0;
   }
   ++scans_received_;
-  if (auto_fit_) {
+  if (view_.autoFit()) {
     // Refit only when the data leaves the view or shrinks well inside it.
     const double wanted = fitScale();
-    if (!fitted_ || wanted < scale_ || wanted > scale_ / 0.6) applyFit(wanted);
+    const double now = view_.scale();
+    if (!fitted_ || wanted < now || wanted > now / 0.6) applyFit(wanted);
   }
   if (hovering_) updateHover();
   update();
@@ -145,7 +136,7 @@ void ScanView::clearScan() {
   filtered_ = LaserScan();
   removed_ = 0;
   fitted_ = false;
-  if (auto_fit_) applyFit(fitScale());
+  if (view_.autoFit()) applyFit(fitScale());
   updateHover();
   update();
 }
@@ -261,28 +252,29 @@ bool ScanView::event(QEvent* e) {
 }
 
 QPointF ScanView::toWidget(double x, double y) const {
-  const QPointF origin = QPointF(width() / 2.0, height() / 2.0) + pan_;
-  return origin + QPointF(-y * scale_, -x * scale_);
+  return view_.toWidget(QPointF(-y, x), size());
 }
 
 QPointF ScanView::toRobot(const QPointF& w) const {
-  const QPointF d = w - QPointF(width() / 2.0, height() / 2.0) - pan_;
-  return {-d.y() / scale_, -d.x() / scale_};
+  const QPointF plane = view_.toPlane(w, size());
+  return {plane.y(), -plane.x()};
 }
 
 void ScanView::fit() {
-  auto_fit_ = true;
+  view_.setAutoFit(true);
   applyFit(fitScale());
   update();
   emit viewChanged();
 }
 
 void ScanView::zoomIn() {
-  zoomAbout(QPointF(width() / 2.0, height() / 2.0), kWheelStep * kWheelStep);
+  using V = ViewTransform;
+  zoomAbout(QPointF(width() / 2.0, height() / 2.0), V::kWheelStep * V::kWheelStep);
 }
 
 void ScanView::zoomOut() {
-  zoomAbout(QPointF(width() / 2.0, height() / 2.0), 1.0 / (kWheelStep * kWheelStep));
+  using V = ViewTransform;
+  zoomAbout(QPointF(width() / 2.0, height() / 2.0), 1.0 / (V::kWheelStep * V::kWheelStep));
 }
 
 double ScanView::rangeMin() const { return has_scan_ ? shownScan().range_min : 0.5; }
@@ -316,49 +308,38 @@ double ScanView::fitScale() const {
   ey = std::max(ey, 1.0) * kFitMargin;
   const double half_w = std::max(40.0, width() / 2.0 - 8.0);
   const double half_h = std::max(40.0, height() / 2.0 - 8.0);
-  return std::clamp(std::min(half_h / ex, half_w / ey), kMinScale, kMaxScale);
+  // Left/right is the screen's horizontal, forward/back its vertical.
+  return view_.fitScale(QSizeF(ey, ex), QSizeF(half_w, half_h));
 }
 
 void ScanView::applyFit(double scale) {
-  scale_ = scale;
-  pan_ = QPointF();
+  view_.setView(scale, QPointF());  // the robot at the centre
   fitted_ = true;
   if (hovering_) updateHover();
 }
 
 void ScanView::zoomAbout(const QPointF& pos, double factor) {
-  const double next = std::clamp(scale_ * factor, kMinScale, kMaxScale);
-  if (next == scale_) return;
-  // Keep the robot-frame point under `pos` where it is.
-  const QPointF robot = toRobot(pos);
-  scale_ = next;
-  const QPointF moved = toWidget(robot.x(), robot.y());
-  pan_ += pos - moved;
-  userTookOver();
+  if (!view_.zoomAbout(pos, factor, size())) return;
   if (hovering_) updateHover();
   update();
   emit viewChanged();
 }
 
-void ScanView::userTookOver() { auto_fit_ = false; }
-
 // ---- events ----
 
 void ScanView::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
-  if (auto_fit_) applyFit(fitScale());
+  if (view_.autoFit()) applyFit(fitScale());
 }
 
 void ScanView::wheelEvent(QWheelEvent* event) {
-  const double notches = event->angleDelta().y() / 120.0;
-  if (notches != 0.0) zoomAbout(event->position(), std::pow(kWheelStep, notches));
+  zoomAbout(event->position(), ViewTransform::wheelFactor(event->angleDelta().y()));
   event->accept();
 }
 
 void ScanView::mousePressEvent(QMouseEvent* event) {
-  if (event->button() == Qt::LeftButton || event->button() == Qt::MiddleButton) {
-    dragging_ = true;
-    drag_last_ = event->localPos();
+  if (ViewTransform::isPanButton(event->button())) {
+    view_.beginDrag(event->localPos());
     setCursor(Qt::ClosedHandCursor);
     event->accept();
     return;
@@ -369,23 +350,15 @@ void ScanView::mousePressEvent(QMouseEvent* event) {
 void ScanView::mouseMoveEvent(QMouseEvent* event) {
   hovering_ = true;
   hover_pos_ = event->localPos();
-  if (dragging_) {
-    const QPointF delta = event->localPos() - drag_last_;
-    drag_last_ = event->localPos();
-    if (!delta.isNull()) {
-      pan_ += delta;
-      userTookOver();
-      emit viewChanged();
-    }
-  }
+  if (view_.dragTo(event->localPos())) emit viewChanged();
   updateHover();
   emit cursorMoved(toRobot(hover_pos_));
   update();
 }
 
 void ScanView::mouseReleaseEvent(QMouseEvent* event) {
-  if (dragging_ && (event->button() == Qt::LeftButton || event->button() == Qt::MiddleButton)) {
-    dragging_ = false;
+  if (view_.dragging() && ViewTransform::isPanButton(event->button())) {
+    view_.endDrag();
     setCursor(Qt::CrossCursor);
     event->accept();
     return;
@@ -437,8 +410,8 @@ void ScanView::paintValidBand(QPainter& p) const {
   double from = 0, to = 0;
   fieldOfView(from, to);
   const QPointF o = toWidget(0, 0);
-  const double rin = rangeMin() * scale_;
-  const double rout = rangeMax() * scale_;
+  const double rin = rangeMin() * view_.scale();
+  const double rout = rangeMax() * view_.scale();
   const QRectF outer(o.x() - rout, o.y() - rout, 2 * rout, 2 * rout);
   const QRectF inner(o.x() - rin, o.y() - rin, 2 * rin, 2 * rin);
   // Qt's arc angles run counter-clockwise from 3 o'clock; robot angle 0 points up (90 there).
@@ -473,8 +446,8 @@ void ScanView::paintRings(QPainter& p) const {
        {QPointF(0, 0), QPointF(width(), 0), QPointF(0, height()), QPointF(width(), height())}) {
     reach = std::max(reach, QLineF(o, corner).length());
   }
-  const double ring_step = scale_ >= 6.0 ? 1.0 : 5.0;  // keep rings at least ~6 px apart
-  const double label_step = std::max(1.0, niceStep(34.0 / scale_));
+  const double ring_step = view_.scale() >= 6.0 ? 1.0 : 5.0;  // keep rings at least ~6 px apart
+  const double label_step = std::max(1.0, ViewTransform::niceStep(34.0 / view_.scale()));
 
   QFont f = font();
   f.setPixelSize(11);
@@ -483,14 +456,14 @@ void ScanView::paintRings(QPainter& p) const {
 
   // Axes: x forward (up) and y left, faint.
   p.setPen(QPen(kAxis, 1.0, Qt::DashLine));
-  const double axis = std::min(rmax * scale_, reach);
+  const double axis = std::min(rmax * view_.scale(), reach);
   p.drawLine(QPointF(o.x(), o.y() - axis), QPointF(o.x(), o.y() + axis));
   p.drawLine(QPointF(o.x() - axis, o.y()), QPointF(o.x() + axis, o.y()));
 
   const int rings = static_cast<int>(std::floor(rmax / ring_step + 1e-9));
   for (int k = 1; k <= rings; ++k) {
     const double r = k * ring_step;
-    const double rp = r * scale_;
+    const double rp = r * view_.scale();
     if (rp > reach + 1.0) break;
     const bool major = std::fmod(r + 1e-9, 5.0) < 1e-6;
     p.setPen(QPen(major ? kRingMajor : kRingMinor, major ? 1.2 : 1.0));
@@ -500,7 +473,7 @@ void ScanView::paintRings(QPainter& p) const {
   // Labels straight behind the robot: the scanner's blind sector, so no points hide them.
   for (int k = 1; k <= static_cast<int>(std::floor(rmax / label_step + 1e-9)); ++k) {
     const double r = k * label_step;
-    if (r * scale_ > reach + 1.0) break;
+    if (r * view_.scale() > reach + 1.0) break;
     const QPointF at = toWidget(-r, 0);
     const QString text = metres(r);
     const QRectF box(at.x() - fm.horizontalAdvance(text) / 2.0 - 3, at.y() - fm.height() / 2.0,
@@ -529,7 +502,7 @@ void ScanView::paintFieldOfView(QPainter& p) const {
     p.setPen(pen);
     p.drawLine(a0, a1);
     // Label a little way out along the boundary, where it is on screen.
-    const double lr = std::min(r, 0.8 * std::min(width(), height()) / 2.0 / scale_);
+    const double lr = std::min(r, 0.8 * std::min(width(), height()) / 2.0 / view_.scale());
     const QPointF at = toWidget(lr * std::cos(a), lr * std::sin(a));
     const QString text = signedDeg(deg(a));
     const double w = fm.horizontalAdvance(text);
@@ -589,7 +562,7 @@ void ScanView::paintScan(QPainter& p) const {
     p.setPen(QPen(c, 1.2));
     p.drawLines(contour);
   }
-  const double dot = std::clamp(scale_ * 0.03, 3.0, 5.0);  // ~3 cm, readable at any zoom
+  const double dot = std::clamp(view_.scale() * 0.03, 3.0, 5.0);  // ~3 cm, readable at any zoom
   const auto& stops = colour_mode_ == ColourMode::Range ? kRangeRamp : kRssiRamp;
   for (int b = 0; b < kColourBins; ++b) {
     if (bins[b].isEmpty()) continue;
@@ -754,7 +727,7 @@ void ScanView::paintLegend(QPainter& p, double top, const QRectF& avoid) const {
 void ScanView::paintRobot(QPainter& p) const {
   const QPointF o = toWidget(0, 0);
   // The LMS100 housing (105 x 102 mm) to scale when it is large enough to see.
-  const double body = 0.105 * scale_;
+  const double body = 0.105 * view_.scale();
   if (body > 18.0) {
     p.setPen(QPen(QColor(255, 255, 255, 60), 1.0));
     p.setBrush(QColor(0x30, 0x36, 0x40, 200));
@@ -848,8 +821,8 @@ void ScanView::paintOverlay(QPainter& p) const {
 
   // Bottom right: a scale bar.
   {
-    const double bar_m = niceStep(80.0 / scale_);
-    const double bar_px = bar_m * scale_;
+    const double bar_m = ViewTransform::niceStep(80.0 / view_.scale());
+    const double bar_px = bar_m * view_.scale();
     const QString text = metres(bar_m);
     const double bw = std::max(bar_px, fm.horizontalAdvance(text)) + 2 * pad;
     const QRectF box(width() - pad - bw, height() - pad - (line + 14), bw, line + 14);

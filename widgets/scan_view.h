@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "scan/laser_scan.h"
+#include "view_transform.h"
 
 namespace lidarmap::widgets {
 
@@ -119,8 +120,8 @@ class ScanView : public QWidget {
   bool rssiFallback() const;
   const HoverReadout& hoverReadout() const { return hover_; }
 
-  double pixelsPerMetre() const { return scale_; }
-  bool autoFit() const { return auto_fit_; }
+  double pixelsPerMetre() const { return view_.scale(); }
+  bool autoFit() const { return view_.autoFit(); }
   // Robot frame (m) <-> widget pixels.
   QPointF toWidget(double x, double y) const;
   QPointF toRobot(const QPointF& widget_pos) const;
@@ -155,7 +156,6 @@ class ScanView : public QWidget {
   double fitScale() const;  // px/m that shows all valid points with the robot at the centre
   void applyFit(double scale);
   void zoomAbout(const QPointF& widget_pos, double factor);
-  void userTookOver();
   // Field of view in robot angles (rad): the scan's, or the LMS100's -135..+135 deg.
   void fieldOfView(double& from, double& to) const;
   // The shown scan's valid band (the gate's when filtered).
@@ -199,13 +199,9 @@ class ScanView : public QWidget {
   mutable std::array<QVector<QPointF>, kColourBins> bins_;
   mutable QVector<QLineF> contour_;
 
-  double scale_ = 20.0;  // pixels per metre
-  QPointF pan_;          // widget offset of the robot from the widget's centre, px
-  bool auto_fit_ = true;
+  ViewTransform view_;   // view plane: u = -y (right), v = x (forward is up), robot at 0
   bool fitted_ = false;  // a fit has been applied since the last scan was cleared
 
-  bool dragging_ = false;
-  QPointF drag_last_;
   bool hovering_ = false;
   QPointF hover_pos_;
 };
