@@ -58,6 +58,20 @@ namespace lidarmap::app {
 
 namespace {
 
+// `content` in a scroll area that only scrolls vertically, as a dock's widget: a tall form or a
+// stack of charts then scrolls in a short dock instead of making the window taller than the
+// screen (the tabs below the live scan share one height, the tallest minimum of them all).
+QScrollArea* verticalScroller(QWidget* content, QDockWidget* dock, const QString& name) {
+  auto* scroll = new QScrollArea(dock);
+  scroll->setObjectName(name);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  scroll->setWidget(content);
+  dock->setWidget(scroll);
+  return scroll;
+}
+
 // The LMS100's factory default address, offered next to the built-in emulator.
 constexpr const char* kFactoryDefaultDevice = "192.168.0.1:2111";
 
@@ -177,8 +191,10 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
                            ? QGuiApplication::primaryScreen()->availableGeometry()
                            : QRect(0, 0, 1600, 1000);
   resize(std::min(1440, screen.width() - 40), std::min(880, screen.height() - 60));
-  resizeDocks({scan_dock_}, {400}, Qt::Horizontal);
-  resizeDocks({scan_dock_, costmap_dock_}, {420, 380}, Qt::Vertical);
+  // The right column: wide enough for the six tab titles under the live scan in full.
+  resizeDocks({scan_dock_}, {470}, Qt::Horizontal);
+  // The live scan gets the larger share of the column; the tabs below it scroll when short.
+  resizeDocks({scan_dock_, costmap_dock_}, {470, 330}, Qt::Vertical);
   setAcceptDrops(true);
   restoreSettings();
   rebuildRecentMenu();
@@ -760,7 +776,7 @@ void MainWindow::createCostmapDock() {
                              QDockWidget::DockWidgetClosable);
   costmap_panel_ = new CostmapPanel(costmap_dock_);
   costmap_panel_->setObjectName(QStringLiteral("costmapPanel"));
-  costmap_dock_->setWidget(costmap_panel_);
+  verticalScroller(costmap_panel_, costmap_dock_, QStringLiteral("costmapScroll"));
   addDockWidget(Qt::RightDockWidgetArea, costmap_dock_);
 
   // What the map shows at start: the inflation band and the live obstacles over the map.
@@ -795,7 +811,8 @@ void MainWindow::createSensorQualityDock() {
                                     QDockWidget::DockWidgetClosable);
   sensor_quality_panel_ = new SensorQualityPanel(sensor_quality_dock_);
   sensor_quality_panel_->setObjectName(QStringLiteral("sensorQualityPanel"));
-  sensor_quality_dock_->setWidget(sensor_quality_panel_);
+  verticalScroller(sensor_quality_panel_, sensor_quality_dock_,
+                   QStringLiteral("sensorQualityScroll"));
   // A tab behind the Costmap dock: it is for the sensor check, not for everyday mapping.
   addDockWidget(Qt::RightDockWidgetArea, sensor_quality_dock_);
   tabifyDockWidget(costmap_dock_, sensor_quality_dock_);
@@ -814,15 +831,9 @@ void MainWindow::createSensorDock() {
   sensor_dock_->setAllowedAreas(Qt::AllDockWidgetAreas);
   sensor_dock_->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
                             QDockWidget::DockWidgetClosable);
-  // In a scroll area: the dock may be shorter than the whole form.
-  auto* scroll = new QScrollArea(sensor_dock_);
-  scroll->setWidgetResizable(true);
-  scroll->setFrameShape(QFrame::NoFrame);
-  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  sensor_panel_ = new SensorPanel(scroll);
+  sensor_panel_ = new SensorPanel(sensor_dock_);
   sensor_panel_->setObjectName(QStringLiteral("sensorPanel"));
-  scroll->setWidget(sensor_panel_);
-  sensor_dock_->setWidget(scroll);
+  verticalScroller(sensor_panel_, sensor_dock_, QStringLiteral("sensorScroll"));
   addDockWidget(Qt::RightDockWidgetArea, sensor_dock_);
   tabifyDockWidget(costmap_dock_, sensor_dock_);
   costmap_dock_->raise();
@@ -957,14 +968,7 @@ void MainWindow::createControlsDock() {
   controls_panel_ = new ControlsPanel(controls_dock_);
   controls_panel_->setObjectName(QStringLiteral("controlsPanel"));
   controls_panel_->setOptions(options_.session);
-  // Scrolls rather than making the window taller than the screen when the dock is short.
-  auto* scroll = new QScrollArea(controls_dock_);
-  scroll->setObjectName(QStringLiteral("controlsScroll"));
-  scroll->setWidgetResizable(true);
-  scroll->setFrameShape(QFrame::NoFrame);
-  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  scroll->setWidget(controls_panel_);
-  controls_dock_->setWidget(scroll);
+  verticalScroller(controls_panel_, controls_dock_, QStringLiteral("controlsScroll"));
   addDockWidget(Qt::RightDockWidgetArea, controls_dock_);
   tabifyDockWidget(costmap_dock_, controls_dock_);
   costmap_dock_->raise();

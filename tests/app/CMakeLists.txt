@@ -42,3 +42,11 @@ lidarmap_add_gui_test(gui_no_drop_test gui_no_drop_test.cpp)
 lidarmap_add_gui_test(gui_controls_test gui_controls_test.cpp)
 lidarmap_add_gui_test(gui_point_cloud_test gui_point_cloud_test.cpp)
 lidarmap_add_gui_test(gui_messages_test gui_messages_test.cpp)
+# The default layout at a second, smaller screen (the first run is at lidarmap_add_gui_test's).
+lidarmap_add_gui_test(gui_layout_test gui_layout_test.cpp)
+if(XVFB_RUN)
+  add_test(NAME gui_layout_test_1440x900
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1440x900x24" $<TARGET_FILE:gui_layout_test>)
+  set_tests_properties(gui_layout_test_1440x900 PROPERTIES
+    TIMEOUT 120 LABELS gui RESOURCE_LOCK xvfb)
+endif()
