@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "measure_overlay.h"
+#include "scale_bar.h"
 
 namespace lidarmap::widgets {
 
@@ -57,11 +58,6 @@ const QColor kText(0xd4, 0xda, 0xe3);
 const QColor kTextDim(0x8d, 0x97, 0xa5);
 const QColor kPanel(0x0b, 0x0d, 0x11, 200);
 
-QString metres(double m) {
-  if (std::abs(m) < 1.0 && m != 0.0) return QStringLiteral("%1 cm").arg(m * 100.0, 0, 'f', 0);
-  return QStringLiteral("%1 m").arg(m, 0, 'f', m == std::floor(m) ? 0 : 1);
-}
-
 // A coordinate with a real minus sign (U+2212).
 QString coordinate(double v, int decimals) {
   const QString s = QString::number(std::abs(v), 'f', decimals);
@@ -70,11 +66,7 @@ QString coordinate(double v, int decimals) {
          s;
 }
 
-void drawPanel(QPainter& p, const QRectF& r) {
-  p.setPen(QPen(QColor(255, 255, 255, 24), 1.0));
-  p.setBrush(kPanel);
-  p.drawRoundedRect(r, 5, 5);
-}
+void drawPanel(QPainter& p, const QRectF& r) { paintPanel(p, r, kPanel); }
 
 // The colour of every int8 cell value, indexed by the value as uint8 (-1 -> 255).
 const std::array<QRgb, 256>& colourTable() {
@@ -1028,21 +1020,7 @@ void MapView::paintOverlay(QPainter& p) const {
   }
 
   // Bottom right: a scale bar.
-  {
-    const double bar_m = ViewTransform::niceStep(90.0 / view_.scale());
-    const double bar_px = bar_m * view_.scale();
-    const QString text = metres(bar_m);
-    const double bw = std::max(bar_px, fm.horizontalAdvance(text)) + 2 * pad;
-    const QRectF box(width() - pad - bw, height() - pad - (line + 14), bw, line + 14);
-    drawPanel(p, box);
-    const double y = box.bottom() - 8;
-    const double x0 = box.right() - pad - bar_px;
-    p.setPen(QPen(kText, 1.6));
-    p.drawLine(QPointF(x0, y), QPointF(x0 + bar_px, y));
-    p.drawLine(QPointF(x0, y - 4), QPointF(x0, y + 1));
-    p.drawLine(QPointF(x0 + bar_px, y - 4), QPointF(x0 + bar_px, y + 1));
-    p.drawText(QRectF(box.left(), box.top() + 2, box.width(), line), Qt::AlignCenter, text);
-  }
+  paintScaleBar(p, size(), view_.scale(), 90.0, fm, kText, kPanel);
 
   // Bottom left: the cursor's world position and the cell under it.
   if (hovering_) {

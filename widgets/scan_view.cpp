@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "detect/min_detectable_size.h"
+#include "scale_bar.h"
 
 namespace lidarmap::widgets {
 
@@ -67,11 +68,6 @@ QColor ramp(const std::array<QRgb, 5>& stops, double t) {
                           a.blueF() + f * (b.blueF() - a.blueF()));
 }
 
-QString metres(double m) {
-  if (m < 1.0) return QStringLiteral("%1 cm").arg(m * 100.0, 0, 'f', 0);
-  return QStringLiteral("%1 m").arg(m, 0, 'f', m == std::floor(m) ? 0 : 1);
-}
-
 QString signedDeg(double d) {
   // U+2212 minus sign reads better than a hyphen in figures.
   const QString v = QString::number(std::abs(d), 'f', std::abs(d - std::round(d)) < 0.05 ? 0 : 1);
@@ -79,11 +75,7 @@ QString signedDeg(double d) {
          QStringLiteral("\u00b0");
 }
 
-void drawPanel(QPainter& p, const QRectF& r) {
-  p.setPen(QPen(QColor(255, 255, 255, 24), 1.0));
-  p.setBrush(kPanel);
-  p.drawRoundedRect(r, 5, 5);
-}
+void drawPanel(QPainter& p, const QRectF& r) { paintPanel(p, r, kPanel); }
 
 }  // namespace
 
@@ -475,7 +467,7 @@ void ScanView::paintRings(QPainter& p) const {
     const double r = k * label_step;
     if (r * view_.scale() > reach + 1.0) break;
     const QPointF at = toWidget(-r, 0);
-    const QString text = metres(r);
+    const QString text = metresText(r);
     const QRectF box(at.x() - fm.horizontalAdvance(text) / 2.0 - 3, at.y() - fm.height() / 2.0,
                      fm.horizontalAdvance(text) + 6, fm.height());
     p.setPen(Qt::NoPen);
@@ -820,21 +812,7 @@ void ScanView::paintOverlay(QPainter& p) const {
   }
 
   // Bottom right: a scale bar.
-  {
-    const double bar_m = ViewTransform::niceStep(80.0 / view_.scale());
-    const double bar_px = bar_m * view_.scale();
-    const QString text = metres(bar_m);
-    const double bw = std::max(bar_px, fm.horizontalAdvance(text)) + 2 * pad;
-    const QRectF box(width() - pad - bw, height() - pad - (line + 14), bw, line + 14);
-    drawPanel(p, box);
-    const double y = box.bottom() - 8;
-    const double x0 = box.right() - pad - bar_px;
-    p.setPen(QPen(kText, 1.6));
-    p.drawLine(QPointF(x0, y), QPointF(x0 + bar_px, y));
-    p.drawLine(QPointF(x0, y - 4), QPointF(x0, y + 1));
-    p.drawLine(QPointF(x0 + bar_px, y - 4), QPointF(x0 + bar_px, y + 1));
-    p.drawText(QRectF(box.left(), box.top() + 2, box.width(), line), Qt::AlignCenter, text);
-  }
+  paintScaleBar(p, size(), view_.scale(), 80.0, fm, kText, kPanel);
 
   // Bottom left: the cursor position.
   if (hovering_) {
