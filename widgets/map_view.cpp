@@ -647,7 +647,8 @@ void MapView::paintMap(QPainter& p) {
     bool can_wait = map_ && imaged_ && !levels_.empty();
     if (can_wait) {
       std::size_t k = 0;
-      while (k + 1 < levels_.size() && levels_[k].cells * imaged_->resolution * view_.scale() < 1.0) ++k;
+      const double scale = view_.scale();
+      while (k + 1 < levels_.size() && levels_[k].cells * imaged_->resolution * scale < 1.0) ++k;
       can_wait = !levels_[k].image.isNull();
     }
     if (!can_wait || conversionDue()) rebuildImages();
@@ -712,7 +713,8 @@ void MapView::paintCostLayers(QPainter& p) {
     // The level whose pixels are at least one screen pixel (or the coarsest), built at the first
     // paint that needs it; its pixels keep the highest cost they cover, so thin lethal lines stay.
     std::size_t level = 0;
-    while (level + 1 < o.levels.size() && (1 << level) * shown.resolution * view_.scale() < 1.0) ++level;
+    const double scale = view_.scale();
+    while (level + 1 < o.levels.size() && (1 << level) * shown.resolution * scale < 1.0) ++level;
     const int factor = 1 << level;
     QImage& image = o.levels[level];
     if (image.isNull()) {

@@ -6,7 +6,9 @@
 namespace lidarmap::widgets {
 
 ViewTransform::ViewTransform(double min_scale, double max_scale, double scale)
-    : min_scale_(min_scale), max_scale_(max_scale), scale_(std::clamp(scale, min_scale, max_scale)) {}
+    : min_scale_(min_scale),
+      max_scale_(max_scale),
+      scale_(std::clamp(scale, min_scale, max_scale)) {}
 
 double ViewTransform::clampScale(double scale) const {
   return std::clamp(scale, min_scale_, max_scale_);

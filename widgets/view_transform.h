@@ -63,8 +63,8 @@ class ViewTransform {
  private:
   double min_scale_;
   double max_scale_;
-  double scale_;      // px/m
-  QPointF centre_;    // m
+  double scale_;    // px/m
+  QPointF centre_;  // m
   bool auto_fit_ = true;
   bool dragging_ = false;
   QPointF drag_last_;  // px

@@ -80,13 +80,14 @@ class GuiLayoutTest : public QObject {
       QVERIFY2(avail.contains(w.frameGeometry()),
                qPrintable(dock->windowTitle() + ": " + rect(w.frameGeometry())));
       QVERIFY2(dock->widget()->height() >= 200,
-               qPrintable(dock->windowTitle() + QStringLiteral(": %1 px").arg(dock->widget()->height())));
+               qPrintable(dock->windowTitle() +
+                          QStringLiteral(": %1 px").arg(dock->widget()->height())));
       QVERIFY2(w.scanView()->height() == scan_h, qPrintable(dock->windowTitle()));
-      const QString tab = lidarmap::testing::screenshotPath(
-          QStringLiteral("layout_%1x%2_tab_%3.png")
-              .arg(avail.width())
-              .arg(avail.height())
-              .arg(dock->objectName()));
+      const QString tab =
+          lidarmap::testing::screenshotPath(QStringLiteral("layout_%1x%2_tab_%3.png")
+                                                .arg(avail.width())
+                                                .arg(avail.height())
+                                                .arg(dock->objectName()));
       QVERIFY2(dock->grab().save(tab, "PNG"), qPrintable(tab));
     }
     w.costmapDock()->raise();

@@ -1,9 +1,9 @@
 // The pan and zoom shared by MapView and ScanView, without a widget.
 
+#include "view_transform.h"
+
 #include <QtTest>
 #include <cmath>
-
-#include "view_transform.h"
 
 using lidarmap::widgets::ViewTransform;
 
@@ -11,7 +11,9 @@ namespace {
 bool near(const QPointF& a, const QPointF& b, double tol = 1e-9) {
   return std::abs(a.x() - b.x()) <= tol && std::abs(a.y() - b.y()) <= tol;
 }
-QString str(const QPointF& p) { return QStringLiteral("(%1, %2)").arg(p.x(), 0, 'g', 12).arg(p.y(), 0, 'g', 12); }
+QString str(const QPointF& p) {
+  return QStringLiteral("(%1, %2)").arg(p.x(), 0, 'g', 12).arg(p.y(), 0, 'g', 12);
+}
 }  // namespace
 
 class ViewTransformTest : public QObject {
@@ -42,7 +44,8 @@ class ViewTransformTest : public QObject {
         QCOMPARE(t.scale(), 20.0 * factor);
         const QPointF after = t.toPlane(cursor, vp);
         QVERIFY2(near(before, after, 1e-9), qPrintable(str(before) + " -> " + str(after)));
-        QVERIFY2(near(t.toWidget(before, vp), cursor, 1e-7), qPrintable(str(t.toWidget(before, vp))));
+        QVERIFY2(near(t.toWidget(before, vp), cursor, 1e-7),
+                 qPrintable(str(t.toWidget(before, vp))));
         QVERIFY(!t.autoFit());  // the user took over
       }
     }
