@@ -351,6 +351,7 @@ void MainWindow::createMenus() {
       QAction* a = colour->addAction(text);
       a->setCheckable(true);
       a->setChecked(scan_view_->colourMode() == mode);
+      a->setData(static_cast<int>(mode));  // found by it when the settings are restored
       group->addAction(a);
       const Mode m = mode;
       connect(a, &QAction::triggered, scan_view_, [this, m] { scan_view_->setColourMode(m); });
@@ -510,7 +511,17 @@ constexpr const char* kStateKey = "window/state";
 constexpr const char* kRecentKey = "files/recent";
 constexpr const char* kSourceKey = "connection/source";
 constexpr const char* kWorldKey = "connection/world";
+constexpr const char* kScanKindKey = "scan/kind";      // "raw" or "filtered"
+constexpr const char* kScanColourKey = "scan/colour";  // "plain", "range" or "rssi"
 constexpr int kStateVersion = 1;  // bump when the docks or toolbars change incompatibly
+
+// The Live Scan dock's choices as the settings file spells them.
+using ScanKind = widgets::ScanView::ScanKind;
+using ColourMode = widgets::ScanView::ColourMode;
+constexpr std::pair<ScanKind, const char*> kScanKindNames[] = {{ScanKind::Raw, "raw"},
+                                                               {ScanKind::Filtered, "filtered"}};
+constexpr std::pair<ColourMode, const char*> kColourNames[] = {
+    {ColourMode::Plain, "plain"}, {ColourMode::Range, "range"}, {ColourMode::Rssi, "rssi"}};
 }  // namespace
 
 void MainWindow::restoreSettings() {
@@ -521,6 +532,23 @@ void MainWindow::restoreSettings() {
   // Only what still exists is offered again.
   for (const QString& f : settings.value(QLatin1String(kRecentKey)).toStringList()) {
     if (QFileInfo(f).isFile() && recent_files_.size() < kMaxRecentFiles) recent_files_ << f;
+  }
+  // The Live Scan dock's Raw | Filtered and its point colour, through their buttons and menu
+  // actions so that they show the choice; a name not known (an older or newer file) is ignored.
+  const QString kind = settings.value(QLatin1String(kScanKindKey)).toString();
+  for (const auto& [k, name] : kScanKindNames) {
+    if (kind != QLatin1String(name)) continue;
+    const char* button = k == ScanKind::Raw ? "scanRawButton" : "scanFilteredButton";
+    if (auto* b = scan_dock_->findChild<QToolButton*>(QLatin1String(button))) b->setChecked(true);
+  }
+  const QString colour = settings.value(QLatin1String(kScanColourKey)).toString();
+  for (const auto& [mode, name] : kColourNames) {
+    if (colour != QLatin1String(name)) continue;
+    if (auto* menu = menuBar()->findChild<QMenu*>(QStringLiteral("scanColourMenu"))) {
+      for (QAction* a : menu->actions()) {
+        if (a->data().toInt() == static_cast<int>(mode) && !a->isChecked()) a->trigger();
+      }
+    }
   }
   if (options_.restore_last_connection) {
     const QString source = settings.value(QLatin1String(kSourceKey)).toString();
@@ -543,6 +571,16 @@ void MainWindow::saveSettings() const {
   settings.setValue(QLatin1String(kGeometryKey), saveGeometry());
   settings.setValue(QLatin1String(kStateKey), saveState(kStateVersion));
   settings.setValue(QLatin1String(kRecentKey), recent_files_);
+  for (const auto& [k, name] : kScanKindNames) {
+    if (k == scan_view_->scanKind()) {
+      settings.setValue(QLatin1String(kScanKindKey), QLatin1String(name));
+    }
+  }
+  for (const auto& [mode, name] : kColourNames) {
+    if (mode == scan_view_->colourMode()) {
+      settings.setValue(QLatin1String(kScanColourKey), QLatin1String(name));
+    }
+  }
   // The last live connection (a recording is remembered under Recent instead).
   const QString source = source_box_->currentText();
   const auto spec = session::parseSourceSpec(source.toStdString());

@@ -372,6 +372,7 @@ void Lms100Client::handleScanFrame(std::string payload, double host_now) {
     why = cola::validate(*t, expected_range_ ? &*expected_range_ : nullptr);
   }
   if (!why.empty()) {
+    ++rejected_since_scan_;
     std::lock_guard<std::mutex> lock(mutex_);
     ++status_.rejected;
     status_.message = "rejected scan telegram: " + why;
@@ -390,6 +391,10 @@ void Lms100Client::handleScanFrame(std::string payload, double host_now) {
     const uint32_t d = (t->telegram_counter - *last_telegram_counter_ - 1) & 0xFFFFu;
     if (d > 0 && d < 0x8000u) gap = d;  // a large "gap" is a device restart, not a loss
   }
+  // The telegrams rejected since the last scan arrived but took their numbers: they are counted
+  // as rejected, not again as dropped.
+  gap -= std::min<uint64_t>(gap, rejected_since_scan_);
+  rejected_since_scan_ = 0;
   last_telegram_counter_ = t->telegram_counter;
 
   const auto now = Clock::now();
@@ -475,6 +480,7 @@ Lms100Client::SessionEnd Lms100Client::streamSession() {
       // Telegrams the device made while we were unsubscribed were never meant for us: no gap.
       // The delivered rate starts afresh at the new configuration.
       last_telegram_counter_.reset();
+      rejected_since_scan_ = 0;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         rate_window_count_ = 0;

@@ -67,7 +67,7 @@ struct ClientStatus {
   ClientState state = ClientState::kDisconnected;
   std::string message;  // last error or state detail
   uint64_t scans = 0;          // scans received and decoded
-  uint64_t dropped = 0;        // gaps in the telegram counter
+  uint64_t dropped = 0;        // gaps in the telegram counter, less the rejected telegrams in them
   uint64_t rejected = 0;       // telegrams that failed to decode or validate
   uint64_t garbage_bytes = 0;  // bytes outside frames
   uint64_t queue_overflows = 0;
@@ -180,6 +180,7 @@ class Lms100Client {
   std::chrono::steady_clock::time_point last_scan_time_{};
   uint64_t session_scans_ = 0;
   std::optional<uint32_t> last_telegram_counter_;
+  uint64_t rejected_since_scan_ = 0;  // scan telegrams rejected since the last good one
   std::optional<double> time_offset_;  // host_s - device_s, minimum seen
   uint32_t last_device_us_ = 0;
   uint64_t device_wraps_ = 0;

@@ -31,7 +31,69 @@ OutputRange fullRange(const DeviceScanConfig& c) {
   return OutputRange{c.resolution, c.start_angle, c.stop_angle};
 }
 
+// The offset of the token `skip` tokens after the one starting at `pos` (tokens are separated by
+// single spaces, as the device sends them); npos past the end.
+std::size_t tokenAfter(const std::string& s, std::size_t pos, int skip) {
+  for (int i = 0; i < skip && pos != std::string::npos; ++i) {
+    pos = s.find(' ', pos);
+    if (pos != std::string::npos) ++pos;
+  }
+  return pos;
+}
+
+// Replaces the token starting at `pos` with `text`.
+void replaceToken(std::string& s, std::size_t pos, const std::string& text) {
+  const std::size_t end = s.find(' ', pos);
+  s.replace(pos, (end == std::string::npos ? s.size() : end) - pos, text);
+}
+
 }  // namespace
+
+std::string malformScanTelegram(const std::string& payload, MalformedScan kind) {
+  auto decoded = cola::decodeScanData(payload);
+  if (!decoded || !decoded->distance() || decoded->distance()->values.size() < 2) return payload;
+  cola::ScanDataTelegram t = std::move(decoded.value());
+  auto dist = std::find_if(t.channels16.begin(), t.channels16.end(),
+                           [](const cola::Channel& c) { return c.content.rfind("DIST", 0) == 0; });
+  auto rssi = std::find_if(t.channels16.begin(), t.channels16.end(),
+                           [](const cola::Channel& c) { return c.content.rfind("RSSI", 0) == 0; });
+  const bool has_rssi = rssi != t.channels16.end();
+  switch (kind) {
+    case MalformedScan::kFieldCount: {
+      // The value left over is read as the next block's first field: RSSI1's content name, or the
+      // number of 8-bit channels (0..5), so it is made larger than 5 (mm: a close return).
+      dist->values.back() = std::max<uint32_t>(dist->values.back(), 0x100);
+      std::string s = cola::encodeScanData(t);
+      const std::size_t at = s.find(" " + dist->content + " ") + 1;
+      // DIST1, scale factor, scale offset, start angle, step, then the number of values.
+      replaceToken(s, tokenAfter(s, at, 5), cola::hex(dist->values.size() - 1));
+      return s;
+    }
+    case MalformedScan::kNonHexToken: {
+      std::string s = cola::encodeScanData(t);
+      const std::size_t at = s.find(" " + dist->content + " ") + 1;
+      replaceToken(s, tokenAfter(s, at, 6 + static_cast<int>(dist->values.size() / 2)), "Z7");
+      return s;
+    }
+    case MalformedScan::kRssiCount:
+      if (has_rssi) {
+        rssi->values.pop_back();
+      } else {
+        cola::Channel r = *dist;
+        r.content = "RSSI1";
+        r.values.assign(dist->values.size() - 1, 0);
+        t.channels16.push_back(std::move(r));
+      }
+      return cola::encodeScanData(t);
+    case MalformedScan::kStepMismatch:
+      for (auto& c : t.channels16) c.angular_step *= 2;
+      return cola::encodeScanData(t);
+    case MalformedScan::kBeamCount:
+      for (auto& c : t.channels16) c.values.pop_back();
+      return cola::encodeScanData(t);
+  }
+  return payload;
+}
 
 struct Lms100Emulator::Impl {
   Lms100Emulator* owner;
@@ -56,6 +118,8 @@ struct Lms100Emulator::Impl {
   uint32_t accumulated = 0;
 
   std::size_t rec_index = 0;  // next recording scan to send
+  uint64_t streamed = 0;      // scan telegrams streamed (sSN), for malformed_scan_every
+  uint64_t spoiled = 0;       // of those, malformed on purpose (picks the next MalformedScan)
 
   void run();
   std::optional<std::string> recordedTelegram();
@@ -248,11 +312,18 @@ void Lms100Emulator::Impl::serve(TcpSocket& sock) {
       }
       (void)sock.sendAll(junk);
     }
+    ++streamed;
+    const bool spoil = fl.malformed_scan_every > 0 && streamed % fl.malformed_scan_every == 0;
+    if (spoil) {
+      const auto kind = static_cast<MalformedScan>(spoiled++ % kMalformedScanKinds);
+      *telegram = malformScanTelegram(*telegram, kind);
+    }
     sendTelegram(sock, *telegram, fl.split_frames);
     ++sent_on_link;
     {
       std::lock_guard<std::mutex> lock(mutex);
       ++stats.scans_sent;
+      if (spoil) ++stats.malformed_sent;
     }
     if (fl.drop_link_after_scans >= 0 && sent_on_link >= static_cast<uint64_t>(fl.drop_link_after_scans)) {
       {

@@ -22,7 +22,25 @@ struct EmulatorFaults {
   uint32_t garbage_every = 0;          // send random bytes before every n-th telegram
   bool split_frames = false;           // write telegrams in random small pieces
   bool reject_login = false;           // answer SetAccessMode with 0
+  // Corrupt every n-th streamed scan telegram (sSN LMDscandata): it stays well framed and keeps
+  // its place in the telegram counter, but its content does not decode or validate. The kinds of
+  // MalformedScan take turns, in their order, starting with the first.
+  uint32_t malformed_scan_every = 0;
 };
+
+// The ways the emulator spoils a scan telegram (EmulatorFaults::malformed_scan_every).
+enum class MalformedScan {
+  kFieldCount,    // the DIST channel announces one value fewer than it carries (decode fails)
+  kNonHexToken,   // a DIST value is not a hex number (decode fails)
+  kRssiCount,     // the RSSI channel has one value fewer than DIST (validate fails)
+  kStepMismatch,  // the step is twice the configured resolution (validate against the range fails)
+  kBeamCount,     // one beam fewer than the configured output range has (likewise)
+};
+inline constexpr int kMalformedScanKinds = 5;
+
+// Spoils the payload of a valid scan telegram (without STX/ETX) in the given way; the counters
+// and the device clock are kept. A payload that does not decode is returned unchanged.
+std::string malformScanTelegram(const std::string& payload, MalformedScan kind);
 
 struct EmulatorOptions {
   std::string host = "127.0.0.1";
@@ -47,6 +65,7 @@ struct EmulatorStats {
   uint64_t connections = 0;
   uint64_t commands = 0;
   uint64_t scans_sent = 0;      // telegrams sent (after device mean filtering)
+  uint64_t malformed_sent = 0;  // of those, spoiled on purpose (malformed_scan_every)
   uint64_t unknown_commands = 0;
   DeviceScanConfig config;
   MeanFilterConfig mean_filter;

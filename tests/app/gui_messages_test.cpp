@@ -1,5 +1,6 @@
 // The Messages dock and cancellable long operations, in the real main window: a connection to a
-// closed port shows an error with what to do; a garbage recording shows an error and the replay
+// closed port shows an error with what to do; telegrams from the emulator that do not decode
+// show a warning while the scans go on; a garbage recording shows an error and the replay
 // that was running goes on; a recording cut short opens with a warning; cancelling the opening
 // of a recording leaves the source before as it was; map, costmap and point-cloud exports
 // cancelled part-way (held after their first chunk is on disk, then the dialog's Cancel) leave
@@ -265,6 +266,57 @@ class GuiMessagesTest : public QObject {
                              15000);
     QTest::qWait(100);
     saveShot(w, QStringLiteral("messages_link_lost.png"));
+    w.disconnectSource();
+    QTRY_VERIFY(!w.sourceOpen());
+  }
+
+  // Every 5th scan telegram is well framed but does not decode or validate (the emulator's five
+  // kinds in turn), over real TCP: a warning names the count and the reason with what to do, the
+  // link stays up, the good scans keep arriving and the spoiled ones are not counted as dropped.
+  void undecodableTelegramsAreReportedWhileScansGoOn() {
+    lidarmap::sensor::EmulatorOptions eo;
+    eo.port = 0;
+    eo.world = "room";
+    eo.faults.malformed_scan_every = 5;  // at 50 Hz: 10 a second
+    lidarmap::sensor::Lms100Emulator emulator(eo);
+    const lidarmap::Status up = emulator.start();
+    QVERIFY2(up.ok(), up.error().c_str());
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    QVERIFY(w.connectToSource(QStringLiteral("127.0.0.1:%1").arg(emulator.port()), QString()));
+    MessagePanel* panel = w.messagePanel();
+    QTRY_VERIFY_WITH_TIMEOUT(
+        !newest(panel, MessageSeverity::kWarning, QStringLiteral("Sensor")).text.isEmpty(), 15000);
+    const MessageEntry warning = newest(panel, MessageSeverity::kWarning, QStringLiteral("Sensor"));
+    QVERIFY2(warning.text.contains(QStringLiteral("could not be decoded and were skipped")),
+             qPrintable(warning.text));
+    QVERIFY2(warning.text.contains(QStringLiteral("since connecting")), qPrintable(warning.text));
+    QVERIFY2(warning.text.contains(QStringLiteral("rejected scan telegram: ")),
+             qPrintable(warning.text));
+    QVERIFY2(warning.hint.contains(QStringLiteral("did not decode were skipped")),
+             qPrintable(warning.hint));
+    QVERIFY2(w.messagesDock()->isVisible() || w.messageBadge()->isVisible(),
+             "the warning is neither shown nor counted in the badge");
+    // Scans keep arriving after it, through the same connection.
+    QVERIFY(w.lastSnapshot());
+    const uint64_t scans_then = w.lastSnapshot()->source_status.scans;
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot()->source_status.scans >= scans_then + 50, 10000);
+    const lidarmap::session::SourceStatus st = w.lastSnapshot()->source_status;
+    QVERIFY2(st.connected && st.state == "streaming", st.state.c_str());
+    QVERIFY2(st.rejected >= 2, qPrintable(QString::number(st.rejected)));
+    // About one in five telegrams was spoiled; none of them shows up again as dropped.
+    QCOMPARE(st.dropped, uint64_t{0});
+    QVERIFY2(st.rejected * 4 <= st.scans + 4 && st.rejected * 4 + 8 >= st.scans,
+             qPrintable(QStringLiteral("%1 rejected, %2 scans").arg(st.rejected).arg(st.scans)));
+    QCOMPARE(emulator.stats().connections, uint64_t{1});
+    QVERIFY(newest(panel, MessageSeverity::kError, QStringLiteral("Sensor")).text.isEmpty());
+    w.messagesDock()->show();
+    QTest::qWait(300);
+    saveShot(w, QStringLiteral("messages_undecodable_telegrams.png"));
+    saveShot(*w.messagesDock(), QStringLiteral("messages_undecodable_dock.png"));
     w.disconnectSource();
     QTRY_VERIFY(!w.sourceOpen());
   }

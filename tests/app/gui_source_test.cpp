@@ -1,8 +1,8 @@
 // The Source controls in the real main window: play/pause, step and seek of a replayed
 // recording change the scan shown; recording the built-in emulator's stream from the GUI gives a
 // bag that opens again; closing while recording asks and still closes the bag cleanly; the
-// settings file keeps the window's layout, the recent files and the last connection; a recording
-// dropped onto the window opens.
+// settings file keeps the window's layout, the recent files, the last connection and the Live
+// Scan dock's Raw | Filtered and point colour; a recording dropped onto the window opens.
 
 #include <QApplication>
 #include <QComboBox>
@@ -13,6 +13,7 @@
 #include <QMessageBox>
 #include <QMimeData>
 #include <QPushButton>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTemporaryDir>
@@ -26,12 +27,14 @@
 #include "io/recording_io.h"
 #include "main_window.h"
 #include "replay_controls.h"
+#include "scan_view.h"
 #include "sim/simulated_scanner.h"
 #include "test_support.h"
 #include "theme.h"
 
 using lidarmap::app::MainWindow;
 using lidarmap::app::MainWindowOptions;
+using lidarmap::widgets::ScanView;
 
 namespace {
 
@@ -59,6 +62,16 @@ long shownScanIndex(const MainWindow& w) {
   const auto s = w.lastSnapshot();
   if (!s || !s->scan) return -1;
   return std::lround((s->scan->stamp - kFirstStamp) / 0.02);
+}
+
+// View > Live Scan > Point Colour's action for `mode` (null if there is none).
+QAction* colourAction(const MainWindow& w, ScanView::ColourMode mode) {
+  auto* menu = w.findChild<QMenu*>(QStringLiteral("scanColourMenu"));
+  if (!menu) return nullptr;
+  for (QAction* a : menu->actions()) {
+    if (a->data().toInt() == static_cast<int>(mode)) return a;
+  }
+  return nullptr;
 }
 
 void screenshot(QWidget& w, const char* name) {
@@ -274,6 +287,17 @@ class GuiSourceTest : public QObject {
                                10000);
       QCOMPARE(w.recentFiles(), QStringList({other, bag_}));
       source->setEditText(QStringLiteral("10.0.0.7:2111"));  // the last live connection
+      // The Live Scan dock: Filtered, coloured by RSSI (the defaults are Raw and plain).
+      QCOMPARE(w.scanView()->scanKind(), ScanView::ScanKind::Raw);
+      QCOMPARE(w.scanView()->colourMode(), ScanView::ColourMode::Plain);
+      auto* filtered = w.findChild<QToolButton*>(QStringLiteral("scanFilteredButton"));
+      QVERIFY(filtered);
+      QTest::mouseClick(filtered, Qt::LeftButton);
+      QCOMPARE(w.scanView()->scanKind(), ScanView::ScanKind::Filtered);
+      QAction* by_rssi = colourAction(w, ScanView::ColourMode::Rssi);
+      QVERIFY(by_rssi);
+      by_rssi->trigger();
+      QCOMPARE(w.scanView()->colourMode(), ScanView::ColourMode::Rssi);
       screenshot(w, "dropped_recording.png");
       saved_size = w.size();  // 1200 wide; as high as the docks let it be
       QCOMPARE(saved_size.width(), 1200);
@@ -296,6 +320,13 @@ class GuiSourceTest : public QObject {
       auto* world = w.findChild<QComboBox*>(QStringLiteral("worldBox"));
       QCOMPARE(source->currentText(), QStringLiteral("10.0.0.7:2111"));
       QCOMPARE(world->currentText(), QStringLiteral("corridor"));
+      // The Live Scan dock's choices, with the button and the menu showing them.
+      QCOMPARE(w.scanView()->scanKind(), ScanView::ScanKind::Filtered);
+      QVERIFY(w.findChild<QToolButton*>(QStringLiteral("scanFilteredButton"))->isChecked());
+      QVERIFY(!w.findChild<QToolButton*>(QStringLiteral("scanRawButton"))->isChecked());
+      QCOMPARE(w.scanView()->colourMode(), ScanView::ColourMode::Rssi);
+      QVERIFY(colourAction(w, ScanView::ColourMode::Rssi)->isChecked());
+      QVERIFY(!colourAction(w, ScanView::ColourMode::Plain)->isChecked());
       // File > Open Recent opens the newest first.
       auto* recent = w.findChild<QMenu*>(QStringLiteral("recentMenu"));
       QVERIFY(recent);
@@ -314,6 +345,25 @@ class GuiSourceTest : public QObject {
     MainWindow w(o);
     QVERIFY(w.recentFiles().isEmpty());
     QVERIFY(w.costmapDock()->isVisibleTo(&w));
+    QCOMPARE(w.scanView()->scanKind(), ScanView::ScanKind::Raw);
+    QCOMPARE(w.scanView()->colourMode(), ScanView::ColourMode::Plain);
+  }
+
+  // A settings file with names this version does not know keeps the defaults.
+  void unknownScanSettingsKeepTheDefaults() {
+    const QString ini = dir_.filePath(QStringLiteral("odd.ini"));
+    {
+      QSettings s(ini, QSettings::IniFormat);
+      s.setValue(QStringLiteral("scan/kind"), QStringLiteral("smoothed"));
+      s.setValue(QStringLiteral("scan/colour"), 3);
+    }
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    o.settings_file = ini;
+    MainWindow w(o);
+    QCOMPARE(w.scanView()->scanKind(), ScanView::ScanKind::Raw);
+    QCOMPARE(w.scanView()->colourMode(), ScanView::ColourMode::Plain);
+    QVERIFY(colourAction(w, ScanView::ColourMode::Plain)->isChecked());
   }
 
  private:

@@ -234,6 +234,123 @@ TEST(Lms100ClientEmulator, GarbageAndSplitFramesDoNotLoseScans) {
   EXPECT_EQ(st.dropped, 0u);
 }
 
+// Each way of spoiling a telegram fails where it should: the syntactic ones in decodeScanData, the
+// semantic ones in validate() against the configured range; the counters survive the latter.
+TEST(Lms100Emulator, MalformedScanKindsFailDecodeOrValidate) {
+  for (const bool with_rssi : {false, true}) {
+    cola::ScanDataTelegram t;
+    t.serial_number = 0x0A037B9;
+    t.telegram_counter = 0x2A;
+    t.scan_counter = 0x2B;
+    cola::Channel dist;
+    dist.content = "DIST1";
+    dist.start_angle = -450000;
+    dist.angular_step = 5000;
+    for (uint32_t i = 0; i < 541; ++i) dist.values.push_back(i % 7 == 0 ? 0 : 500 + i);
+    dist.values.back() = 0;  // no return on the last beam: kFieldCount must still fail
+    t.channels16.push_back(dist);
+    if (with_rssi) {
+      cola::Channel r = dist;
+      r.content = "RSSI1";
+      t.channels16.push_back(r);
+    }
+    t.device_name = std::string("not defined");
+    const std::string good = cola::encodeScanData(t);
+    const OutputRange range{5000, -450000, 2250000};
+    auto ok = cola::decodeScanData(good);
+    ASSERT_TRUE(ok) << ok.error();
+    ASSERT_EQ(cola::validate(*ok, &range), "");
+
+    struct Case {
+      MalformedScan kind;
+      bool decodes;
+      std::string reason;  // a part of the decoder's or validate()'s message
+    };
+    const Case cases[] = {
+        {MalformedScan::kFieldCount, false, with_rssi ? "channel content" : "8-bit channels"},
+        {MalformedScan::kNonHexToken, false, "'Z7' is not a number"},
+        {MalformedScan::kRssiCount, true, "RSSI count 540 differs from DIST count 541"},
+        {MalformedScan::kStepMismatch, true, "angular step 10000 differs"},
+        {MalformedScan::kBeamCount, true, "DIST count 540 differs from the 541"},
+    };
+    static_assert(sizeof(cases) / sizeof(cases[0]) == kMalformedScanKinds);
+    for (const Case& c : cases) {
+      SCOPED_TRACE(testing::Message() << "kind " << static_cast<int>(c.kind) << " rssi "
+                                      << with_rssi);
+      const std::string bad = malformScanTelegram(good, c.kind);
+      ASSERT_NE(bad, good);
+      auto d = cola::decodeScanData(bad);
+      ASSERT_EQ(static_cast<bool>(d), c.decodes) << (d ? cola::validate(*d, &range) : d.error());
+      const std::string why = d ? cola::validate(*d, &range) : d.error();
+      EXPECT_NE(why.find(c.reason), std::string::npos) << why;
+      if (d) {
+        EXPECT_EQ(d->telegram_counter, 0x2Au);
+        EXPECT_EQ(d->scan_counter, 0x2Bu);
+      }
+    }
+  }
+  // What does not decode in the first place is left alone.
+  EXPECT_EQ(malformScanTelegram("sSN LMDscandata 1", MalformedScan::kBeamCount),
+            "sSN LMDscandata 1");
+}
+
+// Every 7th scan telegram is well framed but spoiled (the five kinds in turn): the client keeps
+// its link and streams the good ones; it counts exactly the spoiled ones as rejected and does not
+// count their numbers again as dropped.
+TEST(Lms100ClientEmulator, MalformedScansAreRejectedOnceAndStreamingGoesOn) {
+  EmulatorOptions eo = fastEmulator();
+  eo.faults.malformed_scan_every = 7;
+  Lms100Emulator emu(eo);
+  ASSERT_TRUE(emu.start());
+  ClientOptions o = clientFor(emu);
+  o.settings.rssi = true;  // kRssiCount shortens the real RSSI channel
+  o.silence_timeout = milliseconds(5000);  // the pause below is not a dead link
+  Lms100Client c(o);
+  c.start();
+  auto scans = collect(c, 300);
+  ASSERT_EQ(scans.size(), 300u);
+  // Pause the device so that the counts can settle: the client has then read all it was sent.
+  EmulatorFaults pause = eo.faults;
+  pause.stall_after_scans = 0;
+  pause.stall_seconds = 30;
+  emu.setFaults(pause);
+  ClientStatus st;
+  EmulatorStats es;
+  const auto end = std::chrono::steady_clock::now() + milliseconds(4000);
+  for (;;) {
+    std::this_thread::sleep_for(milliseconds(100));
+    st = c.status();
+    es = emu.stats();
+    if (st.scans + st.rejected == es.scans_sent || std::chrono::steady_clock::now() > end) break;
+  }
+  c.stop();
+  ASSERT_EQ(st.scans + st.rejected, es.scans_sent);
+  EXPECT_EQ(es.malformed_sent, es.scans_sent / 7);
+  EXPECT_GE(es.malformed_sent, 300u / 7);
+  EXPECT_EQ(st.rejected, es.malformed_sent);
+  EXPECT_EQ(st.dropped, 0u);
+  EXPECT_EQ(st.reconnects, 0u);
+  EXPECT_EQ(st.state, ClientState::kStreaming);
+  EXPECT_NE(st.message.find("rejected scan telegram"), std::string::npos) << st.message;
+  // The good scans are all there: their counters skip exactly the spoiled telegrams' numbers
+  // (the 7th, 14th, ... telegram of the stream), one at a time.
+  std::size_t skipped = 0;
+  for (std::size_t i = 1; i < scans.size(); ++i) {
+    const uint32_t prev = scans[i - 1].scan.telegram_counter;
+    const uint32_t step = (scans[i].scan.telegram_counter - prev) & 0xFFFF;
+    if (step == 2) {
+      ++skipped;
+      ASSERT_EQ((prev + 1) % 7, 0u) << i;
+    } else {
+      ASSERT_EQ(step, 1u) << i;
+      ASSERT_NE(scans[i].scan.telegram_counter % 7, 0u) << i;
+    }
+    ASSERT_EQ(scans[i].scan.size(), 541u);
+    ASSERT_EQ(scans[i].scan.intensities.size(), 541u);
+  }
+  EXPECT_GE(skipped, 40u);
+}
+
 TEST(Lms100ClientEmulator, ApplySettingsWhileStreamingAndSaveToDevice) {
   Lms100Emulator emu(fastEmulator());
   ASSERT_TRUE(emu.start());
