@@ -529,7 +529,7 @@ constexpr const char* kSourceKey = "connection/source";
 constexpr const char* kWorldKey = "connection/world";
 constexpr const char* kScanKindKey = "scan/kind";      // "raw" or "filtered"
 constexpr const char* kScanColourKey = "scan/colour";  // "plain", "range" or "rssi"
-constexpr int kStateVersion = 1;  // bump when the docks or toolbars change incompatibly
+constexpr int kStateVersion = 2;  // bump when the docks or toolbars change incompatibly (2: Messages dock, wider right column)
 
 // The Live Scan dock's choices as the settings file spells them.
 using ScanKind = widgets::ScanView::ScanKind;

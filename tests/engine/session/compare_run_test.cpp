@@ -211,17 +211,23 @@ TEST(RelationError, ScaledTrajectoryFromFirstPrinciples) {
 TEST(CompareRun, ProgressReturningFalseStopsBothRunsEarly) {
   CompareOptions o = twoConfigs(ComparedMapper::kHector, ComparedMapper::kOdometry);
   o.progress_every = 10;
-  // Run 1 waits in its first callback until run 0 has asked to stop at 40 scans, so that both
-  // are stopped early whatever the threads' speeds; run 1 must then see the stop.
-  std::atomic<bool> asked{false};
+  // Run 0 asks to stop at 40 scans, but only once run 1 is in its first callback (at 10 scans;
+  // a thread may start late on a loaded machine), and run 1 waits there until run 0 has asked,
+  // so that both are stopped early whatever the threads' speeds; run 1 must then see the stop.
+  std::atomic<bool> asked{false}, run1_waiting{false};
   o.progress = [&](int run, std::size_t done, std::size_t) {
     if (run == 0 && done >= 40) {
+      for (int i = 0; i < 20000 && !run1_waiting; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
       asked = true;
       return false;
     }
     if (run == 1 && done == 10) {
+      run1_waiting = true;
       for (int i = 0; i < 20000 && !asked; ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      // Run 0 raises the stop flag right after its callback returns false.
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     return true;
   };
