@@ -197,6 +197,7 @@ MessagePanel::MessagePanel(QWidget* parent) : QWidget(parent) {
   auto* bar = new QHBoxLayout;
   summary_ = new QLabel(this);
   summary_->setObjectName(QStringLiteral("messageSummary"));
+  summary_->setWordWrap(true);  // the empty-list text must not set the dock's minimum width
   bar->addWidget(summary_, 1);
   copy_button_ = new QPushButton(tr("Copy"), this);
   copy_button_->setObjectName(QStringLiteral("copyMessages"));
