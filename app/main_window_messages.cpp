@@ -220,8 +220,10 @@ void MainWindow::noteSourceStatus(const session::Snapshot& s) {
     const uint64_t fresh = st.rejected - reported_rejected_;
     reported_rejected_ = st.rejected;
     rejected_clock_.start();
-    QString text = tr("%1: %n telegram(s) could not be decoded and were skipped", nullptr,
-                      static_cast<int>(fresh))
+    QString text = (fresh == 1 ? tr("%1: 1 telegram could not be decoded and was skipped")
+                               : tr("%1: %2 telegrams could not be decoded and were skipped")
+                                     .arg(QStringLiteral("%1"))
+                                     .arg(fresh))
                        .arg(device);
     text += tr(" (%1 since connecting)").arg(st.rejected);
     const QString last = QString::fromStdString(st.message);

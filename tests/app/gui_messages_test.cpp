@@ -291,7 +291,9 @@ class GuiMessagesTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(
         !newest(panel, MessageSeverity::kWarning, QStringLiteral("Sensor")).text.isEmpty(), 15000);
     const MessageEntry warning = newest(panel, MessageSeverity::kWarning, QStringLiteral("Sensor"));
-    QVERIFY2(warning.text.contains(QStringLiteral("could not be decoded and were skipped")),
+    QVERIFY2(warning.text.contains(QStringLiteral(" could not be decoded and w")) &&
+                 (warning.text.contains(QStringLiteral(": 1 telegram could not be decoded and was skipped")) ||
+                  warning.text.contains(QStringLiteral(" telegrams could not be decoded and were skipped"))),
              qPrintable(warning.text));
     QVERIFY2(warning.text.contains(QStringLiteral("since connecting")), qPrintable(warning.text));
     QVERIFY2(warning.text.contains(QStringLiteral("rejected scan telegram: ")),
