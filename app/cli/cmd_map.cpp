@@ -161,8 +161,7 @@ int runMap(const std::vector<std::string>& argv) {
   // matcher with the wheel increment as its prior). Default: laser+wheel when the recording has
   // wheel odometry, else laser: between two filter updates the poses are the odometry's, and the
   // scan matcher's increments are far better than wheels' over a second or two.
-  std::string odo_source = a.get("odometry-source", "auto");
-  const auto odo_kind = slam::parseRbpfOdometrySource(odo_source);
+  const auto odo_kind = slam::parseRbpfOdometrySource(a.get("odometry-source", "auto"));
   if (!odo_kind) throw UsageError("--odometry-source must be wheel, laser or laser+wheel");
   if (a.has("use-odometry")) opts.use_odometry = true;
   if (auto v = slam::validate(opts); !v) throw UsageError(v.error());

@@ -5,9 +5,9 @@
 // Failures show an entry in the Messages dock and change nothing.
 
 #include <QApplication>
+#include <QDockWidget>
 #include <QImage>
 #include <QMessageBox>
-#include <QDockWidget>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -17,8 +17,8 @@
 #include "io/map_file.h"
 #include "io/recording_io.h"
 #include "main_window.h"
-#include "message_panel.h"
 #include "map_view.h"
+#include "message_panel.h"
 #include "session/map_image.h"
 #include "sim/simulated_scanner.h"
 #include "test_support.h"
@@ -35,7 +35,6 @@ namespace {
 bool writeRoomBag(const QString& path, double seconds) {
   return lidarmap::testing::writeSimulatedBag(path.toStdString(), "room", seconds);
 }
-
 
 // The static layer's cost of a loaded map value (StaticLayer's trinary defaults).
 uint8_t staticCost(int8_t v) {
@@ -180,7 +179,7 @@ class GuiExportTest : public QObject {
     }
     w.mapView()->fit();
     QTest::qWait(100);
-    saveShot(w, QStringLiteral("export_static_layer.png"));
+    QVERIFY(lidarmap::testing::saveScreenshot(w, QStringLiteral("export_static_layer.png")));
 
     // Errors: a missing map, an unwritable place. Messages, nothing changes.
     imported.clear();
@@ -197,8 +196,9 @@ class GuiExportTest : public QObject {
     QVERIFY(!exported.first().at(2).toBool());
     expectError(w, QStringLiteral("Export"), QStringLiteral("/nonexistent-dir/map.yaml"));
     // The folder that is not there is named in what to do.
-    QVERIFY2(w.messagePanel()->entry(w.messagePanel()->count() - 1).hint.contains(
-                 QStringLiteral("folder")),
+    QVERIFY2(w.messagePanel()
+                 ->entry(w.messagePanel()->count() - 1)
+                 .hint.contains(QStringLiteral("folder")),
              qPrintable(w.messagePanel()->entry(w.messagePanel()->count() - 1).hint));
   }
 
@@ -249,12 +249,6 @@ class GuiExportTest : public QObject {
     QVERIFY2(!e.hint.isEmpty(), qPrintable(e.text));
     QTRY_VERIFY(w.messagesDock()->isVisible());
     QVERIFY(w.findChildren<QMessageBox*>().isEmpty());
-  }
-
-  void saveShot(MainWindow& w, const QString& name) {
-    const QString shot = lidarmap::testing::screenshotPath(name);
-    QVERIFY2(w.grab().save(shot, "PNG"), qPrintable(shot));
-    qInfo("screenshot: %s", qPrintable(shot));
   }
 
   QTemporaryDir dir_;

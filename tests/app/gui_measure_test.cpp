@@ -132,7 +132,7 @@ class GuiMeasureTest : public QObject {
     qInfo("corner angle: measured %.2f deg, true 90 deg, U (k=2) %.2f deg",
           corner->value * 180 / kPi, corner->expanded * 180 / kPi);
     QVERIFY(std::abs(corner->value - kPi / 2) <= corner->expanded);
-    saveShot(w, QStringLiteral("measure_room.png"));
+    QVERIFY(lidarmap::testing::saveScreenshot(w, QStringLiteral("measure_room.png")));
 
     // Esc drops a measurement being made, a second Esc leaves the tool.
     clickWorld(w, 3.9, -1.0);
@@ -248,7 +248,7 @@ class GuiMeasureTest : public QObject {
     w.measureDock()->raise();
     panel->table()->selectRow(0);
     QTest::qWait(50);
-    saveShot(w, QStringLiteral("measure_dock.png"));
+    QVERIFY(lidarmap::testing::saveScreenshot(w, QStringLiteral("measure_dock.png")));
   }
 
  private:
@@ -258,12 +258,6 @@ class GuiMeasureTest : public QObject {
     const QPointF at = w.mapView()->toWidget(m.x, m.y);
     QTest::mouseClick(w.mapView(), Qt::LeftButton, Qt::NoModifier, at.toPoint());
     QTest::qWait(20);
-  }
-
-  void saveShot(MainWindow& w, const QString& name) {
-    const QString shot = lidarmap::testing::screenshotPath(name);
-    QVERIFY2(w.grab().save(shot, "PNG"), qPrintable(shot));
-    qInfo("screenshot: %s", qPrintable(shot));
   }
 
   QTemporaryDir dir_;

@@ -225,8 +225,10 @@ class GuiMessagesTest : public QObject {
                 QStringLiteral("LMS100: 3 telegrams could not be decoded and were skipped"));
     QVERIFY(panel->text(false).contains(QStringLiteral("What to do: ")));
     QTest::qWait(100);
-    saveShot(w, QStringLiteral("messages_connection_refused.png"));
-    saveShot(*w.messagesDock(), QStringLiteral("messages_dock.png"));
+    QVERIFY(
+        lidarmap::testing::saveScreenshot(w, QStringLiteral("messages_connection_refused.png")));
+    QVERIFY(
+        lidarmap::testing::saveScreenshot(*w.messagesDock(), QStringLiteral("messages_dock.png")));
     // Cleared: empty, and the badge goes.
     panel->clear();
     QCOMPARE(panel->count(), 0);
@@ -265,7 +267,7 @@ class GuiMessagesTest : public QObject {
                                  .text.contains(QStringLiteral("refused"), Qt::CaseInsensitive),
                              15000);
     QTest::qWait(100);
-    saveShot(w, QStringLiteral("messages_link_lost.png"));
+    QVERIFY(lidarmap::testing::saveScreenshot(w, QStringLiteral("messages_link_lost.png")));
     w.disconnectSource();
     QTRY_VERIFY(!w.sourceOpen());
   }
@@ -292,8 +294,10 @@ class GuiMessagesTest : public QObject {
         !newest(panel, MessageSeverity::kWarning, QStringLiteral("Sensor")).text.isEmpty(), 15000);
     const MessageEntry warning = newest(panel, MessageSeverity::kWarning, QStringLiteral("Sensor"));
     QVERIFY2(warning.text.contains(QStringLiteral(" could not be decoded and w")) &&
-                 (warning.text.contains(QStringLiteral(": 1 telegram could not be decoded and was skipped")) ||
-                  warning.text.contains(QStringLiteral(" telegrams could not be decoded and were skipped"))),
+                 (warning.text.contains(
+                      QStringLiteral(": 1 telegram could not be decoded and was skipped")) ||
+                  warning.text.contains(
+                      QStringLiteral(" telegrams could not be decoded and were skipped"))),
              qPrintable(warning.text));
     QVERIFY2(warning.text.contains(QStringLiteral("since connecting")), qPrintable(warning.text));
     QVERIFY2(warning.text.contains(QStringLiteral("rejected scan telegram: ")),
@@ -317,8 +321,10 @@ class GuiMessagesTest : public QObject {
     QVERIFY(newest(panel, MessageSeverity::kError, QStringLiteral("Sensor")).text.isEmpty());
     w.messagesDock()->show();
     QTest::qWait(300);
-    saveShot(w, QStringLiteral("messages_undecodable_telegrams.png"));
-    saveShot(*w.messagesDock(), QStringLiteral("messages_undecodable_dock.png"));
+    QVERIFY(
+        lidarmap::testing::saveScreenshot(w, QStringLiteral("messages_undecodable_telegrams.png")));
+    QVERIFY(lidarmap::testing::saveScreenshot(*w.messagesDock(),
+                                              QStringLiteral("messages_undecodable_dock.png")));
     w.disconnectSource();
     QTRY_VERIFY(!w.sourceOpen());
   }
@@ -341,7 +347,8 @@ class GuiMessagesTest : public QObject {
     QVERIFY2(w.messageBadge()->text().contains(QStringLiteral("1 warning")),
              qPrintable(w.messageBadge()->text()));
     QTest::qWait(50);
-    saveShot(*w.statusBar(), QStringLiteral("messages_badge.png"));
+    QVERIFY(
+        lidarmap::testing::saveScreenshot(*w.statusBar(), QStringLiteral("messages_badge.png")));
     QTest::mouseClick(w.messageBadge(), Qt::LeftButton);
     QTRY_VERIFY(w.messagesDock()->isVisible());
     QTRY_VERIFY(!w.messageBadge()->isVisible());
@@ -355,7 +362,7 @@ class GuiMessagesTest : public QObject {
       QFile f(pgm);
       QVERIFY(f.open(QIODevice::WriteOnly));
       QByteArray px(20 * 10, char(205));
-      for (int i = 0; i < 20; ++i) px[i] = char(0);     // a wall along the first row
+      for (int i = 0; i < 20; ++i) px[i] = char(0);      // a wall along the first row
       for (int i = 40; i < 200; ++i) px[i] = char(254);  // free below
       f.write("P5\n20 10\n255\n");
       f.write(px);
@@ -386,7 +393,8 @@ class GuiMessagesTest : public QObject {
     w.importStaticMap(trap);
     QTRY_COMPARE_WITH_TIMEOUT(imported.count(), 2, 10000);
     QVERIFY(imported.last().at(1).toBool());  // imported all the same
-    const MessageEntry e = newest(w.messagePanel(), MessageSeverity::kWarning, QStringLiteral("Import"));
+    const MessageEntry e =
+        newest(w.messagePanel(), MessageSeverity::kWarning, QStringLiteral("Import"));
     QVERIFY2(e.text.contains(QStringLiteral("free_thresh 0.25")), qPrintable(e.text));
     QVERIFY2(e.hint.contains(QStringLiteral("0.196")), qPrintable(e.hint));
     QTRY_VERIFY(w.messageBadge()->isVisible() || w.messagesDock()->isVisible());
@@ -444,7 +452,7 @@ class GuiMessagesTest : public QObject {
     QCOMPARE(w.lastSnapshot()->source, before->source);
     QVERIFY(w.lastSnapshot()->map->known_cells >= before->map->known_cells);
     QVERIFY(w.stateText() != QStringLiteral("error"));
-    saveShot(w, QStringLiteral("messages_garbage_recording.png"));
+    QVERIFY(lidarmap::testing::saveScreenshot(w, QStringLiteral("messages_garbage_recording.png")));
 
     // Cut short: it opens, with a warning saying how much was loaded.
     QVERIFY(w.openRecording(cut));
@@ -533,7 +541,7 @@ class GuiMessagesTest : public QObject {
     auto* cancel = w.findChild<QAction*>(QStringLiteral("cancelOpenAction"));
     QVERIFY(cancel);
     QTRY_VERIFY(cancel->isVisible());  // next to the reading progress
-    saveShot(w, QStringLiteral("messages_open_progress.png"));
+    QVERIFY(lidarmap::testing::saveScreenshot(w, QStringLiteral("messages_open_progress.png")));
     cancel->trigger();
     release();
     QVERIFY(!cancel->isVisible());
@@ -601,7 +609,8 @@ class GuiMessagesTest : public QObject {
       QVERIFY(dialog);
       QTRY_VERIFY_WITH_TIMEOUT(dialog->isVisible(), 3000);  // after half a second
       if (QLatin1String(c.what) == QLatin1String("map"))
-        saveShot(*dialog, QStringLiteral("messages_export_progress.png"));
+        QVERIFY(lidarmap::testing::saveScreenshot(*dialog,
+                                                  QStringLiteral("messages_export_progress.png")));
       QPushButton* cancel = dialog->findChild<QPushButton*>();
       QVERIFY(cancel);
       QTest::mouseClick(cancel, Qt::LeftButton);
@@ -626,16 +635,10 @@ class GuiMessagesTest : public QObject {
              (QStringList{QStringLiteral("map.pgm"), QStringLiteral("map.yaml")}));
     w.messagesDock()->show();
     QTest::qWait(100);
-    saveShot(w, QStringLiteral("messages_after_cancels.png"));
+    QVERIFY(lidarmap::testing::saveScreenshot(w, QStringLiteral("messages_after_cancels.png")));
   }
 
  private:
-  void saveShot(QWidget& w, const QString& name) {
-    const QString shot = lidarmap::testing::screenshotPath(name);
-    QVERIFY2(w.grab().save(shot, "PNG"), qPrintable(shot));
-    qInfo("screenshot: %s", qPrintable(shot));
-  }
-
   QTemporaryDir dir_;
   QString bag_;
 };

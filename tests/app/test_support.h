@@ -21,6 +21,17 @@ inline QString screenshotPath(const QString& file_name) {
   return QDir(dir).filePath(file_name);
 }
 
+// Grabs `w` into screenshotPath(file_name) as PNG and says where; false when it was not saved.
+inline bool saveScreenshot(QWidget& w, const QString& file_name) {
+  const QString shot = screenshotPath(file_name);
+  if (!w.grab().save(shot, "PNG")) {
+    qWarning("could not save the screenshot %s", qPrintable(shot));
+    return false;
+  }
+  qInfo("screenshot: %s", qPrintable(shot));
+  return true;
+}
+
 // An LMS100-shaped scan (541 beams, 0.5 deg, -135..+135 deg) of a circle of `radius` m around
 // the sensor; `gap_from..gap_to` (beam indices) read 0 (no return).
 inline LaserScan circleScan(float radius, std::size_t gap_from = 0, std::size_t gap_to = 0) {
