@@ -395,7 +395,7 @@ int runTruth(const std::vector<std::string>& argv) {
     std::vector<slam::TimedPose> truth;
     truth.reserve(poses.size());
     for (const auto& [t, p] : poses) truth.push_back({t, p});
-    const std::vector<slam::PoseRelation> relations = slam::makeRelations(truth, step);
+    const std::vector<slam::PoseRelation> relations = slam::makeConsecutiveRelations(truth, step);
     for (const slam::PoseRelation& r : relations) {
       writeStamp(f, *rec, r.t1);
       std::fputc(' ', f);

@@ -284,7 +284,7 @@ Result<CompareResult> compareMappers(const io::Recording& rec, const CompareOpti
   }
   out.has_ground_truth = out.ground_truth.size() >= 2;
   if (out.has_ground_truth) {
-    out.relations = slam::makeRelations(out.ground_truth, options.relation_step);
+    out.relations = slam::makeConsecutiveRelations(out.ground_truth, options.relation_step);
     if (!out.relations.empty()) {
       for (auto& r : out.runs)
         r.error = slam::scoreRelations(r.trajectory, out.relations, options.relation_tol);

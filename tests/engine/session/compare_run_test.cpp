@@ -187,7 +187,7 @@ TEST(RelationError, ScaledTrajectoryFromFirstPrinciples) {
     p.pose.y *= 1 + scale;
     est.push_back(p);
   }
-  const auto rel = slam::makeRelations(truth, 1.0);
+  const auto rel = slam::makeConsecutiveRelations(truth, 1.0);
   ASSERT_EQ(rel.size(), 8u);
   double sum = 0, mx = 0;
   for (const auto& q : rel) {
