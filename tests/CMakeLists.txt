@@ -27,3 +27,9 @@ if(LIDARMAP_BUILD_GUI)
 endif()
 add_subdirectory(bench)
 add_subdirectory(fuzz)
+
+# lidarmap-cli's commands run as a user runs them (shell scripts, slam_score.py to check them).
+add_test(NAME cli_truth_relations
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/truth_relations_test.sh
+    $<TARGET_FILE:lidarmap-cli> ${LIDARMAP_SHARED_DIR}/tools/slam_score.py)
+set_tests_properties(cli_truth_relations PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77 LABELS cli)

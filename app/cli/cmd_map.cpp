@@ -10,9 +10,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "cli_args.h"
 #include "commands.h"
+#include "common/pending_file.h"
 #include "costmap/costmap_file.h"
 #include "costmap/costmap_params.h"
 #include "costmap/obstacle_layer.h"
@@ -343,18 +345,55 @@ int runMap(const std::vector<std::string>& argv) {
 }
 
 int runTruth(const std::vector<std::string>& argv) {
-  Args a(argv, {"input", "trajectory", "relations", "step", "topic"}, {"odometry"});
+  Args a(argv,
+         {"input", "trajectory", "relations", "step", "random", "revisit-radius", "revisit-min-gap",
+          "seed", "kinds", "topic"},
+         {"odometry"});
   if (a.help() || !a.has("input") || (!a.has("trajectory") && !a.has("relations"))) {
     std::printf(
-        "usage: lidarmap-cli truth --input REC [--trajectory GT.txt] [--relations REL.txt] [--step S] [--odometry]\n"
-        "Writes a recording's ground truth (simulator recordings) as a trajectory 'timestamp x y theta'\n"
-        "and as Kuemmerle relations 't1 t2 x y z roll pitch yaw' between poses about S seconds apart\n"
-        "(default 1.0), for ../shared/tools/slam_score.py. --odometry writes the odometry instead of the\n"
+        "usage: lidarmap-cli truth --input REC [--trajectory GT.txt] [--relations OUT.rel] "
+        "[--odometry]\n"
+        "                          [--kinds consecutive,random,revisit] [--step S] [--random N]\n"
+        "                          [--revisit-radius R] [--revisit-min-gap S] [--seed N]\n"
+        "Writes a recording's ground truth (simulator recordings) as a trajectory 'timestamp x y "
+        "theta'\n"
+        "and as Kuemmerle relations 't1 t2 x y z roll pitch yaw' for "
+        "../shared/tools/slam_score.py:\n"
+        "  consecutive  poses S s apart, one after the other (default 1.0): local tracking;\n"
+        "  random       N pairs of scans drawn uniformly over the run (default: as many as the\n"
+        "               consecutive ones; --seed N, default 1): drift over any separation;\n"
+        "  revisit      pairs of scans whose true positions are within R m (default 1.0) and more\n"
+        "               than S s apart (default 30), spread over the places where the run comes "
+        "back,\n"
+        "               at most as many as the consecutive ones: loop closure. A run that never\n"
+        "               comes back has none.\n"
+        "OUT.rel gets the kinds asked for (default all three), and each kind goes into its own "
+        "file\n"
+        "next to it (OUT.consecutive.rel, OUT.random.rel, OUT.revisit.rel). '--kinds consecutive'\n"
+        "writes the relations of earlier versions. --odometry writes the odometry instead of the\n"
         "truth as the trajectory (to score raw odometry).\n");
     if (!a.help()) throw UsageError("--input and --trajectory or --relations are required");
     return 0;
   }
-  const double step = a.getDouble("step", 1.0, 0.01, 1e6);
+  slam::RelationOptions ro;
+  ro.step = a.getDouble("step", ro.step, 0.01, 1e6);
+  if (a.has("random"))
+    ro.random_count = static_cast<std::size_t>(a.getInt("random", 0, 0, 100000000));
+  ro.revisit_radius = a.getDouble("revisit-radius", ro.revisit_radius, 1e-3, 1e3);
+  ro.revisit_min_gap = a.getDouble("revisit-min-gap", ro.revisit_min_gap, 0.0, 1e6);
+  ro.seed = static_cast<std::uint64_t>(
+      a.getInt("seed", static_cast<long>(ro.seed), 0, std::numeric_limits<long>::max()));
+  if (a.has("kinds")) {
+    ro.kinds.clear();
+    std::string list = a.get("kinds");
+    for (std::size_t pos = 0; pos <= list.size();) {
+      const std::size_t comma = std::min(list.find(',', pos), list.size());
+      auto kind = slam::parseRelationKind(list.substr(pos, comma - pos));
+      if (!kind) throw UsageError("--kinds: " + kind.error());
+      if (!ro.has(*kind)) ro.kinds.push_back(*kind);
+      pos = comma + 1;
+    }
+  }
   io::OpenOptions oo;
   oo.scan_topic = a.get("topic");
   auto rec = io::openRecording(a.get("input"), oo);
@@ -385,25 +424,55 @@ int runTruth(const std::vector<std::string>& argv) {
     std::fclose(f);
   }
   if (a.has("relations")) {
-    std::FILE* f = std::fopen(a.get("relations").c_str(), "w");
-    if (!f) {
-      std::fprintf(stderr, "lidarmap-cli truth: cannot write %s\n", a.get("relations").c_str());
-      return 1;
-    }
-    // Non-overlapping relations, as in the Freiburg files; the GUI's Compare window scores with
-    // the same ones (slam::makeRelations).
+    // The GUI's Compare window and `compare` score with the same relations (slam::makeRelations).
     std::vector<slam::TimedPose> truth;
     truth.reserve(poses.size());
     for (const auto& [t, p] : poses) truth.push_back({t, p});
-    const std::vector<slam::PoseRelation> relations = slam::makeConsecutiveRelations(truth, step);
-    for (const slam::PoseRelation& r : relations) {
-      writeStamp(f, *rec, r.t1);
-      std::fputc(' ', f);
-      writeStamp(f, *rec, r.t2);
-      std::fprintf(f, " %.6f %.6f 0 0 0 %.6f\n", r.delta.x, r.delta.y, r.delta.theta);
+    slam::RevisitStats revisits;
+    const std::vector<slam::PoseRelation> relations = slam::makeRelations(truth, ro, &revisits);
+    const int decimals = rec->format == "carmen" ? 6 : 9;  // stamps as in the input
+    const std::string out = a.get("relations");
+    // Each kind's file, then the one with all of them; each written to a temporary name first.
+    for (slam::RelationKind k : slam::kAllRelationKinds) {
+      if (!ro.has(k)) continue;
+      const std::vector<slam::PoseRelation> of_kind = slam::relationsOfKind(relations, k);
+      const std::string path = slam::relationPathForKind(out, k);
+      PendingFile f;
+      if (Status s = f.write(path, slam::formatRelations(of_kind, decimals));
+          !s || !(s = f.commit())) {
+        std::fprintf(stderr, "lidarmap-cli truth: cannot write %s: %s\n", path.c_str(),
+                     s.error().c_str());
+        return 1;
+      }
+      std::printf("wrote %zu %s relations ", of_kind.size(), slam::relationKindName(k));
+      switch (k) {
+        case slam::RelationKind::kConsecutive:
+          std::printf("%.2f s apart", ro.step);
+          break;
+        case slam::RelationKind::kRandom:
+          std::printf("(pairs of scans drawn uniformly, seed %llu)",
+                      static_cast<unsigned long long>(ro.seed));
+          break;
+        case slam::RelationKind::kRevisit:
+          std::printf("(within %.2f m, more than %.1f s apart: ", ro.revisit_radius,
+                      ro.revisit_min_gap);
+          if (revisits.candidates == 0) {
+            std::printf("the run never comes back to a place)");
+          } else {
+            std::printf("%zu candidate pairs at %zu places)", revisits.candidates, revisits.places);
+          }
+          break;
+      }
+      std::printf(" to %s\n", path.c_str());
     }
-    std::fclose(f);
-    std::printf("wrote %zu relations %.2f s apart\n", relations.size(), step);
+    PendingFile f;
+    if (Status s = f.write(out, slam::formatRelations(relations, decimals));
+        !s || !(s = f.commit())) {
+      std::fprintf(stderr, "lidarmap-cli truth: cannot write %s: %s\n", out.c_str(),
+                   s.error().c_str());
+      return 1;
+    }
+    std::printf("wrote %zu relations to %s\n", relations.size(), out.c_str());
   }
   return 0;
 }

@@ -24,7 +24,7 @@ for r in "${runs[@]}"; do
   name=$(basename "$world" .yaml)_$hz
   bag=$out/$name.bag
   [ -f "$bag" ] || "$cli" simulate --world "$world" --freq "$hz" --res "$res" --no-telegrams --out "$bag" > /dev/null
-  "$cli" truth --input "$bag" --relations "$out/$name.rel" > /dev/null
+  "$cli" truth --input "$bag" --relations "$out/$name.rel" --kinds consecutive > /dev/null
   result=$("$cli" map --input "$bag" ${LIDARMAP_MAP_OPTIONS:+--options "$LIDARMAP_MAP_OPTIONS"} --trajectory "$out/$name.traj" --map "$out/$name.yaml")
   s=$(python3 "$score" "$out/$name.traj" "$out/$name.rel" --json)
   python3 - "$name" "$hz" "$result" "$s" <<'PY'

@@ -32,8 +32,8 @@ for world in "${worlds[@]}"; do
     bag=$out/$name.bag
     [ -f "$bag" ] || "$cli" simulate --world "$world" --duration "$duration" --odom-slip "$slip" \
       --no-telegrams --out "$bag" > /dev/null
-    "$cli" truth --input "$bag" --relations "$out/$name.rel1" --step 1 > /dev/null
-    "$cli" truth --input "$bag" --relations "$out/$name.rel20" --step 20 > /dev/null
+    "$cli" truth --input "$bag" --relations "$out/$name.rel1" --step 1 --kinds consecutive > /dev/null
+    "$cli" truth --input "$bag" --relations "$out/$name.rel20" --step 20 --kinds consecutive > /dev/null
     "$cli" truth --input "$bag" --odometry --trajectory "$out/$name.wheel.txt" > /dev/null
     "$cli" map --input "$bag" --mapper odometry --trajectory "$out/$name.odo.txt" > /dev/null
     "$cli" map --input "$bag" --mapper rbpf --trajectory "$out/$name.rbpf.txt" \
