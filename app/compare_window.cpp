@@ -77,6 +77,35 @@ QTableWidgetItem* cell(const QString& text) {
   return it;
 }
 
+// The relation table: two rows (A, B) per kind and two for all kinds together.
+constexpr int kRelationRows = 2 * (static_cast<int>(slam::kRelationKindCount) + 1);
+
+QString relationKindTitle(std::size_t kind_index) {
+  if (kind_index == slam::kRelationKindCount) return QObject::tr("all");
+  return QString::fromLatin1(slam::relationKindName(slam::kAllRelationKinds[kind_index]));
+}
+
+QString relationKindTip(std::size_t kind_index, const slam::RelationOptions& o) {
+  if (kind_index == slam::kRelationKindCount) return QObject::tr("Every relation together");
+  switch (slam::kAllRelationKinds[kind_index]) {
+    case slam::RelationKind::kConsecutive:
+      return QObject::tr("Poses %1 s apart, one relation after the other: local tracking")
+          .arg(o.step, 0, 'g', 3);
+    case slam::RelationKind::kRandom:
+      return QObject::tr(
+                 "Pairs of scans drawn uniformly over the run (seed %1): drift over "
+                 "every separation")
+          .arg(o.seed);
+    case slam::RelationKind::kRevisit:
+      return QObject::tr(
+                 "Pairs of scans within %1 m of each other and more than %2 s apart, "
+                 "spread over the places the run comes back to: loop closure")
+          .arg(o.revisit_radius, 0, 'g', 3)
+          .arg(o.revisit_min_gap, 0, 'g', 3);
+  }
+  return {};
+}
+
 }  // namespace
 
 CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
@@ -188,7 +217,8 @@ CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
   cv->addWidget(chart_view_, 1);
 
   // Each one's error against the ground truth, per relation (at the relation's end).
-  QChart* errors = darkChart(tr("Error against the ground truth per relation"), Qt::AlignRight);
+  QChart* errors =
+      darkChart(tr("Error against the ground truth per consecutive relation"), Qt::AlignRight);
   error_time_axis_ = makeAxis(errors, Qt::AlignBottom, tr("time (s)"), kText);
   error_axis_ = makeAxis(errors, Qt::AlignLeft, tr("mm"), kText);
   for (int i = 0; i < 2; ++i) {
@@ -210,7 +240,38 @@ CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
   difference_label_->setObjectName(QStringLiteral("compareDifferenceSummary"));
   cv->addWidget(difference_label_);
 
-  table_ = new QTableWidget(0, 2, bottom);
+  // Right of the charts: the relation errors over the other figures.
+  auto* figures_box = new QWidget(bottom);
+  auto* fv = new QVBoxLayout(figures_box);
+  fv->setContentsMargins(0, 0, 0, 0);
+  fv->setSpacing(4);
+  relation_table_ = new QTableWidget(kRelationRows, 6, figures_box);
+  relation_table_->setObjectName(QStringLiteral("compareRelationErrors"));
+  relation_table_->setHorizontalHeaderLabels({tr("Relations"), tr("Run"), tr("Mean trans. (mm)"),
+                                              tr("Max trans. (mm)"), tr("Mean rot. (\u00b0)"),
+                                              tr("Matched")});
+  const QStringList header_tips = {
+      tr("Kuemmerle relations between ground-truth poses (Kuemmerle et al. 2009)"),
+      tr("Configuration A or B"),
+      tr("Mean translational error (mm)"),
+      tr("Largest translational error (mm)"),
+      tr("Mean rotational error (degrees)"),
+      tr("Relations whose both stamps found a pose, of those given")};
+  for (int c = 0; c < header_tips.size(); ++c)
+    relation_table_->horizontalHeaderItem(c)->setToolTip(header_tips[c]);
+  relation_table_->verticalHeader()->hide();
+  relation_table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  relation_table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  relation_table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+  relation_table_->horizontalHeader()->setSectionResizeMode(5, QHeaderView::ResizeToContents);
+  relation_table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  relation_table_->setWordWrap(false);
+  relation_table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  relation_table_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  fillRelationTable(session::CompareResult{});  // the rows' names before the first run
+  fv->addWidget(relation_table_);
+
+  table_ = new QTableWidget(0, 2, figures_box);
   table_->setObjectName(QStringLiteral("compareFigures"));
   table_->setHorizontalHeaderLabels({sideName(0), sideName(1)});
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
@@ -218,14 +279,18 @@ CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setWordWrap(false);
   table_->setMinimumWidth(440);
+  fv->addWidget(table_, 1);
   bottom->addWidget(chart_box);
-  bottom->addWidget(table_);
+  bottom->addWidget(figures_box);
   bottom->setStretchFactor(0, 1);
   bottom->setStretchFactor(1, 1);
   vsplit->addWidget(maps);
   vsplit->addWidget(bottom);
   vsplit->setStretchFactor(0, 1);
   vsplit->setStretchFactor(1, 1);
+  // The figures below need ~370 px (the relation table and every row of the other one); the
+  // maps get the rest of the default height.
+  vsplit->setSizes({290, 380});
   layout->addWidget(vsplit, 1);
 
   poll_ = new QTimer(this);
@@ -377,6 +442,7 @@ bool CompareWindow::run() {
     return false;
   }
   session::CompareOptions o;
+  o.relations = relation_options_;
   for (int i = 0; i < 2; ++i) {
     auto c = configuration(i);
     if (!c) {
@@ -398,6 +464,7 @@ bool CompareWindow::run() {
   rotation_series_->clear();
   for (QLineSeries* e : error_series_) e->clear();
   difference_label_->clear();
+  fillRelationTable(session::CompareResult{});
   table_->setRowCount(0);
   run_ = std::make_unique<session::CompareRun>(path.toStdString(), o);
   finished_ = false;
@@ -435,9 +502,16 @@ bool CompareWindow::saveResultsTo(const QString& directory) {
   }
   error_text_.clear();
   status_->setStyleSheet(QString());
+  QString relations;
+  if (result_->has_ground_truth) {
+    relations = QStringLiteral(", relations.txt");
+    for (slam::RelationKind k : slam::kAllRelationKinds) {
+      if (result_->relation_options.has(k))
+        relations += QStringLiteral(", relations.%1.txt").arg(slam::relationKindName(k));
+    }
+  }
   status_->setText(tr("Saved trajectory_a.txt, trajectory_b.txt%1 and difference.txt to %2.")
-                       .arg(result_->has_ground_truth ? tr(", relations.txt") : QString(),
-                            QDir::toNativeSeparators(directory)));
+                       .arg(relations, QDir::toNativeSeparators(directory)));
   return true;
 }
 
@@ -541,7 +615,7 @@ void CompareWindow::showResult(const session::CompareResult& r) {
     QVector<QPointF> pts;
     const auto& e = r.runs[static_cast<std::size_t>(i)].error;
     if (e) {
-      for (const auto& sample : e->samples) {
+      for (const auto& sample : e->of(slam::RelationKind::kConsecutive).samples) {
         pts.append(QPointF(sample.t2 - t0, sample.trans * 1000.0));
         max_error_mm = std::max(max_error_mm, sample.trans * 1000.0);
       }
@@ -552,9 +626,10 @@ void CompareWindow::showResult(const session::CompareResult& r) {
   }
   error_axis_->setRange(0.0, niceCeil(max_error_mm));
   error_chart_view_->chart()->setTitle(
-      r.has_ground_truth ? tr("Error against the ground truth per relation (%1 s apart)")
-                               .arg(r.relation_step, 0, 'g', 3)
-                         : tr("Error against the ground truth: the recording has none"));
+      r.has_ground_truth
+          ? tr("Error against the ground truth per consecutive relation (%1 s apart)")
+                .arg(r.relation_options.step, 0, 'g', 3)
+          : tr("Error against the ground truth: the recording has none"));
   translation_axis_->setRange(0.0, niceCeil(r.max_translation_difference * 1000.0));
   rotation_axis_->setRange(0.0, niceCeil(radToDeg(r.max_rotation_difference)));
   difference_label_->setText(tr("Difference over %1 scans: translation mean %2 mm, max %3 mm; "
@@ -564,6 +639,7 @@ void CompareWindow::showResult(const session::CompareResult& r) {
                                  .arg(r.max_translation_difference * 1000.0, 0, 'f', 1)
                                  .arg(radToDeg(r.mean_rotation_difference), 0, 'f', 2)
                                  .arg(radToDeg(r.max_rotation_difference), 0, 'f', 2));
+  fillRelationTable(r);
   fillTable(r);
 
   status_->setStyleSheet(QString());
@@ -576,13 +652,106 @@ void CompareWindow::showResult(const session::CompareResult& r) {
           : tr("Mapped %1 scans of %2 with both configurations.")
                 .arg(r.recording_scans)
                 .arg(QFileInfo(QString::fromStdString(r.recording)).fileName());
-  text +=
-      r.has_ground_truth
-          ? tr(" Errors against the ground truth: %1 relations %2 s apart (Kuemmerle et al. 2009).")
-                .arg(r.relations.size())
-                .arg(r.relation_step, 0, 'g', 3)
-          : tr(" The recording has no ground truth: no errors to show.");
+  if (!r.has_ground_truth) {
+    text += tr(" The recording has no ground truth: no errors to show.");
+  } else {
+    const slam::RelationOptions& ro = r.relation_options;
+    auto count = [&r](slam::RelationKind k) {
+      return static_cast<int>(slam::relationsOfKind(r.relations, k).size());
+    };
+    QStringList kinds;
+    if (ro.has(slam::RelationKind::kConsecutive))
+      kinds << tr("consecutive %1 (%2 s apart)")
+                   .arg(count(slam::RelationKind::kConsecutive))
+                   .arg(ro.step, 0, 'g', 3);
+    if (ro.has(slam::RelationKind::kRandom))
+      kinds << tr("random %1").arg(count(slam::RelationKind::kRandom));
+    if (ro.has(slam::RelationKind::kRevisit)) {
+      kinds << (r.revisit_stats.candidates == 0
+                    ? tr("revisit none (the run never comes back within %1 m after more than %2 s)")
+                          .arg(ro.revisit_radius, 0, 'g', 3)
+                          .arg(ro.revisit_min_gap, 0, 'g', 3)
+                    : tr("revisit %1 (at %2 places)")
+                          .arg(count(slam::RelationKind::kRevisit))
+                          .arg(r.revisit_stats.places));
+    }
+    text += tr(" Errors against the ground truth (Kuemmerle relations): %1.")
+                .arg(kinds.join(QStringLiteral(", ")));
+  }
   status_->setText(text);
+}
+
+void CompareWindow::fillRelationTable(const session::CompareResult& r) {
+  QTableWidget* t = relation_table_;
+  t->clearSpans();
+  const slam::RelationOptions& ro = r.has_ground_truth ? r.relation_options : relation_options_;
+  for (std::size_t k = 0; k <= slam::kRelationKindCount; ++k) {
+    const bool all = k == slam::kRelationKindCount;
+    const int row0 = relationRow(static_cast<int>(k), 0);
+    QTableWidgetItem* kind = cell(relationKindTitle(k));
+    kind->setToolTip(relationKindTip(k, ro));
+    if (all) {
+      QFont bold = kind->font();
+      bold.setBold(true);
+      kind->setFont(bold);
+    }
+    t->setItem(row0, 0, kind);
+    t->setSpan(row0, 0, 2, 1);
+    for (int side = 0; side < 2; ++side) {
+      const int row = row0 + side;
+      QTableWidgetItem* run = cell(sideName(side));
+      run->setForeground(side == 0 ? kSideA : kSideB);
+      t->setItem(row, 1, run);
+      // Either four figures or one text across the four columns.
+      QString note;
+      const auto& error = r.runs[static_cast<std::size_t>(side)].error;
+      const slam::RelationError* e = nullptr;
+      if (!r.has_ground_truth) {
+        note = r.recording.empty() ? QString() : tr("no ground truth");
+      } else if (!all && !ro.has(slam::kAllRelationKinds[k])) {
+        note = tr("not scored");
+      } else if (!error) {
+        note = tr("no relations");
+      } else {
+        e = all ? &error->all : &error->of(slam::kAllRelationKinds[k]);
+        if (e->total == 0) {
+          const bool revisit = !all && slam::kAllRelationKinds[k] == slam::RelationKind::kRevisit;
+          note = revisit && r.revisit_stats.candidates == 0 ? tr("none: no place revisited")
+                                                            : tr("no relations");
+          e = nullptr;
+        } else if (e->matched == 0) {
+          note = tr("none of %1 matched").arg(e->total);
+          e = nullptr;
+        }
+      }
+      if (e) {
+        auto number = [](double v, int decimals) {
+          QTableWidgetItem* it = cell(QString::number(v, 'f', decimals));
+          it->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+          return it;
+        };
+        t->setItem(row, 2, number(e->trans_mean * 1000.0, 1));
+        t->setItem(row, 3, number(e->trans_max * 1000.0, 1));
+        t->setItem(row, 4, number(e->rot_mean, 3));
+        QTableWidgetItem* n = cell(tr("%1 / %2").arg(e->matched).arg(e->total));
+        n->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+        t->setItem(row, 5, n);
+        t->item(row, 2)->setToolTip(tr("\u00b1 %1 mm (std)").arg(e->trans_std * 1000.0, 0, 'f', 1));
+        t->item(row, 4)->setToolTip(tr("\u00b1 %1\u00b0 (std), max %2\u00b0")
+                                        .arg(e->rot_std, 0, 'f', 3)
+                                        .arg(e->rot_max, 0, 'f', 3));
+      } else {
+        t->setItem(row, 2, cell(note));
+        for (int c = 3; c < 6; ++c) t->setItem(row, c, cell(QString()));
+        t->setSpan(row, 2, 1, 4);
+      }
+    }
+  }
+  // All rows in view, no scrolling: the table is as tall as its rows.
+  t->resizeRowsToContents();
+  int h = t->horizontalHeader()->height() + 2 * t->frameWidth();
+  for (int row = 0; row < t->rowCount(); ++row) h += t->rowHeight(row);
+  t->setFixedHeight(h);
 }
 
 void CompareWindow::fillTable(const session::CompareResult& r) {
@@ -596,37 +765,6 @@ void CompareWindow::fillTable(const session::CompareResult& r) {
     rows.push_back(row);
   };
   const auto& runs = r.runs;
-  // The ground-truth errors first: they are what a comparison is usually for.
-  auto err = [&](int i, auto fn) -> QString {
-    if (!r.has_ground_truth) return tr("no ground truth");
-    if (!runs[i].error || runs[i].error->matched == 0) return tr("no relation matched");
-    return fn(*runs[i].error);
-  };
-  add(tr("Translation error (mean \u00b1 std)"), [&](int i) {
-    return err(i, [](const slam::RelationError& e) {
-      return tr("%1 \u00b1 %2 mm")
-          .arg(e.trans_mean * 1000.0, 0, 'f', 1)
-          .arg(e.trans_std * 1000.0, 0, 'f', 1);
-    });
-  });
-  add(tr("Translation error (max)"), [&](int i) {
-    return err(i, [](const slam::RelationError& e) {
-      return tr("%1 mm").arg(e.trans_max * 1000.0, 0, 'f', 1);
-    });
-  });
-  add(tr("Rotation error (mean \u00b1 std)"), [&](int i) {
-    return err(i, [](const slam::RelationError& e) {
-      return tr("%1 \u00b1 %2\u00b0").arg(e.rot_mean, 0, 'f', 3).arg(e.rot_std, 0, 'f', 3);
-    });
-  });
-  add(tr("Rotation error (max)"), [&](int i) {
-    return err(
-        i, [](const slam::RelationError& e) { return tr("%1\u00b0").arg(e.rot_max, 0, 'f', 3); });
-  });
-  add(tr("Relations matched"), [&](int i) {
-    return err(
-        i, [](const slam::RelationError& e) { return tr("%1 of %2").arg(e.matched).arg(e.total); });
-  });
   add(tr("Scans"), [&](int i) { return QString::number(runs[i].scans); });
   add(tr("Scans per second"),
       [&](int i) { return QString::number(runs[i].scans_per_second, 'f', 0); });

@@ -32,9 +32,10 @@ namespace lidarmap::app {
 
 // Tools > Compare Mappers: maps one recording with two configurations (a mapper and its options
 // each) side by side, on two threads of a session::CompareRun, then shows both final maps with
-// their trajectories, the trajectories' difference over time (both aligned at their first pose)
-// and a table of figures: scans per second, map size and, when the recording has ground truth
-// (simulator recordings), each one's Kuemmerle relation error.
+// their trajectories, the trajectories' difference over time (both aligned at their first pose),
+// a table of each one's Kuemmerle relation error of each kind (consecutive, random, revisit, all)
+// when the recording has ground truth (simulator recordings), and a table of figures: scans per
+// second, map size, ...
 //
 // A top-level window of its own (parented to the main window, so it closes with it). The
 // mapping never runs on the GUI thread: progress is polled, the result arrives queued.
@@ -52,6 +53,9 @@ class CompareWindow : public QWidget {
   void setConfiguration(int side, session::ComparedMapper kind, const QString& options_path = {},
                         double resolution = 0.05, bool use_odometry = false);
   session::ComparedMapper mapperKind(int side) const;
+  // The relations the next run scores against (defaults: slam::RelationOptions').
+  void setRelationOptions(const slam::RelationOptions& options) { relation_options_ = options; }
+  const slam::RelationOptions& relationOptions() const { return relation_options_; }
 
   bool running() const { return static_cast<bool>(run_) && !finished_; }
   // The last finished comparison (null before one or after a failure).
@@ -64,11 +68,18 @@ class CompareWindow : public QWidget {
   QtCharts::QChartView* differenceChart() const { return chart_view_; }
   QtCharts::QLineSeries* translationSeries() const { return translation_series_; }
   QtCharts::QLineSeries* rotationSeries() const { return rotation_series_; }
-  // Side's translational error per relation (mm against the time of the relation's end).
+  // Side's translational error per consecutive relation (mm against the time of the relation's
+  // end).
   QtCharts::QChartView* errorChart() const { return error_chart_view_; }
   QtCharts::QLineSeries* errorSeries(int side) const {
     return error_series_[static_cast<std::size_t>(side)];
   }
+  // The relation errors: rows consecutive A, consecutive B, random A, ..., all A, all B
+  // (relationRow: kind_index a RelationKind's value, kRelationKindCount for all); columns kind,
+  // run, mean and max translational error (mm), mean rotational error (deg), relations matched of
+  // those given.
+  QTableWidget* relationTable() const { return relation_table_; }
+  static int relationRow(int kind_index, int side) { return kind_index * 2 + side; }
   QTableWidget* figuresTable() const { return table_; }
   QProgressBar* progressBar(int side) const { return bars_[static_cast<std::size_t>(side)]; }
 
@@ -106,6 +117,7 @@ class CompareWindow : public QWidget {
   void pollProgress();
   void onRunFinished();
   void showResult(const session::CompareResult& r);
+  void fillRelationTable(const session::CompareResult& r);
   void fillTable(const session::CompareResult& r);
   void showError(const QString& text);
   void setRunning(bool on);
@@ -129,8 +141,10 @@ class CompareWindow : public QWidget {
   QtCharts::QValueAxis* error_time_axis_ = nullptr;
   QtCharts::QValueAxis* error_axis_ = nullptr;
   QLabel* difference_label_ = nullptr;
+  QTableWidget* relation_table_ = nullptr;
   QTableWidget* table_ = nullptr;
   QTimer* poll_ = nullptr;
+  slam::RelationOptions relation_options_;
 
   std::unique_ptr<session::CompareRun> run_;
   bool finished_ = true;

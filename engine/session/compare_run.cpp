@@ -218,7 +218,8 @@ Status validate(const CompareOptions& options) {
     if (s && c.kind == ComparedMapper::kRbpf) s = slam::validate(c.rbpf);
     if (!s) return Status::failure(side + ": " + s.error());
   }
-  if (!(options.relation_step > 0)) return Status::failure("relation_step must be > 0 s");
+  if (Status s = slam::validate(options.relations); !s)
+    return Status::failure("relations: " + s.error());
   if (!(options.relation_tol >= 0)) return Status::failure("relation_tol must be >= 0 s");
   return Status::success();
 }
@@ -250,7 +251,7 @@ Result<CompareResult> compareMappers(const io::Recording& rec, const CompareOpti
   CompareResult out;
   out.recording = rec.path;
   out.recording_scans = rec.scans.size();
-  out.relation_step = options.relation_step;
+  out.relation_options = options.relations;
   out.runs[0] = std::move(outcomes[0].result);
   out.runs[1] = std::move(outcomes[1].result);
   out.cancelled = out.runs[0].scans < rec.scans.size() || out.runs[1].scans < rec.scans.size();
@@ -284,10 +285,10 @@ Result<CompareResult> compareMappers(const io::Recording& rec, const CompareOpti
   }
   out.has_ground_truth = out.ground_truth.size() >= 2;
   if (out.has_ground_truth) {
-    out.relations = slam::makeConsecutiveRelations(out.ground_truth, options.relation_step);
+    out.relations = slam::makeRelations(out.ground_truth, options.relations, &out.revisit_stats);
     if (!out.relations.empty()) {
       for (auto& r : out.runs)
-        r.error = slam::scoreRelations(r.trajectory, out.relations, options.relation_tol);
+        r.error = slam::scoreRelationsByKind(r.trajectory, out.relations, options.relation_tol);
     }
   }
   return out;
@@ -378,14 +379,7 @@ Status saveTrajectory(const std::vector<slam::TimedPose>& trajectory, const std:
 }
 
 Status saveRelations(const std::vector<slam::PoseRelation>& relations, const std::string& path) {
-  std::string text;
-  char buf[160];
-  for (const auto& r : relations) {
-    std::snprintf(buf, sizeof buf, "%.9f %.9f %.6f %.6f 0 0 0 %.6f\n", r.t1, r.t2, r.delta.x,
-                  r.delta.y, r.delta.theta);
-    text += buf;
-  }
-  return writeLines(path, text);
+  return writeLines(path, slam::formatRelations(relations, 9));
 }
 
 Status saveCompareResult(const CompareResult& result, const std::string& directory) {
@@ -395,8 +389,15 @@ Status saveCompareResult(const CompareResult& result, const std::string& directo
   if (ec) return Status::failure("cannot create " + directory + ": " + ec.message());
   Status s = saveTrajectory(result.runs[0].trajectory, (dir / "trajectory_a.txt").string());
   if (s) s = saveTrajectory(result.runs[1].trajectory, (dir / "trajectory_b.txt").string());
-  if (s && result.has_ground_truth)
-    s = saveRelations(result.relations, (dir / "relations.txt").string());
+  if (s && result.has_ground_truth) {
+    const std::string all = (dir / "relations.txt").string();
+    s = saveRelations(result.relations, all);
+    for (slam::RelationKind k : slam::kAllRelationKinds) {
+      if (s && result.relation_options.has(k))
+        s = saveRelations(slam::relationsOfKind(result.relations, k),
+                          slam::relationPathForKind(all, k));
+    }
+  }
   if (s) {
     std::string text;
     text.reserve(result.difference.size() * 32);

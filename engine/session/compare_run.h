@@ -56,8 +56,9 @@ struct MapperRunResult {
   double seconds = 0.0;                     // wall time of the mapping (its own thread)
   double scans_per_second = 0.0;
   std::string stats;  // the mapper's own counters, "map_updates=.. poor_matches=.." style
-  // Against the recording's ground truth (Kuemmerle relations), when it has one.
-  std::optional<slam::RelationError> error;
+  // Against the recording's ground truth (Kuemmerle relations of each kind and all together),
+  // when it has one.
+  std::optional<slam::RelationScores> error;
 };
 
 // The two trajectories' difference at one scan, after moving each so that its first pose is the
@@ -78,14 +79,18 @@ struct CompareResult {
   double mean_rotation_difference = 0.0, max_rotation_difference = 0.0;        // rad
   bool has_ground_truth = false;
   std::vector<slam::TimedPose> ground_truth;  // per scan that has one
-  std::vector<slam::PoseRelation> relations;  // from the ground truth, relation_step apart
-  double relation_step = 1.0;                 // s, CompareOptions::relation_step
+  // From the ground truth, every kind CompareOptions::relations asks for (consecutive, random,
+  // revisit, in that order), and what the revisit search found (no candidates: the run never
+  // comes back to a place, which is not an error).
+  std::vector<slam::PoseRelation> relations;
+  slam::RelationOptions relation_options;
+  slam::RevisitStats revisit_stats;
 };
 
 struct CompareOptions {
   std::array<MapperConfig, 2> configs;
-  double relation_step = 1.0;  // s between the ground-truth poses of a relation
-  double relation_tol = 0.1;   // s, as slam_score.py's --tol
+  slam::RelationOptions relations;  // which relations to score against, with ground truth
+  double relation_tol = 0.1;        // s, as slam_score.py's --tol
   // Called from the mapping threads (both, concurrently: it must be thread-safe) after every
   // progress_every scans and at a run's end, with the run's index (0, 1), the scans it processed
   // and the recording's scans. Returning false cancels both runs.
@@ -155,9 +160,10 @@ Status saveTrajectory(const std::vector<slam::TimedPose>& trajectory, const std:
 // Writes relations as "t1 t2 x y z roll pitch yaw" lines (slam_score.py's RELATIONS).
 Status saveRelations(const std::vector<slam::PoseRelation>& relations, const std::string& path);
 // Writes a comparison into `directory` (created if missing): trajectory_a.txt, trajectory_b.txt,
-// relations.txt (with ground truth; `slam_score.py trajectory_a.txt relations.txt` scores A as
-// the window does) and difference.txt ("t translation_m rotation_rad" per scan, t from the first
-// scan). Each file is written to a temporary name and renamed.
+// with ground truth relations.txt (all kinds) and relations.KIND.txt for each kind scored
+// (`slam_score.py trajectory_a.txt relations.revisit.txt` scores A as the window does), and
+// difference.txt ("t translation_m rotation_rad" per scan, t from the first scan). Each file is
+// written to a temporary name and renamed.
 Status saveCompareResult(const CompareResult& result, const std::string& directory);
 
 }  // namespace lidarmap::session

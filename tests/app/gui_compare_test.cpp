@@ -2,8 +2,9 @@
 // odometry) is opened in the window, then compared with Hector against laser odometry. Both maps
 // must show with their trajectories, the difference chart must hold a point per scan, and the
 // ground-truth errors in the table must be the engine's figures (session::compareMappers run
-// here on the same file). Also: Cancel stops a run, an unreadable recording is a clear error,
-// and a recording without ground truth says so.
+// here on the same file), for each kind of relation (consecutive, random, revisit) and all of
+// them. Also: the revisits of a run that comes back, Cancel stops a run, an unreadable recording
+// is a clear error, and a recording without ground truth says so.
 
 #include <QAction>
 #include <QApplication>
@@ -59,6 +60,26 @@ QString figure(QTableWidget* t, const QString& name, int col) {
 
 // The leading number of a table text ("12.3 ± 4.5 mm" -> 12.3).
 double leadingNumber(const QString& s) { return s.section(QLatin1Char(' '), 0, 0).toDouble(); }
+
+// The relation table's text for a kind (0..2: RelationKind, 3: all), a side and a column (2 mean
+// trans. mm, 3 max trans. mm, 4 mean rot. deg, 5 matched).
+QString relationFigure(CompareWindow* c, std::size_t kind, int side, int col) {
+  const QTableWidgetItem* it =
+      c->relationTable()->item(CompareWindow::relationRow(static_cast<int>(kind), side), col);
+  return it ? it->text() : QString();
+}
+
+// The window's relation table shows the engine's figures of `e` for `kind` and `side`.
+void checkRelationRow(CompareWindow* c, std::size_t kind, int side,
+                      const lidarmap::slam::RelationError& e) {
+  QCOMPARE(relationFigure(c, kind, side, 5), QStringLiteral("%1 / %2").arg(e.matched).arg(e.total));
+  const double mean_mm = relationFigure(c, kind, side, 2).toDouble();
+  QVERIFY2(std::abs(mean_mm - e.trans_mean * 1000.0) <= 0.05 + 1e-9,
+           qPrintable(relationFigure(c, kind, side, 2)));
+  QVERIFY(std::abs(relationFigure(c, kind, side, 3).toDouble() - e.trans_max * 1000.0) <=
+          0.05 + 1e-9);
+  QVERIFY(std::abs(relationFigure(c, kind, side, 4).toDouble() - e.rot_mean) <= 0.0005 + 1e-9);
+}
 
 CompareWindow* openCompareWindow(MainWindow& w) {
   auto* action = w.findChild<QAction*>(QStringLiteral("compareMappersAction"));
@@ -143,32 +164,44 @@ class GuiCompareTest : public QObject {
     auto engine = lidarmap::session::compareMappers(*rec, eo);
     QVERIFY(engine);
     QVERIFY(engine->has_ground_truth);
-    QCOMPARE(engine->relations.size(), std::size_t(20));
+    using lidarmap::slam::RelationKind;
+    // 20 s: 20 consecutive relations, 20 random pairs, no revisit (nothing 30 s apart).
+    QCOMPARE(lidarmap::slam::relationsOfKind(engine->relations, RelationKind::kConsecutive).size(),
+             std::size_t(20));
+    QCOMPARE(engine->relations.size(), std::size_t(40));
     QTableWidget* t = c->figuresTable();
     for (int i = 0; i < 2; ++i) {
       const auto& e = *engine->runs[static_cast<std::size_t>(i)].error;
       const auto& g = *r->runs[static_cast<std::size_t>(i)].error;
-      QCOMPARE(g.matched, e.matched);
-      QCOMPARE(g.trans_mean, e.trans_mean);
-      QCOMPARE(g.rot_max, e.rot_max);
-      QCOMPARE(figure(t, QStringLiteral("Relations matched"), i), QStringLiteral("20 of 20"));
-      const QString tr = figure(t, QStringLiteral("Translation error (mean \u00b1 std)"), i);
-      QVERIFY2(std::abs(leadingNumber(tr) - e.trans_mean * 1000.0) <= 0.05 + 1e-9, qPrintable(tr));
-      const QString rm = figure(t, QStringLiteral("Rotation error (max)"), i);
-      QVERIFY2(std::abs(rm.chopped(1).toDouble() - e.rot_max) <= 0.0005 + 1e-9, qPrintable(rm));
+      QCOMPARE(g.all.matched, e.all.matched);
+      QCOMPARE(g.all.trans_mean, e.all.trans_mean);
+      QCOMPARE(g.of(RelationKind::kRevisit).total, std::size_t(0));
+      for (std::size_t k = 0; k < 2; ++k) {
+        QCOMPARE(g.by_kind[k].trans_mean, e.by_kind[k].trans_mean);
+        QCOMPARE(g.by_kind[k].rot_max, e.by_kind[k].rot_max);
+        checkRelationRow(c, k, i, e.by_kind[k]);
+      }
+      checkRelationRow(c, 3, i, e.all);
+      QCOMPARE(relationFigure(c, 0, i, 5), QStringLiteral("20 / 20"));
+      QCOMPARE(relationFigure(c, 3, i, 5), QStringLiteral("40 / 40"));
+      QCOMPARE(relationFigure(c, 2, i, 2), QStringLiteral("none: no place revisited"));
       QVERIFY(leadingNumber(figure(t, QStringLiteral("Scans per second"), i)) > 0);
       QVERIFY(figure(t, QStringLiteral("Map size"), i).contains(QStringLiteral("cells")));
       qInfo(
           "%s: %zu scans, %.0f scans/s, relation error %.1f mm / %.3f deg (max %.1f mm / %.3f deg)",
           r->runs[static_cast<std::size_t>(i)].label.c_str(),
           r->runs[static_cast<std::size_t>(i)].scans,
-          r->runs[static_cast<std::size_t>(i)].scans_per_second, g.trans_mean * 1000, g.rot_mean,
-          g.trans_max * 1000, g.rot_max);
+          r->runs[static_cast<std::size_t>(i)].scans_per_second,
+          g.of(RelationKind::kConsecutive).trans_mean * 1000,
+          g.of(RelationKind::kConsecutive).rot_mean,
+          g.of(RelationKind::kConsecutive).trans_max * 1000,
+          g.of(RelationKind::kConsecutive).rot_max);
     }
     QCOMPARE(r->max_translation_difference, engine->max_translation_difference);
-    // The error chart: a point per relation and side, each the engine's relation error.
+    // The error chart: a point per consecutive relation and side, each the engine's error.
     for (int i = 0; i < 2; ++i) {
-      const auto& e = *engine->runs[static_cast<std::size_t>(i)].error;
+      const auto& e =
+          engine->runs[static_cast<std::size_t>(i)].error->of(RelationKind::kConsecutive);
       QtCharts::QLineSeries* s = c->errorSeries(i);
       QCOMPARE(s->count(), 20);
       for (int k = 0; k < 20; ++k) {
@@ -178,6 +211,7 @@ class GuiCompareTest : public QObject {
     qInfo("difference A-B: mean %.1f mm, max %.1f mm", r->mean_translation_difference * 1000,
           r->max_translation_difference * 1000);
     QVERIFY(c->statusText().contains(QStringLiteral("ground truth")));
+    QVERIFY2(c->statusText().contains(QStringLiteral("revisit none")), qPrintable(c->statusText()));
 
     QTest::qWait(300);
     QVERIFY(c->grab().save(
@@ -188,14 +222,63 @@ class GuiCompareTest : public QObject {
     QVERIFY(save && save->isEnabled());
     const QString out = dir_.filePath(QStringLiteral("compare-out"));
     QVERIFY2(c->saveResultsTo(out), qPrintable(c->errorText()));
-    for (const char* name :
-         {"trajectory_a.txt", "trajectory_b.txt", "relations.txt", "difference.txt"}) {
+    for (const auto& [name, lines] :
+         std::vector<std::pair<const char*, int>>{{"trajectory_a.txt", 1001},
+                                                  {"trajectory_b.txt", 1001},
+                                                  {"relations.txt", 40},
+                                                  {"relations.consecutive.txt", 20},
+                                                  {"relations.random.txt", 20},
+                                                  {"relations.revisit.txt", 0},
+                                                  {"difference.txt", 1001}}) {
       QFile f(QDir(out).filePath(QString::fromLatin1(name)));
       QVERIFY2(f.open(QIODevice::ReadOnly), name);
-      const int lines = f.readAll().count('\n');
-      QCOMPARE(lines, std::string(name) == "relations.txt" ? 20 : 1001);
+      QCOMPARE(static_cast<int>(f.readAll().count('\n')), lines);
     }
     QVERIFY(c->statusText().startsWith(QStringLiteral("Saved")));
+  }
+
+  // 60 s of the lab tour come back to the south lane (first passed at ~15 s) after ~55 s: the
+  // revisit rows show the engine's figures, and the status says how many and where.
+  void revisitsOfARunThatComesBack() {
+    const QString bag = dir_.filePath(QStringLiteral("lab60.bag"));
+    QVERIFY(writeLabBag(bag, 60.0));
+    CompareWindow c;
+    c.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&c));
+    c.setRecordingPath(bag);
+    c.setConfiguration(0, ComparedMapper::kHector);
+    c.setConfiguration(1, ComparedMapper::kOdometry);
+    QSignalSpy done(&c, &CompareWindow::finished);
+    QVERIFY(c.run());
+    QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 90000);
+    QVERIFY(c.result());
+    lidarmap::session::CompareOptions eo;
+    eo.configs[0].kind = ComparedMapper::kHector;
+    eo.configs[1].kind = ComparedMapper::kOdometry;
+    auto rec = lidarmap::io::openRecording(bag.toStdString());
+    QVERIFY(rec);
+    auto engine = lidarmap::session::compareMappers(*rec, eo);
+    QVERIFY(engine);
+    using lidarmap::slam::RelationKind;
+    const std::size_t revisits =
+        lidarmap::slam::relationsOfKind(engine->relations, RelationKind::kRevisit).size();
+    QVERIFY(revisits > 0);
+    QVERIFY(revisits <= 60);
+    for (int i = 0; i < 2; ++i) {
+      const auto& e = *engine->runs[static_cast<std::size_t>(i)].error;
+      for (std::size_t k = 0; k < 3; ++k) checkRelationRow(&c, k, i, e.by_kind[k]);
+      checkRelationRow(&c, 3, i, e.all);
+    }
+    // Laser odometry drifts: it misses the revisited places by more than over 1 s.
+    const auto& odo = *engine->runs[1].error;
+    QVERIFY(odo.of(RelationKind::kRevisit).trans_mean >
+            odo.of(RelationKind::kConsecutive).trans_mean);
+    const QString places =
+        QStringLiteral("revisit %1 (at %2 places)").arg(revisits).arg(engine->revisit_stats.places);
+    QVERIFY2(c.statusText().contains(places), qPrintable(c.statusText()));
+    QTest::qWait(300);
+    QVERIFY(c.grab().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("compare_relations_60s.png"))));
   }
 
   void cancelStopsARun() {
@@ -266,8 +349,10 @@ class GuiCompareTest : public QObject {
     QVERIFY(!c.result()->has_ground_truth);
     QCOMPARE(c.mapView(0)->map()->resolution, 0.05);
     QCOMPARE(c.mapView(1)->map()->resolution, 0.1);
-    QCOMPARE(figure(c.figuresTable(), QStringLiteral("Translation error (max)"), 0),
-             QStringLiteral("no ground truth"));
+    for (std::size_t k = 0; k < 4; ++k) {
+      for (int i = 0; i < 2; ++i)
+        QCOMPARE(relationFigure(&c, k, i, 2), QStringLiteral("no ground truth"));
+    }
     QVERIFY(c.statusText().contains(QStringLiteral("no ground truth")));
     QCOMPARE(c.translationSeries()->count(), 201);
     QCOMPARE(c.errorSeries(0)->count(), 0);

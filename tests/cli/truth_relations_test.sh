@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# lidarmap-cli truth --relations on a simulated lab run of 70 s (it comes back to the south lane
-# after ~50 s): the files of each kind and of all of them, '--kinds consecutive' as the relations
-# of earlier versions, random pairs per seed, revisits within the radius and the gap.
+# lidarmap-cli truth --relations and compare on a simulated lab run of 70 s (it comes back to the
+# south lane after ~50 s): the files of each kind and of all of them, '--kinds consecutive' as the
+# relations of earlier versions, random pairs per seed, revisits within the radius and the gap,
+# and compare's figures as slam_score.py computes them from the files.
 # usage: truth_relations_test.sh LIDARMAP_CLI SLAM_SCORE_PY   (exit 77: skipped, no python3)
 set -euo pipefail
 cli=$1
@@ -78,4 +79,23 @@ rc=$?
 set -e
 [ $rc = 2 ] && grep -q "unknown relation kind 'loop'" err.txt || fail "--kinds loop: rc $rc"
 
+# compare: each kind's figure is slam_score.py's on the file it writes.
+"$cli" compare --input lab.bag --out cmp > out.txt
+grep "vs ground truth" out.txt
+result=$(grep '^RESULT ' out.txt)
+for side in a b; do
+  for kind in consecutive random revisit all; do
+    key=${side}_${kind}_trans_mean_m
+    [ $kind = consecutive ] && key=${side}_trans_mean_m
+    file=cmp/relations.$kind.txt
+    [ $kind = all ] && file=cmp/relations.txt
+    got=$(echo "$result" | tr ' ' '\n' | sed -n "s/^$key=//p")
+    want=$(python3 "$score" "cmp/trajectory_$side.txt" "$file" --json |
+      python3 -c 'import json, sys; print("%.6f" % json.load(sys.stdin)["trans_abs_m"]["mean"])')
+    python3 -c "import sys; sys.exit(abs($got - $want) > 2e-6)" ||
+      fail "$key=$got, slam_score.py $want"
+    echo "$key=$got slam_score.py $want"
+  done
+done
+grep -q "^  vs ground truth, revisit: 70/70 relations" out.txt || fail "compare's revisit line"
 echo PASS

@@ -8,13 +8,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <regex>
 #include <string>
 #include <thread>
 
 #include "io/recording_io.h"
 #include "slam/relation_error.h"
 #include "testing/sim_recording.h"
+#include "testing/slam_score.h"
 #include "testing/temp_dir.h"
 #include "testing/test_data.h"
 
@@ -53,7 +53,7 @@ TEST(CompareRun, IdenticalConfigurationsGiveNoDifference) {
   EXPECT_GT(r->runs[0].map->known_cells, 1000u);
   ASSERT_TRUE(r->has_ground_truth);
   ASSERT_TRUE(r->runs[0].error && r->runs[1].error);
-  EXPECT_EQ(r->runs[0].error->trans_mean, r->runs[1].error->trans_mean);
+  EXPECT_EQ(r->runs[0].error->all.trans_mean, r->runs[1].error->all.trans_mean);
 }
 
 // The particle filter runs its own worker threads inside each run: still the same result.
@@ -81,99 +81,70 @@ TEST(CompareRun, HectorAndLaserOdometryDiffer) {
   EXPECT_GT(r->mean_translation_difference, 0.0);
   EXPECT_LT(r->max_translation_difference, 1.0);  // both follow the robot through the lab
   EXPECT_NEAR(r->difference.back().stamp, lab().duration(), 1e-9);
-  // Both scored against the ground truth on every relation (8 s: 8 relations 1 s apart).
+  // Both scored against the ground truth on every relation (8 s: 8 relations 1 s apart, as many
+  // random pairs, no revisit: nothing is 30 s apart).
   ASSERT_TRUE(r->has_ground_truth);
-  EXPECT_EQ(r->relations.size(), 8u);
+  using slam::RelationKind;
+  EXPECT_EQ(slam::relationsOfKind(r->relations, RelationKind::kConsecutive).size(), 8u);
+  EXPECT_EQ(slam::relationsOfKind(r->relations, RelationKind::kRandom).size(), 8u);
+  EXPECT_EQ(slam::relationsOfKind(r->relations, RelationKind::kRevisit).size(), 0u);
+  EXPECT_EQ(r->relations.size(), 16u);
+  EXPECT_EQ(r->revisit_stats.candidates, 0u);
   for (const auto& run : r->runs) {
     ASSERT_TRUE(run.error);
-    EXPECT_EQ(run.error->matched, r->relations.size());
-    EXPECT_GT(run.error->trans_mean, 0.0);
-    EXPECT_LT(run.error->trans_mean, 0.1);
-    EXPECT_GE(run.error->trans_max, run.error->trans_mean);
+    EXPECT_EQ(run.error->all.matched, r->relations.size());
+    const slam::RelationError& e = run.error->of(RelationKind::kConsecutive);
+    EXPECT_EQ(e.matched, 8u);
+    EXPECT_GT(e.trans_mean, 0.0);
+    EXPECT_LT(e.trans_mean, 0.1);
+    EXPECT_GE(e.trans_max, e.trans_mean);
+    EXPECT_EQ(run.error->of(RelationKind::kRandom).matched, 8u);
+    EXPECT_EQ(run.error->of(RelationKind::kRevisit).total, 0u);
     EXPECT_FALSE(run.stats.empty());
     EXPECT_GT(run.scans_per_second, 0.0);
     ASSERT_TRUE(run.map);
     EXPECT_GT(run.map->occupied_cells, 100u);
   }
-  EXPECT_NE(r->runs[0].error->trans_mean, r->runs[1].error->trans_mean);
+  EXPECT_NE(r->runs[0].error->all.trans_mean, r->runs[1].error->all.trans_mean);
 }
 
-// What slam_score.py says about the files.
-struct PyScore {
-  std::size_t matched = 0;
-  double trans_mean = 0, trans_max = 0, rot_mean = 0, rot_max = 0;
-  std::vector<std::array<double, 4>> per_relation;  // t1 t2 trans_m rot_deg
-};
-
-std::optional<double> jsonNumber(const std::string& json, const std::string& pattern) {
-  std::smatch m;
-  if (!std::regex_search(json, m, std::regex(pattern + "([-0-9.eE+]+)"))) return std::nullopt;
-  return std::stod(m[1]);
-}
-
-// nullopt when python3 or the script is missing.
-std::optional<PyScore> pythonScore(const std::string& traj, const std::string& rel,
-                                   const std::string& per_relation) {
-  const std::string script = testing::sharedPath("tools/slam_score.py");
-  if (std::FILE* f = std::fopen(script.c_str(), "r")) {
-    std::fclose(f);
-  } else {
-    return std::nullopt;
-  }
-  const std::string cmd = "python3 " + script + " " + traj + " " + rel + " --json --per-relation " +
-                          per_relation + " 2>&1";
-  std::FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return std::nullopt;
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  if (pclose(p) != 0) return std::nullopt;
-  PyScore s;
-  const auto matched = jsonNumber(out, "\"matched\": ");
-  const auto tm = jsonNumber(out, "\"trans_abs_m\": \\{\"mean\": ");
-  const auto tx = jsonNumber(out, "\"trans_max_m\": ");
-  const auto rm = jsonNumber(out, "\"rot_abs_deg\": \\{\"mean\": ");
-  const auto rx = jsonNumber(out, "\"rot_max_deg\": ");
-  if (!matched || !tm || !tx || !rm || !rx) return std::nullopt;
-  s.matched = static_cast<std::size_t>(*matched);
-  s.trans_mean = *tm, s.trans_max = *tx, s.rot_mean = *rm, s.rot_max = *rx;
-  std::FILE* f = std::fopen(per_relation.c_str(), "r");
-  if (!f) return std::nullopt;
-  std::array<double, 4> v{};
-  while (std::fscanf(f, "%lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3]) == 4)
-    s.per_relation.push_back(v);
-  std::fclose(f);
-  return s;
-}
-
+// Each kind's file and the one with all of them, as Save Results writes them, scored by
+// slam_score.py: the window's figures. The revisits' gap is 2 s so that 8 s of the lab have some.
 TEST(CompareRun, RelationErrorMatchesSlamScorePy) {
-  auto r = compareMappers(lab(), twoConfigs(ComparedMapper::kHector, ComparedMapper::kOdometry));
+  if (!testing::slamScoreAvailable()) GTEST_SKIP() << "python3 or slam_score.py not available";
+  CompareOptions o = twoConfigs(ComparedMapper::kHector, ComparedMapper::kOdometry);
+  o.relations.revisit_min_gap = 2.0;
+  auto r = compareMappers(lab(), o);
   ASSERT_TRUE(r) << r.error();
+  for (slam::RelationKind k : slam::kAllRelationKinds)
+    ASSERT_GT(slam::relationsOfKind(r->relations, k).size(), 0u) << slam::relationKindName(k);
   testing::TempDir dir;
-  ASSERT_TRUE(saveRelations(r->relations, dir.file("rel.txt")));
-  int scored = 0;
+  ASSERT_TRUE(saveCompareResult(*r, dir.path()));
   for (int i = 0; i < 2; ++i) {
-    const std::string traj = dir.file("traj" + std::to_string(i) + ".txt");
-    ASSERT_TRUE(saveTrajectory(r->runs[i].trajectory, traj));
-    const auto py =
-        pythonScore(traj, dir.file("rel.txt"), dir.file("per" + std::to_string(i) + ".txt"));
-    if (!py) continue;
-    ++scored;
-    const slam::RelationError& e = *r->runs[i].error;
-    EXPECT_EQ(py->matched, e.matched);
-    // The files round poses to 1e-6 m / rad (5.7e-5 deg).
-    EXPECT_NEAR(py->trans_mean, e.trans_mean, 1e-5) << "run " << i;
-    EXPECT_NEAR(py->trans_max, e.trans_max, 1e-5) << "run " << i;
-    EXPECT_NEAR(py->rot_mean, e.rot_mean, 1e-3) << "run " << i;
-    EXPECT_NEAR(py->rot_max, e.rot_max, 1e-3) << "run " << i;
-    ASSERT_EQ(py->per_relation.size(), e.samples.size());
-    for (std::size_t k = 0; k < e.samples.size(); ++k) {
-      EXPECT_NEAR(py->per_relation[k][0], e.samples[k].t1, 1e-6);
-      EXPECT_NEAR(py->per_relation[k][2], e.samples[k].trans, 1e-5) << "relation " << k;
-      EXPECT_NEAR(py->per_relation[k][3], e.samples[k].rot, 1e-3) << "relation " << k;
+    const std::string traj = dir.file(i == 0 ? "trajectory_a.txt" : "trajectory_b.txt");
+    for (std::size_t k = 0; k <= slam::kRelationKindCount; ++k) {
+      const bool all = k == slam::kRelationKindCount;
+      const std::string rel =
+          all ? dir.file("relations.txt")
+              : slam::relationPathForKind(dir.file("relations.txt"), slam::kAllRelationKinds[k]);
+      const slam::RelationError& e = all ? r->runs[i].error->all : r->runs[i].error->by_kind[k];
+      const auto py = testing::pythonScore(traj, rel, dir.file("per.txt"));
+      ASSERT_TRUE(py) << rel;
+      EXPECT_EQ(py->total, e.total) << rel;
+      EXPECT_EQ(py->matched, e.matched) << rel;
+      // The files round poses to 1e-6 m / rad (5.7e-5 deg).
+      EXPECT_NEAR(py->trans_mean, e.trans_mean, 1e-5) << "run " << i << " " << rel;
+      EXPECT_NEAR(py->trans_max, e.trans_max, 1e-5) << "run " << i << " " << rel;
+      EXPECT_NEAR(py->rot_mean, e.rot_mean, 1e-3) << "run " << i << " " << rel;
+      EXPECT_NEAR(py->rot_max, e.rot_max, 1e-3) << "run " << i << " " << rel;
+      ASSERT_EQ(py->per_relation.size(), e.samples.size());
+      for (std::size_t j = 0; j < e.samples.size(); ++j) {
+        EXPECT_NEAR(py->per_relation[j][0], e.samples[j].t1, 1e-6);
+        EXPECT_NEAR(py->per_relation[j][2], e.samples[j].trans, 1e-5) << "relation " << j;
+        EXPECT_NEAR(py->per_relation[j][3], e.samples[j].rot, 1e-3) << "relation " << j;
+      }
     }
   }
-  if (scored == 0) GTEST_SKIP() << "python3 or ../shared/tools/slam_score.py not available";
 }
 
 // From first principles: an estimate whose positions are the truth's scaled by (1 + s) about the
@@ -262,7 +233,8 @@ TEST(CompareRun, BackgroundRunOnABagMatchesTheBlockingOne) {
   ASSERT_EQ(bg.difference.size(), direct->difference.size());
   EXPECT_EQ(bg.max_translation_difference, direct->max_translation_difference);
   ASSERT_TRUE(bg.runs[0].error && direct->runs[0].error);
-  EXPECT_EQ(bg.runs[0].error->trans_mean, direct->runs[0].error->trans_mean);
+  EXPECT_EQ(bg.runs[0].error->all.trans_mean, direct->runs[0].error->all.trans_mean);
+  EXPECT_EQ(bg.relations.size(), direct->relations.size());
   EXPECT_TRUE(bg.has_ground_truth);
 }
 
@@ -309,6 +281,12 @@ TEST(CompareRun, SavesTheComparisonIntoADirectory) {
   ASSERT_EQ(a.size(), lab().scans.size());
   ASSERT_EQ(b.size(), lab().scans.size());
   EXPECT_EQ(rel.size(), r->relations.size());
+  // Each kind's own file next to it (the lab's 8 s have no revisit: an empty file).
+  for (slam::RelationKind k : slam::kAllRelationKinds) {
+    const std::string path = slam::relationPathForKind(out + "/relations.txt", k);
+    EXPECT_EQ(testing::readLines(path).size(), slam::relationsOfKind(r->relations, k).size())
+        << path;
+  }
   ASSERT_EQ(diff.size(), r->difference.size());
   // The last difference line is the last sample.
   double t = 0, tr = 0, rot = 0;
@@ -317,7 +295,7 @@ TEST(CompareRun, SavesTheComparisonIntoADirectory) {
   // No temporary files are left behind.
   std::size_t files = 0;
   for (const auto& e : std::filesystem::directory_iterator(out)) files += e.is_regular_file();
-  EXPECT_EQ(files, 4u);
+  EXPECT_EQ(files, 7u);
   // A directory that cannot be made is an error with its name.
   const Status bad = saveCompareResult(*r, out + "/trajectory_a.txt/x");
   ASSERT_FALSE(bad);
