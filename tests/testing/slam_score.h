@@ -40,8 +40,8 @@ inline bool slamScoreAvailable() {
 inline std::optional<PyScore> pythonScore(const std::string& traj, const std::string& rel,
                                           const std::string& per_relation) {
   const std::string script = sharedPath("tools/slam_score.py");
-  const std::string cmd = "python3 " + script + " " + traj + " " + rel +
-                          " --json --per-relation " + per_relation + " 2>&1";
+  const std::string cmd = "python3 " + script + " " + traj + " " + rel + " --json --per-relation " +
+                          per_relation + " 2>&1";
   std::FILE* p = popen(cmd.c_str(), "r");
   if (!p) return std::nullopt;
   std::string out;

@@ -20,7 +20,9 @@ namespace {
 
 constexpr double kDt = 0.02;  // s: scans at 50 Hz
 
-std::size_t scans(double seconds) { return static_cast<std::size_t>(std::llround(seconds / kDt)) + 1; }
+std::size_t scans(double seconds) {
+  return static_cast<std::size_t>(std::llround(seconds / kDt)) + 1;
+}
 
 // Along x at `speed` m/s, heading 0, one pose per scan.
 std::vector<TimedPose> straightLine(double seconds, double speed) {
@@ -35,7 +37,8 @@ std::vector<TimedPose> circle(double seconds, double radius, double speed) {
   std::vector<TimedPose> t;
   for (std::size_t k = 0; k < scans(seconds); ++k) {
     const double a = k * kDt * speed / radius;
-    t.push_back({k * kDt, {radius * std::cos(a), radius * std::sin(a), normalizeAngle(a + M_PI / 2)}});
+    t.push_back(
+        {k * kDt, {radius * std::cos(a), radius * std::sin(a), normalizeAngle(a + M_PI / 2)}});
   }
   return t;
 }
@@ -229,7 +232,8 @@ TEST(RelationError, RandomPairsAreDeterministicAndSpreadOverTheRun) {
     }
     distinct.insert({q.t1, q.t2});
     EXPECT_NEAR(q.delta.x, 0.5 * (q.t2 - q.t1), 1e-9);
-    for (double t : {q.t1, q.t2}) ++bins[std::min<std::size_t>(9, static_cast<std::size_t>(t / 10.0))];
+    for (double t : {q.t1, q.t2})
+      ++bins[std::min<std::size_t>(9, static_cast<std::size_t>(t / 10.0))];
     separation += q.t2 - q.t1;
   }
   EXPECT_EQ(distinct.size(), a.size());
@@ -406,8 +410,7 @@ TEST(RelationError, NamesPathsAndFileLines) {
   EXPECT_EQ(relationPathForKind("out/lab.rel", RelationKind::kRevisit), "out/lab.revisit.rel");
   EXPECT_EQ(relationPathForKind("lab", RelationKind::kRandom), "lab.random");
   EXPECT_EQ(relationPathForKind("a.d/lab", RelationKind::kRandom), "a.d/lab.random");
-  EXPECT_EQ(relationPathForKind("lab.rel20", RelationKind::kConsecutive),
-            "lab.consecutive.rel20");
+  EXPECT_EQ(relationPathForKind("lab.rel20", RelationKind::kConsecutive), "lab.consecutive.rel20");
   const PoseRelation q{1.5, 2.5, {0.1234567, -2.0, 3.0}, RelationKind::kRandom};
   EXPECT_EQ(formatRelations({q}), "1.500000000 2.500000000 0.123457 -2.000000 0 0 0 3.000000\n");
   EXPECT_EQ(formatRelations({q}, 6), "1.500000 2.500000 0.123457 -2.000000 0 0 0 3.000000\n");
