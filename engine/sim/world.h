@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -51,10 +52,14 @@ class World {
 
   // Built-in worlds: "lab" (the automatic control lab with tables on 40 mm legs and a doorway to
   // its corridor), "corridor" (a long, featureless corridor loop), "wall" (one flat wall 1 m in
-  // front of the origin, for the RMSE test), "room" (a plain 8 m x 6 m room).
+  // front of the origin, for the RMSE test), "room" (a plain 8 m x 6 m room), "office"
+  // (office(1)) and "loop" (a bare ring corridor 2 m wide with legs of 66 m and 18 m outside).
   static std::vector<std::string> builtinNames();
   // Throws std::invalid_argument naming the known worlds when `name` is unknown.
   static World builtin(const std::string& name);
+  // A procedural office building of 64-72 m x 40-44 m drawn from `seed`, named "office"; see
+  // OfficeLayout (office_layout.h), which also gives its rooms and doors.
+  static World office(uint64_t seed);
   // Loads a map_server map (yaml + pgm/png) and uses its occupied cells as solid squares.
   // Throws std::runtime_error with a readable message on a bad file.
   static World fromMapFile(const std::string& yaml_path);

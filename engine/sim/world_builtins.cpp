@@ -64,6 +64,18 @@ World makeCorridor() {
   return w;
 }
 
+// A rectangular ring corridor 2 m wide around a 62 m x 14 m block (outside 66 m x 18 m): the
+// robot starts in the middle of the south leg. Its centre line is a 64 m x 16 m rectangle: along
+// the middle 26 m of a long leg both end walls are more than 20 m (the LMS100's range) away, and
+// the scanner sees two parallel lines only. Bare walls, no door recess, nothing else.
+World makeLoop() {
+  World w;
+  w.setName("loop");
+  w.addRectangle(-33.0, -1.0, 66.0, 18.0);  // outer wall
+  w.addRectangle(-31.0, 1.0, 62.0, 14.0);   // the block
+  return w;
+}
+
 // One flat wall 20 m long, 1 m ahead of the origin (perpendicular to +x).
 World makeWall() {
   World w;
@@ -82,13 +94,17 @@ World makeRoom() {
 
 }  // namespace
 
-std::vector<std::string> World::builtinNames() { return {"lab", "corridor", "wall", "room"}; }
+std::vector<std::string> World::builtinNames() {
+  return {"lab", "corridor", "wall", "room", "office", "loop"};
+}
 
 World World::builtin(const std::string& name) {
   if (name == "lab") return makeLab();
   if (name == "corridor") return makeCorridor();
   if (name == "wall") return makeWall();
   if (name == "room") return makeRoom();
+  if (name == "office") return office(1);
+  if (name == "loop") return makeLoop();
   std::string known;
   for (const std::string& n : builtinNames()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown world '" + name + "' (built-in worlds: " + known + ")");

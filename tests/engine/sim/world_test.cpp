@@ -193,7 +193,7 @@ TEST(WorldTest, PolylineAndRectangleAddSegments) {
 
 TEST(WorldTest, BuiltinNamesAndUnknownNameListsThem) {
   const std::vector<std::string> names = World::builtinNames();
-  EXPECT_EQ(names, (std::vector<std::string>{"lab", "corridor", "wall", "room"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"lab", "corridor", "wall", "room", "office", "loop"}));
   for (const std::string& n : names) EXPECT_EQ(World::builtin(n).name(), n);
   try {
     World::builtin("moon");
@@ -250,6 +250,26 @@ TEST(WorldTest, LabHasDoorwayCorridorAndTableLegs) {
               1e-9);
   EXPECT_NEAR(w.raycast(-8.0, 4.7, -1.0, 0.0, 20.0), 1.0, 1e-9);
   EXPECT_NEAR(w.raycast(15.0, 4.7, 1.0, 0.0, 20.0), 1.0, 1e-9);
+}
+
+// The loop: a bare ring corridor 2 m wide whose long legs are 66 m outside; from the middle of a
+// long leg neither end wall is within the LMS100's 20 m, and only the side walls are seen.
+TEST(WorldTest, LoopIsABareRingCorridorWithLongLegs) {
+  const World w = World::builtin("loop");
+  EXPECT_EQ(w.segments().size(), 8u);
+  EXPECT_TRUE(w.circles().empty());
+  const Bounds b = w.bounds();
+  EXPECT_DOUBLE_EQ(b.max_x - b.min_x, 66.0);
+  EXPECT_DOUBLE_EQ(b.max_y - b.min_y, 18.0);
+  EXPECT_DOUBLE_EQ(w.raycast(0.0, 0.0, 0.0, 1.0, 20.0) + w.raycast(0.0, 0.0, 0.0, -1.0, 20.0), 2.0);
+  for (const double x : {-12.9, 0.0, 12.9}) {
+    EXPECT_EQ(w.raycast(x, 0.0, 1.0, 0.0, 20.0), kInf) << x;
+    EXPECT_EQ(w.raycast(x, 0.0, -1.0, 0.0, 20.0), kInf) << x;
+    EXPECT_EQ(w.raycast(x, 16.0, 1.0, 0.0, 20.0), kInf) << x;
+  }
+  EXPECT_DOUBLE_EQ(w.raycast(13.5, 0.0, 1.0, 0.0, 20.0), 19.5);
+  // The short legs are 18 m outside: across the block from the south leg to the north one.
+  EXPECT_DOUBLE_EQ(w.raycast(32.0, 0.0, 0.0, 1.0, 20.0), 17.0);
 }
 
 // 541 beams against the lab: the per-scan budget is well under a millisecond in a release build.
