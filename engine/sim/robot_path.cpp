@@ -104,12 +104,31 @@ RobotPath roomLoop() {
       0.8, true, 0.0);
 }
 
+// The ring corridor of "loop" on its centre line (a 64 m x 16 m rectangle): one lap
+// counter-clockwise back to the origin and 4 m past it, a half turn on the spot, back over the
+// origin and one lap clockwise, ending at the origin. 328 m and 9 turns, 839.6 s (14.0 min).
+RobotPath loopLaps() {
+  return RobotPath({{0.0, 0.0},
+                    {32.0, 0.0},
+                    {32.0, 16.0},
+                    {-32.0, 16.0},
+                    {-32.0, 0.0},
+                    {4.0, 0.0},  // past the start
+                    {-32.0, 0.0},
+                    {-32.0, 16.0},
+                    {32.0, 16.0},
+                    {32.0, 0.0},
+                    {0.0, 0.0}},
+                   0.4, 0.8, false, 0.0);
+}
+
 }  // namespace
 
 RobotPath RobotPath::builtinFor(const std::string& world_name) {
   if (world_name == "lab") return labTour();
   if (world_name == "corridor") return corridorLaps();
   if (world_name == "room") return roomLoop();
+  if (world_name == "loop") return loopLaps();
   return stationary({0.0, 0.0, 0.0});
 }
 

@@ -9,7 +9,8 @@
 // there crosses against its length (newness is the geodesic distance from everything driven
 // through so far, kept up to date incrementally), among those from which the way home still
 // fits in the time; the cheapest grid path to the winner, straightened greedily where the
-// straight line keeps the clearance; (4) once the way home fills the time left, the way home.
+// straight line keeps the clearance; (4) once the way home fills the time left, the way home;
+// with several returns, (3) and (4) again for each excursion, from the start.
 //
 // Each straight line between waypoints keeps the clearance by the ClearanceGrid's bound: the
 // straightening checks every line it makes with segmentClear, and the steps it keeps between
@@ -41,8 +42,15 @@ using Waypoint = RobotPath::Waypoint;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The planning cell: 0.05 m, coarser for large worlds so that the grid stays near kMaxPlanCells
-// cells (a map world rounds it to whole pixels: 0.09 m for the 30 m x 50 m Nav2 warehouse).
+// cells (a map world rounds it to whole pixels: 0.09 m for the 30 m x 50 m Nav2 warehouse), but
+// not coarser than kMaxPlanCell: a cell's bound can fall short of the distance to the nearest
+// obstacle by cell/2 + pixel/2 (where the cell lies) + pixel * 1.5 * sqrt(2) (the distance
+// transform, see ClearanceGrid) = 0.145 m with 0.08 m cells and 0.04 m pixels, so a door
+// 0.9 m wide keeps a passage of cells whose bound is 0.305 m, enough for a clearance of 0.3 m.
+// (Uncapped, the office's 3,000 m2 would get 0.115 m cells, and at 0.3 m 7 of the 337 rooms of
+// seeds 1-8 would be shut off.)
 constexpr double kMinPlanCell = 0.05;  // m
+constexpr double kMaxPlanCell = 0.08;  // m
 constexpr double kMaxPlanCells = 250000.0;
 // The step cost is the step length times 1 + kNearWeight * (1 - (c - clearance) / kCostBand) in
 // cells whose clearance bound c is less than kCostBand beyond the required clearance, times 1
@@ -106,8 +114,8 @@ class Explorer {
   double regionArea() const {
     return static_cast<double>(region_cells_.size()) * grid_.cellSize() * grid_.cellSize();
   }
-  // The path (after a successful prepare()).
-  RobotPath run(double duration, uint64_t seed);
+  // The path (after a successful prepare()): `returns` excursions from the start.
+  RobotPath run(double duration, uint64_t seed, int returns);
 
  private:
   // The cheapest grid paths from one cell to every cell of the region.
@@ -401,7 +409,7 @@ void Explorer::markVisited(const std::vector<Waypoint>& pts) {
   }
 }
 
-RobotPath Explorer::run(double duration, uint64_t seed) {
+RobotPath Explorer::run(double duration, uint64_t seed, int returns) {
   const Waypoint start = start_;
   const int start_cell = start_cell_;
   if (duration <= 0.0) return RobotPath({start}, speed_, turn_rate_);
@@ -415,28 +423,38 @@ RobotPath Explorer::run(double duration, uint64_t seed) {
   double heading = std::numeric_limits<double>::quiet_NaN();
   Waypoint at = start;
   int at_cell = start_cell;
-  for (;;) {
-    plan(at_cell, here);
-    plan(start_cell, home);
-    // The way home from here, taken once it fills the time left.
-    std::vector<Waypoint> back{start};
-    if (at.x != start.x || at.y != start.y) back = leg(here, at, start_cell, start);
-    double back_heading = heading;
-    const double back_time = legTime(back, back_heading);
-    const int goal =
-        time + back_time >= duration ? -1 : chooseGoal(here, home, time, duration, rng);
-    if (goal < 0) {
-      path.insert(path.end(), back.begin() + 1, back.end());
-      time += back_time;
-      break;
+  for (int trip = 1; trip <= returns; ++trip) {
+    // Excursion `trip` ends at the start after this time; an overshoot of one excursion is
+    // taken from the next, so only the last one's adds to the run.
+    const double deadline = duration * trip / returns;
+    for (;;) {
+      plan(at_cell, here);
+      plan(start_cell, home);
+      // The way home from here, taken once it fills the time left.
+      std::vector<Waypoint> back{start};
+      if (at.x != start.x || at.y != start.y) back = leg(here, at, start_cell, start);
+      double back_heading = heading;
+      const double back_time = legTime(back, back_heading);
+      const int goal =
+          time + back_time >= deadline ? -1 : chooseGoal(here, home, time, deadline, rng);
+      if (goal < 0) {
+        path.insert(path.end(), back.begin() + 1, back.end());
+        time += back_time;
+        heading = back_heading;
+        // The way home is ground driven over for the excursions that follow.
+        if (trip < returns) markVisited(back);
+        at = start;
+        at_cell = start_cell;
+        break;
+      }
+      const Waypoint target = centre(goal);
+      const std::vector<Waypoint> out = leg(here, at, goal, target);
+      time += legTime(out, heading);
+      path.insert(path.end(), out.begin() + 1, out.end());
+      markVisited(out);
+      at = target;
+      at_cell = goal;
     }
-    const Waypoint target = centre(goal);
-    const std::vector<Waypoint> out = leg(here, at, goal, target);
-    time += legTime(out, heading);
-    path.insert(path.end(), out.begin() + 1, out.end());
-    markVisited(out);
-    at = target;
-    at_cell = goal;
   }
 
   const double initial_heading =
@@ -449,7 +467,7 @@ RobotPath Explorer::run(double duration, uint64_t seed) {
 double planCellFor(const World& world) {
   const Bounds b = world.bounds();
   const double area = (b.max_x - b.min_x) * (b.max_y - b.min_y);
-  return std::max(kMinPlanCell, std::sqrt(area / kMaxPlanCells));
+  return std::max(kMinPlanCell, std::min(kMaxPlanCell, std::sqrt(area / kMaxPlanCells)));
 }
 
 [[noreturn]] void throwNoFreeSpace(const World& world, double clearance) {
@@ -462,10 +480,11 @@ double planCellFor(const World& world) {
 }  // namespace
 
 RobotPath RobotPath::explore(const World& world, double duration_s, uint64_t seed, double clearance,
-                             double speed, double turn_rate) {
+                             double speed, double turn_rate, int returns) {
   if (!std::isfinite(duration_s)) {
     throw std::invalid_argument("RobotPath::explore: duration must be finite");
   }
+  if (returns < 1) throw std::invalid_argument("RobotPath::explore: returns must be >= 1");
   if (!(clearance > 0.0) || !std::isfinite(clearance)) {
     throw std::invalid_argument("RobotPath::explore: clearance must be > 0 m");
   }
@@ -478,19 +497,30 @@ RobotPath RobotPath::explore(const World& world, double duration_s, uint64_t see
   const ClearanceGrid grid(world, planCellFor(world));
   Explorer explorer(grid, clearance, speed, turn_rate);
   if (!explorer.prepare()) throwNoFreeSpace(world, clearance);
-  return explorer.run(duration_s, seed);
+  return explorer.run(duration_s, seed, returns);
 }
 
 RobotPath RobotPath::forWorld(const World& world, uint64_t seed) {
-  const std::string& name = world.name();
-  if (name == "lab" || name == "corridor" || name == "room" || name == "wall") {
-    return builtinFor(name);
-  }
   // Six minutes, about as long as the lab tour.
   constexpr double kDuration = 360.0;  // s
-  // The clearances tried, widest first: 0.5 m suits a warehouse or an office; an arena built for
-  // a 0.2 m robot (the TurtleBot3 world: 0.8 m between its pillars) leaves almost no room at
-  // 0.5 m, so the widest clearance is taken that keeps kKeepArea of the area of the narrowest.
+  return forWorld(world, seed, kDuration, 1);
+}
+
+RobotPath RobotPath::forWorld(const World& world, uint64_t seed, double duration_s, int returns) {
+  if (!std::isfinite(duration_s)) {
+    throw std::invalid_argument("RobotPath::forWorld: duration must be finite");
+  }
+  if (returns < 1) throw std::invalid_argument("RobotPath::forWorld: returns must be >= 1");
+  const std::string& name = world.name();
+  if (name == "lab" || name == "corridor" || name == "room" || name == "wall" || name == "loop") {
+    return builtinFor(name);
+  }
+  // The clearances tried, widest first: 0.5 m suits a warehouse; an arena built for a 0.2 m
+  // robot (the TurtleBot3 world: 0.8 m between its pillars) leaves almost no room at 0.5 m, so
+  // the widest clearance is taken that keeps kKeepArea of the area of the narrowest. In the
+  // office the doors (0.9-1.0 m) decide: of the area 0.2 m leaves, 0.5 m keeps 13-24% (the
+  // corridors and open-plan areas), 0.4 m 25-38% (a few rooms), 0.3 m 90-91% (every room) for
+  // seeds 1-8, so it is explored at 0.3 m.
   constexpr double kClearances[] = {0.5, 0.4, 0.3, 0.25, 0.2};  // m
   constexpr double kKeepArea = 0.5;
   const ClearanceGrid grid(world, planCellFor(world));
@@ -505,7 +535,7 @@ RobotPath RobotPath::forWorld(const World& world, uint64_t seed) {
   while (areas[pick] < kKeepArea * narrowest) ++pick;
   Explorer explorer(grid, kClearances[pick], 0.4, 0.8);
   explorer.prepare();
-  return explorer.run(kDuration, seed);
+  return explorer.run(duration_s, seed, returns);
 }
 
 }  // namespace lidarmap::sim

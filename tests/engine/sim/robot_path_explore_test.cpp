@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -89,6 +90,93 @@ bool samePoses(const RobotPath& a, const RobotPath& b) {
   return true;
 }
 
+// The nearest the path comes to its start between t0 and t1 (s), sampled every 0.02 s (8 mm at
+// 0.4 m/s), m.
+double nearestToStart(const RobotPath& path, double t0, double t1) {
+  const Pose2D s = path.startPose();
+  double best = kInf;
+  for (double t = std::max(0.0, t0); t <= t1; t += 0.02) {
+    const Pose2D p = path.poseAt(t);
+    best = std::min(best, std::hypot(p.x - s.x, p.y - s.y));
+  }
+  return best;
+}
+
+// The farthest the path goes from its start between t0 and t1 (s), m.
+double farthestFromStart(const RobotPath& path, double t0, double t1) {
+  const Pose2D s = path.startPose();
+  double best = 0.0;
+  for (double t = std::max(0.0, t0); t <= t1; t += 0.5) {
+    const Pose2D p = path.poseAt(t);
+    best = std::max(best, std::hypot(p.x - s.x, p.y - s.y));
+  }
+  return best;
+}
+
+// Places passed from the other side: 1 m cells that the robot drives through twice, more than
+// 30 s apart, with headings more than 90 degrees apart (poses every 0.5 s, only while driving).
+// `cells` is set to the number of cells driven through.
+int otherSideRevisits(const RobotPath& path, int* cells) {
+  std::map<std::pair<int, int>, std::vector<std::pair<double, double>>> passes;
+  for (double t = 0.0; t <= path.duration(); t += 0.5) {
+    const Pose2D a = path.poseAt(t), b = path.poseAt(t + 0.5);
+    if (std::hypot(b.x - a.x, b.y - a.y) < 0.1) continue;  // turning on the spot
+    const std::pair<int, int> cell{static_cast<int>(std::floor(a.x)),
+                                   static_cast<int>(std::floor(a.y))};
+    passes[cell].push_back({t, a.theta});
+  }
+  int revisited = 0;
+  for (const auto& [cell, v] : passes) {
+    bool found = false;
+    for (std::size_t i = 0; i < v.size() && !found; ++i) {
+      for (std::size_t j = i + 1; j < v.size() && !found; ++j) {
+        found = v[j].first - v[i].first > 30.0 &&
+                std::abs(normalizeAngle(v[j].second - v[i].second)) > M_PI / 2.0;
+      }
+    }
+    revisited += found ? 1 : 0;
+  }
+  *cells = static_cast<int>(passes.size());
+  return revisited;
+}
+
+// Checks a run planned by forWorld for `duration` s with `returns` excursions: it comes back to
+// the start `returns` times, excursion k by k * duration / returns plus at most `overshoot` s,
+// lasts at most `overshoot` s longer than asked, keeps `clearance` everywhere (also from the
+// circles, exactly) and revisits at least `min_revisits` places from the other side.
+void checkReturns(const World& world, double duration, int returns, double clearance,
+                  double overshoot, int min_revisits) {
+  const RobotPath path = RobotPath::forWorld(world, 1, duration, returns);
+  EXPECT_GE(path.duration(), duration);
+  EXPECT_LE(path.duration(), duration + overshoot);
+  // Excursion k ends at the start between k * duration / returns and `overshoot` s later, after
+  // going out more than 3 m. (An excursion may pass the start on its way, too.)
+  for (int k = 1; k <= returns; ++k) {
+    const double due = duration * k / returns, before = duration * (k - 1) / returns;
+    EXPECT_LT(nearestToStart(path, due, due + overshoot), 0.01) << "return " << k;
+    EXPECT_GT(farthestFromStart(path, before + overshoot, due), 3.0) << "excursion " << k;
+  }
+  const Pose2D start = path.startPose();
+  const Pose2D end = path.poseAt(path.duration());
+  EXPECT_LT(std::hypot(end.x - start.x, end.y - start.y), 1e-9);
+  for (double t = 0.0; t <= path.duration(); t += 0.1) {
+    const Pose2D p = path.poseAt(t);
+    ASSERT_EQ(nearestByBeams(world, p.x, p.y, clearance - kCheckSlack), kInf)
+        << "t=" << t << " at (" << p.x << ", " << p.y << ")";
+    for (const Circle& c : world.circles()) {
+      ASSERT_GE(std::hypot(p.x - c.cx, p.y - c.cy) - c.r, clearance) << "t=" << t;
+    }
+  }
+  int cells = 0;
+  const int revisits = otherSideRevisits(path, &cells);
+  ::testing::Test::RecordProperty("duration_s", std::to_string(path.duration()));
+  ::testing::Test::RecordProperty("other_side_revisits", revisits);
+  ::testing::Test::RecordProperty("cells_driven", cells);
+  EXPECT_GE(revisits, min_revisits) << "of " << cells << " cells of 1 m driven through";
+  // Deterministic.
+  EXPECT_TRUE(samePoses(path, RobotPath::forWorld(world, 1, duration, returns)));
+}
+
 // Checks a 300 s exploration of a map with the given clearance; the coverage bound (of the area
 // within `radius` of the path) is the figure measured for seed 1 less a margin, below those of
 // seeds 2-6 (see the cases below).
@@ -137,6 +225,42 @@ void checkMapExploration(const std::string& yaml, double clearance, double radiu
   // Deterministic: the same seed gives the same run, another seed another.
   EXPECT_TRUE(samePoses(path, RobotPath::explore(world, 300.0, 1, clearance)));
   EXPECT_FALSE(samePoses(path, RobotPath::explore(world, 300.0, 2, clearance)));
+}
+
+// A 12-minute run through the office in three excursions. Measured (seed 1): 722.2 s, back at
+// 243.4, 486.8 and 722.2 s; 61 of 200 cells revisited from the other side (one excursion of
+// 720 s: 9 of 273). The office is explored at 0.3 m (its doors, see forWorld).
+TEST(RobotPathExploreTest, ExcursionsReturnToTheStartInTheOffice) {
+  checkReturns(World::builtin("office"), 720.0, 3, 0.3, 20.0, 30);
+}
+
+// The same in the Nav2 depot and the two AWS maps, with the clearances forWorld picks (0.5 m,
+// 0.5 m in the small house, 0.4 m in the bookstore). Measured for seed 1: depot 723.1 s, 46 of
+// 189 cells revisited from the other side (one excursion: 30 of 214); small house 721.5 s, 36
+// of 79 (37 of 75); bookstore 725.3 s, 37 of 88 (41 of 93). Small maps are crossed both ways
+// without returns; the office needs them.
+TEST(RobotPathExploreTest, ExcursionsReturnToTheStartInMaps) {
+  const std::pair<const char*, double> maps[] = {{"nav2_depot/depot.yaml", 0.5},
+                                                 {"aws_small_house/map.yaml", 0.5},
+                                                 {"aws_bookstore/map.yaml", 0.4}};
+  for (const auto& [yaml, clearance] : maps) {
+    SCOPED_TRACE(yaml);
+    checkReturns(World::fromMapFile(mapPath(yaml)), 720.0, 3, clearance, 20.0, 20);
+  }
+}
+
+// returns = 1 is the single exploration; more returns are more excursions from the same start.
+TEST(RobotPathExploreTest, OneReturnIsTheSingleRunAndReturnsAreChecked) {
+  const World depot = World::fromMapFile(mapPath("nav2_depot/depot.yaml"));
+  EXPECT_TRUE(samePoses(RobotPath::explore(depot, 200.0, 2, 0.5),
+                        RobotPath::explore(depot, 200.0, 2, 0.5, 0.4, 0.8, 1)));
+  EXPECT_TRUE(samePoses(RobotPath::forWorld(depot, 2), RobotPath::forWorld(depot, 2, 360.0, 1)));
+  const RobotPath two = RobotPath::explore(depot, 200.0, 2, 0.5, 0.4, 0.8, 2);
+  EXPECT_LT(nearestToStart(two, 100.0, 120.0), 0.01);
+  EXPECT_GT(nearestToStart(RobotPath::explore(depot, 200.0, 2, 0.5), 100.0, 120.0), 1.0);
+  EXPECT_EQ(two.startPose().x, RobotPath::explore(depot, 200.0, 2, 0.5).startPose().x);
+  EXPECT_THROW(RobotPath::explore(depot, 200.0, 2, 0.5, 0.4, 0.8, 0), std::invalid_argument);
+  EXPECT_THROW(RobotPath::forWorld(depot, 2, 200.0, 0), std::invalid_argument);
 }
 
 // The TurtleBot3 world is an arena for a 0.2 m robot: 0.8 m between its pillars, about 1.2 m
@@ -201,12 +325,14 @@ TEST(RobotPathExploreTest, StartsInTheMiddleWhenTheOriginIsBlocked) {
 }
 
 TEST(RobotPathExploreTest, ForWorldKeepsBuiltinToursAndExploresMaps) {
-  for (const std::string name : {"lab", "corridor", "room", "wall"}) {
+  for (const std::string name : {"lab", "corridor", "room", "wall", "loop"}) {
     const RobotPath a = RobotPath::forWorld(World::builtin(name));
     const RobotPath b = RobotPath::builtinFor(name);
     ASSERT_EQ(a.waypoints().size(), b.waypoints().size()) << name;
     EXPECT_EQ(a.duration(), b.duration()) << name;
     EXPECT_TRUE(samePoses(a, b)) << name;
+    // A tour ignores the duration and the returns asked for.
+    EXPECT_TRUE(samePoses(a, RobotPath::forWorld(World::builtin(name), 1, 100.0, 3))) << name;
   }
   EXPECT_EQ(RobotPath::forWorld(World::builtin("wall")).duration(), 0.0);
 

@@ -124,7 +124,7 @@ TEST(RobotPathTest, BuiltinPathsHaveTheirShapes) {
 // spacing of 5 deg at 0.4 m is 35 mm, and the exact distances to circles are checked as well).
 TEST(RobotPathTest, BuiltinPathsKeepClearOfObstacles) {
   constexpr double kClearance = 0.4;
-  for (const std::string name : {"lab", "corridor", "room"}) {
+  for (const std::string name : {"lab", "corridor", "room", "loop"}) {
     const World world = World::builtin(name);
     const RobotPath path = RobotPath::builtinFor(name);
     double closest = std::numeric_limits<double>::infinity();
@@ -140,11 +140,57 @@ TEST(RobotPathTest, BuiltinPathsKeepClearOfObstacles) {
         ASSERT_GE(std::hypot(p.x - c.cx, p.y - c.cy) - c.r, kClearance)
             << name << " t=" << t << " near circle (" << c.cx << ", " << c.cy << ")";
       }
-      // And every beam finds a wall within the LMS100's range: the path stays inside.
-      ASSERT_TRUE(std::isfinite(world.raycast(p.x, p.y, 1.0, 0.0, 40.0))) << name << " t=" << t;
+      // And a beam along +x meets a wall (100 m: the loop's legs are 66 m): the path stays inside.
+      ASSERT_TRUE(std::isfinite(world.raycast(p.x, p.y, 1.0, 0.0, 100.0))) << name << " t=" << t;
     }
     RecordProperty(name + "_closest_mm", static_cast<int>(closest * 1000.0));
   }
+}
+
+// The loop's tour: one lap counter-clockwise, past the start, back over it and one lap
+// clockwise, at 0.4 m/s, 8-15 minutes. The angle of the robot seen from the middle of the block
+// (0, 8) goes up by a full turn and comes back down by one.
+TEST(RobotPathTest, LoopTourDrivesALapEachWay) {
+  const RobotPath loop = RobotPath::builtinFor("loop");
+  EXPECT_GE(loop.duration(), 8.0 * 60.0);
+  EXPECT_LE(loop.duration(), 15.0 * 60.0);
+  RecordProperty("loop_tour_s", std::to_string(loop.duration()));
+  expectPose(loop.startPose(), 0, 0, 0);
+  double angle = -M_PI / 2.0, previous = angle;  // unwrapped
+  double highest = angle, highest_t = 0.0, lowest_after = angle;
+  double length = 0.0;
+  Pose2D last = loop.startPose();
+  for (double t = 0.5; t <= loop.duration() + 0.5; t += 0.5) {
+    const Pose2D p = loop.poseAt(t);
+    length += std::hypot(p.x - last.x, p.y - last.y);
+    last = p;
+    angle += normalizeAngle(std::atan2(p.y - 8.0, p.x) - previous);
+    previous = std::atan2(p.y - 8.0, p.x);
+    if (angle > highest) {
+      highest = angle;
+      highest_t = t;
+      lowest_after = angle;
+    }
+    lowest_after = std::min(lowest_after, angle);
+  }
+  EXPECT_NEAR(length, 328.0, 0.01);
+  // Counter-clockwise: a full turn and 4 m past the start (7 degrees seen from (0, 8)).
+  EXPECT_NEAR(highest - (-M_PI / 2.0), 2.0 * M_PI + std::atan2(4.0, 8.0), 1e-6);
+  // Then clockwise: back down a full turn and a bit, ending where it started.
+  EXPECT_NEAR(lowest_after, -M_PI / 2.0, 1e-6);
+  EXPECT_NEAR(angle, -M_PI / 2.0, 1e-6);
+  expectPose(loop.poseAt(loop.duration()), 0, 0, M_PI);
+  // The turn-around is 4 m past the start, and the start is passed between the laps.
+  expectPose(loop.poseAt(highest_t), 4, 0, 0, 0.25);
+  int passes = 0;
+  bool near = true;
+  for (double t = 0.0; t <= loop.duration(); t += 0.05) {
+    const Pose2D p = loop.poseAt(t);
+    const bool now = std::hypot(p.x, p.y) < 0.05;
+    passes += now && !near ? 1 : 0;
+    near = now;
+  }
+  EXPECT_EQ(passes, 3);  // end of the first lap, after the turn-around, the end
 }
 
 }  // namespace
