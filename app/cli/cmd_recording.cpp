@@ -1,4 +1,5 @@
 // lidarmap-cli record | simulate | info | convert: recordings from the command line.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -99,26 +100,52 @@ int runRecord(const std::vector<std::string>& argv) {
 }
 
 int runSimulate(const std::vector<std::string>& argv) {
-  Args a(argv, {"world", "out", "duration", "freq", "res", "seed", "people", "systematic", "sigma", "odom-slip"},
+  Args a(argv,
+         {"world", "out", "duration", "freq", "res", "seed", "people", "systematic", "sigma",
+          "odom-slip", "returns", "world-seed"},
          {"no-telegrams"});
   if (a.help() || !a.has("out")) {
     std::printf(
         "usage: lidarmap-cli simulate --out FILE.bag [--world NAME|MAP.yaml] [--duration S]\n"
+        "                             [--returns N] [--world-seed N]\n"
         "                             [--freq 50|25] [--res 0.5|0.25] [--seed N] [--people N]\n"
-        "                             [--systematic MM] [--sigma MM] [--odom-slip X] [--no-telegrams]\n"
-        "Writes a simulated LMS100 recording: scans along the world's robot path (stationary in\n"
-        "'wall') with the datasheet noise (sigma 12 mm, a systematic error within +-30 mm drawn from\n"
-        "the seed, or --systematic), ground truth on /ground_truth and wheel odometry with slip on\n"
-        "/odom (--odom-slip X: after 1 m driven the distance error has the sigma X m and the heading\n"
+        "                             [--systematic MM] [--sigma MM] [--odom-slip X]\n"
+        "                             [--no-telegrams]\n"
+        "Writes a simulated LMS100 recording: scans along the world's robot path with the\n"
+        "datasheet noise (sigma 12 mm, a systematic error within +-30 mm drawn from the seed, or\n"
+        "--systematic), ground truth on /ground_truth and wheel odometry with slip on /odom\n"
+        "(--odom-slip X: after 1 m driven the distance error has the sigma X m and the heading\n"
         "error X rad, after 1 rad turned the heading error X rad, growing with the square root of\n"
-        "the length, whatever the scan rate; default 0.02). Scans are quantised to mm as the device\n"
-        "sends them, with raw telegrams.\n");
+        "the length, whatever the scan rate; default 0.02). Scans are quantised to mm as the\n"
+        "device sends them, with raw telegrams.\n"
+        "The built-in worlds lab, corridor, room and loop have a fixed tour (wall: a standing\n"
+        "robot) that --duration cuts or extends. The office and map worlds are explored: for\n"
+        "360 s by default, or for about --duration S, recorded to the end of the run, back at\n"
+        "the start; --returns N makes it N excursions, each ending at the start (default 1).\n"
+        "--world-seed N draws another office building (default 1).\n");
     if (!a.help()) throw UsageError("--out is required");
     return 0;
   }
   const std::string world_spec = a.get("world", "lab");
-  sim::World world = sim::World::fromSpec(world_spec);
-  sim::RobotPath path = sim::RobotPath::forWorld(world);
+  const std::vector<std::string> builtins = sim::World::builtinNames();
+  const bool office = world_spec == "office";
+  // The office and map worlds have no tour: they are explored.
+  const bool explored =
+      office || std::find(builtins.begin(), builtins.end(), world_spec) == builtins.end();
+  if (a.has("world-seed") && !office) throw UsageError("--world-seed is for --world office");
+  if (a.has("returns") && !explored) {
+    throw UsageError("--returns is for explored worlds (office or a map): " + world_spec +
+                     " has a fixed tour");
+  }
+  const long world_seed = a.getInt("world-seed", 1, 0, 1L << 40);
+  sim::World world = office ? sim::World::office(static_cast<uint64_t>(world_seed))
+                            : sim::World::fromSpec(world_spec);
+  // Without --duration and --returns, the path of today's recordings: forWorld's 360 s.
+  const bool planned = explored && (a.has("duration") || a.has("returns"));
+  const int returns = static_cast<int>(a.getInt("returns", 1, 1, 100));
+  sim::RobotPath path = planned ? sim::RobotPath::forWorld(
+                                      world, 1, a.getDouble("duration", 360.0, 0.1, 1e6), returns)
+                                : sim::RobotPath::forWorld(world);
   sim::SimOptions so;
   so.seed = static_cast<uint64_t>(a.getInt("seed", 1, 0, 1L << 40));
   so.people = static_cast<int>(a.getInt("people", 0, 0, 20));
@@ -139,7 +166,10 @@ int runSimulate(const std::vector<std::string>& argv) {
   if (auto e = sensor::validateScanConfig(cfg); e != sensor::SetScanConfigError::kOk) {
     throw UsageError("the LMS100 does not run " + cfg.describe() + ": " + sensor::describe(e));
   }
-  const double duration = a.getDouble("duration", path.duration() > 0 ? path.duration() : 20.0, 0.1, 1e6);
+  // A planned exploration is recorded to its end, which is a few per cent past --duration.
+  const double duration =
+      planned ? path.duration()
+              : a.getDouble("duration", path.duration() > 0 ? path.duration() : 20.0, 0.1, 1e6);
   sim::SimulatedScanner scanner(std::move(world), std::move(path), so);
   sim::BeamGeometry g;
   g.angle_increment = res * M_PI / 180.0;
@@ -155,8 +185,12 @@ int runSimulate(const std::vector<std::string>& argv) {
   }
   io::RosBagWriter& writer = *w.value();
   const double t0 = 1.7e9;  // stamps as from a host clock (s since the epoch)
-  writer.writeDeviceConfig(t0, "simulated LMS100 (" + world_spec + ", seed " + std::to_string(so.seed) + "): " + cfg.describe() +
-                                   ", systematic error " + std::to_string(scanner.systematicError() * 1000.0) + " mm");
+  const std::string world_text =
+      office ? world_spec + " " + std::to_string(world_seed) : world_spec;
+  writer.writeDeviceConfig(t0, "simulated LMS100 (" + world_text + ", seed " +
+                                   std::to_string(so.seed) + "): " + cfg.describe() +
+                                   ", systematic error " +
+                                   std::to_string(scanner.systematicError() * 1000.0) + " mm");
   const bool telegrams = !a.has("no-telegrams");
   for (uint64_t k = 0; k < n; ++k) {
     sim::SimulatedScan s = scanner.scan(k, g);
@@ -181,6 +215,14 @@ int runSimulate(const std::vector<std::string>& argv) {
   }
   std::printf("wrote %llu scans (%.1f s, %s) to %s; systematic error %.1f mm\n", static_cast<unsigned long long>(n),
               (n - 1) / freq, cfg.describe().c_str(), a.get("out").c_str(), scanner.systematicError() * 1000.0);
+  if (planned) {
+    double length = 0.0;
+    const std::vector<sim::RobotPath::Waypoint>& wp = scanner.path().waypoints();
+    for (std::size_t k = 1; k < wp.size(); ++k)
+      length += std::hypot(wp[k].x - wp[k - 1].x, wp[k].y - wp[k - 1].y);
+    std::printf("path: explored %.1f s, %.1f m, %d return(s) to the start\n",
+                scanner.path().duration(), length, returns);
+  }
   return 0;
 }
 
