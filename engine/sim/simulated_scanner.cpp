@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+
+#include "sim/clearance_grid.h"
 
 namespace lidarmap::sim {
 namespace {
@@ -45,15 +48,38 @@ struct WalkState {
   double x, y, ux, uy, walked;
 };
 
-WalkState walkAt(double ax, double ay, double bx, double by, double speed, double phase, double t) {
+// The same after `walked` m of the round trip (0 <= walked < 2 * |AB|).
+WalkState walkedTo(double ax, double ay, double bx, double by, double walked) {
   const double ex = bx - ax, ey = by - ay;
   const double len = std::hypot(ex, ey);
-  const double period = 2.0 * len / speed;  // there and back
-  const double walked = std::fmod(std::fmod(t + phase, period) + period, period) * speed;
   const bool outward = walked <= len;
   const double s = outward ? walked : 2.0 * len - walked;
   const double sign = outward ? 1.0 : -1.0;
   return {ax + ex * (s / len), ay + ey * (s / len), sign * ex / len, sign * ey / len, walked};
+}
+
+WalkState walkAt(double ax, double ay, double bx, double by, double speed, double phase, double t) {
+  const double len = std::hypot(bx - ax, by - ay);
+  const double period = 2.0 * len / speed;  // there and back
+  const double walked = std::fmod(std::fmod(t + phase, period) + period, period) * speed;
+  return walkedTo(ax, ay, bx, by, walked);
+}
+
+// The two legs of a person in state s: side by side across the walk, swinging in opposition
+// along it. The swing follows the distance walked, so the legs' places along a walk do not
+// depend on the speed.
+void legsOf(const WalkState& s, Circle legs[2]) {
+  const double swing = kLegSwing * std::sin(2.0 * M_PI * s.walked / kStrideLength);
+  const double half = kLegSpacing / 2.0;
+  legs[0] = {s.x - s.uy * half + s.ux * swing, s.y + s.ux * half + s.uy * swing, kLegRadius};
+  legs[1] = {s.x + s.uy * half - s.ux * swing, s.y - s.ux * half - s.uy * swing, kLegRadius};
+}
+
+// Distance from point p to segment ab, m.
+double pointSegment(double px, double py, double ax, double ay, double bx, double by) {
+  const double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
+  const double u = l2 > 0.0 ? std::clamp(((px - ax) * ex + (py - ay) * ey) / l2, 0.0, 1.0) : 0.0;
+  return std::hypot(ax + u * ex - px, ay + u * ey - py);
 }
 
 }  // namespace
@@ -79,6 +105,18 @@ SimulatedScanner::SimulatedScanner(World world, RobotPath path, SimOptions optio
 // people do not avoid the robot then, and a leg close to the laser reads as no return. People
 // are placed independently of each other and may overlap; a person for whom no place is found
 // is left out.
+//
+// The clearance is checked with 12 beams around points of the walk, which can miss a table leg
+// (40 mm, 0.2 m between the beams at 0.4 m) or a thin piece of furniture: in the office people
+// walked through table legs. So the legs, followed over a round trip of the walk, must also
+// keep clear of every segment and circle, measured exactly. And in a map world the beams pass
+// through unknown pixels and the space outside the map, where a walk could lead (in the Nav2
+// warehouse, off the map's open south edge), so there the walk also keeps kKnownClear on a
+// ClearanceGrid, which counts those as obstacles. Where no leg touched anything the people are
+// as before: the same recordings for the lab, corridor and room with 1, 3 and 6 people and
+// seeds 1-3, and for the Nav2 maps and the TurtleBot3 world with 3 and 6 people on their
+// six-minute runs; in the lab with 10 people, seed 3, one walked through a table leg, and now
+// walks elsewhere.
 void SimulatedScanner::placeWalkers() {
   if (options_.people <= 0) return;
   std::mt19937_64 rng(streamSeed(options_.seed, kPeopleStream, 0));
@@ -87,6 +125,11 @@ void SimulatedScanner::placeWalkers() {
   constexpr double kClear = 0.4;      // m, from a person's walk line to any obstacle
   constexpr double kPathClear = 0.8;  // m, from the walk line to the robot path, when wanted
   constexpr int kTries = 400, kTriesAwayFromPath = 250;
+  constexpr double kLegGap = 0.01;  // m, between a leg and an obstacle
+  // m, from the walk line to unknown map space, on the ClearanceGrid's bound: more than the
+  // legs' reach (0.24 m) and at least 0.1 m less than kClear, the most the bound of a 5 cm cell
+  // falls short of the distance, so that only walks into unknown space are turned down.
+  constexpr double kKnownClear = 0.26;
 
   auto clearAt = [&](double x, double y, double radius) {
     for (int k = 0; k < 12; ++k) {
@@ -105,6 +148,56 @@ void SimulatedScanner::placeWalkers() {
     for (const Pose2D& q : path_samples) {
       const double u = std::clamp(((q.x - x0) * ex + (q.y - y0) * ey) / l2, 0.0, 1.0);
       if (std::hypot(x0 + u * ex - q.x, y0 + u * ey - q.y) < kPathClear) return false;
+    }
+    return true;
+  };
+
+  // The legs over a round trip, every 1 cm walked (they move up to 12 mm between samples),
+  // against the segments and circles near the walk, with kLegGap to spare.
+  auto legsClear = [&](double x0, double y0, double x1, double y1) {
+    const double len = std::hypot(x1 - x0, y1 - y0);
+    const double reach = kLegSpacing / 2.0 + kLegSwing + kLegRadius;
+    const double lo_x = std::min(x0, x1) - reach, hi_x = std::max(x0, x1) + reach;
+    const double lo_y = std::min(y0, y1) - reach, hi_y = std::max(y0, y1) + reach;
+    std::vector<Segment> near_segments;
+    std::vector<Circle> near_circles;
+    for (const Segment& s : world_.segments()) {
+      if (std::max(s.x0, s.x1) >= lo_x && std::min(s.x0, s.x1) <= hi_x &&
+          std::max(s.y0, s.y1) >= lo_y && std::min(s.y0, s.y1) <= hi_y) {
+        near_segments.push_back(s);
+      }
+    }
+    for (const Circle& c : world_.circles()) {
+      if (c.cx + c.r >= lo_x && c.cx - c.r <= hi_x && c.cy + c.r >= lo_y && c.cy - c.r <= hi_y) {
+        near_circles.push_back(c);
+      }
+    }
+    const int n = static_cast<int>(std::ceil(2.0 * len / 0.01));
+    for (int k = 0; k < n; ++k) {
+      Circle legs[2];
+      legsOf(walkedTo(x0, y0, x1, y1, 2.0 * len * k / n), legs);
+      for (const Circle& leg : legs) {
+        for (const Segment& s : near_segments) {
+          if (pointSegment(leg.cx, leg.cy, s.x0, s.y0, s.x1, s.y1) < leg.r + kLegGap) {
+            return false;
+          }
+        }
+        for (const Circle& c : near_circles) {
+          if (std::hypot(leg.cx - c.cx, leg.cy - c.cy) < leg.r + c.r + kLegGap) return false;
+        }
+      }
+    }
+    return true;
+  };
+  std::optional<ClearanceGrid> grid;
+  if (world_.hasRaster()) grid.emplace(world_, 0.05);
+  auto knownFree = [&](double x0, double y0, double x1, double y1) {
+    if (!grid) return true;
+    const double len = std::hypot(x1 - x0, y1 - y0);
+    const int n = std::max(1, static_cast<int>(std::ceil(len / 0.05)));
+    for (int k = 0; k <= n; ++k) {
+      const double u = static_cast<double>(k) / n;
+      if (grid->clearanceAt(x0 + u * (x1 - x0), y0 + u * (y1 - y0)) < kKnownClear) return false;
     }
     return true;
   };
@@ -132,6 +225,7 @@ void SimulatedScanner::placeWalkers() {
       }
       if (!clear) continue;
       if (attempt < kTriesAwayFromPath && !awayFromPath(ax, ay, bx, by)) continue;
+      if (!legsClear(ax, ay, bx, by) || !knownFree(ax, ay, bx, by)) continue;
 
       const double speed = 0.8 + 0.6 * unit(rng);
       const double phase = unit(rng) * 2.0 * len / speed;
@@ -145,14 +239,10 @@ std::vector<Circle> SimulatedScanner::peopleAt(double t) const {
   std::vector<Circle> legs;
   legs.reserve(2 * walkers_.size());
   for (const Walker& w : walkers_) {
-    const WalkState s = walkAt(w.ax, w.ay, w.bx, w.by, w.speed, w.phase, t);
-    // Legs side by side across the walk, swinging in opposition along it.
-    const double swing = kLegSwing * std::sin(2.0 * M_PI * s.walked / kStrideLength);
-    const double half = kLegSpacing / 2.0;
-    legs.push_back(
-        {s.x - s.uy * half + s.ux * swing, s.y + s.ux * half + s.uy * swing, kLegRadius});
-    legs.push_back(
-        {s.x + s.uy * half - s.ux * swing, s.y - s.ux * half - s.uy * swing, kLegRadius});
+    Circle two[2];
+    legsOf(walkAt(w.ax, w.ay, w.bx, w.by, w.speed, w.phase, t), two);
+    legs.push_back(two[0]);
+    legs.push_back(two[1]);
   }
   return legs;
 }

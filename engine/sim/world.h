@@ -42,6 +42,8 @@ class World {
   const std::vector<Segment>& segments() const { return segments_; }
   const std::vector<Circle>& circles() const { return circles_; }
   Bounds bounds() const;
+  // Whether occupied cells of a map_server map are part of the world (fromMapFile).
+  bool hasRaster() const { return raster_ != nullptr; }
   const std::string& name() const { return name_; }
   void setName(std::string n) { name_ = std::move(n); }
 

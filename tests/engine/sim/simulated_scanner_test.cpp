@@ -2,8 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
+
+#include "sim/clearance_grid.h"
+#include "testing/test_data.h"
 
 namespace lidarmap::sim {
 namespace {
@@ -335,6 +340,122 @@ TEST(SimScannerTest, PeopleWalkInFreeSpaceAndAreSeen) {
   // No people asked, none placed.
   SimulatedScanner empty(lab, path, noiseless());
   EXPECT_TRUE(empty.scan(0, g).people.empty());
+}
+
+// In the large worlds people walk where the robot passes and keep out of the furniture and
+// walls (the office's table legs, 40 mm, slip between the placement's beams) and, in a map, out
+// of unknown space and off the map's edge (where the beams pass). Each person is seen: in line
+// of sight of the laser, within 20 m, for some seconds of the run.
+struct PeopleFigures {
+  double nearest_gap = std::numeric_limits<double>::infinity();  // leg to obstacle, m
+  double least_seen = std::numeric_limits<double>::infinity();   // s, of any person
+};
+
+double pointSegment(double px, double py, const Segment& s) {
+  const double ex = s.x1 - s.x0, ey = s.y1 - s.y0, l2 = ex * ex + ey * ey;
+  const double u = std::clamp(((px - s.x0) * ex + (py - s.y0) * ey) / l2, 0.0, 1.0);
+  return std::hypot(s.x0 + u * ex - px, s.y0 + u * ey - py);
+}
+
+PeopleFigures peopleFigures(const World& world, const RobotPath& path, int people, uint64_t seed) {
+  SimOptions o = noiseless(seed);
+  o.people = people;
+  const SimulatedScanner sim(world, path, o);
+  const std::size_t legs = sim.peopleAt(0.0).size();
+  EXPECT_EQ(legs, 2u * static_cast<std::size_t>(people));
+  // The obstacles near each leg's ground (its bounding box over the run, grown by 0.5 m).
+  std::vector<std::vector<Segment>> segments(legs);
+  std::vector<std::vector<Circle>> circles(legs);
+  for (std::size_t k = 0; k < legs; ++k) {
+    double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
+    for (double t = 0.0; t <= path.duration(); t += 0.25) {
+      const Circle c = sim.peopleAt(t)[k];
+      x0 = std::min(x0, c.cx - 0.5);
+      y0 = std::min(y0, c.cy - 0.5);
+      x1 = std::max(x1, c.cx + 0.5);
+      y1 = std::max(y1, c.cy + 0.5);
+    }
+    for (const Segment& s : world.segments()) {
+      if (std::max(s.x0, s.x1) > x0 && std::min(s.x0, s.x1) < x1 && std::max(s.y0, s.y1) > y0 &&
+          std::min(s.y0, s.y1) < y1) {
+        segments[k].push_back(s);
+      }
+    }
+    for (const Circle& c : world.circles()) {
+      if (c.cx > x0 && c.cx < x1 && c.cy > y0 && c.cy < y1) circles[k].push_back(c);
+    }
+  }
+  PeopleFigures f;
+  std::vector<double> seen(legs / 2, 0.0);
+  for (double t = 0.0; t <= path.duration(); t += 0.25) {
+    const std::vector<Circle> now = sim.peopleAt(t);
+    const Pose2D robot = path.poseAt(t);
+    for (std::size_t k = 0; k < legs; ++k) {
+      const Circle& leg = now[k];
+      for (const Segment& s : segments[k]) {
+        f.nearest_gap = std::min(f.nearest_gap, pointSegment(leg.cx, leg.cy, s) - leg.r);
+      }
+      for (const Circle& c : circles[k]) {
+        f.nearest_gap =
+            std::min(f.nearest_gap, std::hypot(leg.cx - c.cx, leg.cy - c.cy) - leg.r - c.r);
+      }
+    }
+    for (std::size_t p = 0; p < legs / 2; ++p) {
+      for (std::size_t l = 2 * p; l < 2 * p + 2; ++l) {
+        const double dx = now[l].cx - robot.x, dy = now[l].cy - robot.y, d = std::hypot(dx, dy);
+        if (d > 20.0 || d < 0.5) continue;
+        if (!std::isfinite(world.raycast(robot.x, robot.y, dx / d, dy / d, d - now[l].r))) {
+          seen[p] += 0.25;
+          break;
+        }
+      }
+    }
+  }
+  for (const double s : seen) f.least_seen = std::min(f.least_seen, s);
+  return f;
+}
+
+// The office: ten people in each of four buildings for three seeds along a 300 s run of two
+// excursions. Measured: the nearest a leg comes to a table leg or a wall is 18 mm; every person
+// is seen, the least for 2.25 s (a glimpse through a door). (Placed by beams alone, a leg of
+// building 4, seed 2, overlapped a table leg by 10 mm.)
+TEST(SimScannerTest, PeopleInTheOfficeKeepOutOfFurnitureAndAreSeen) {
+  double gap = std::numeric_limits<double>::infinity(), least_seen = gap;
+  for (uint64_t building = 1; building <= 4; ++building) {
+    const World office = World::office(building);
+    const RobotPath path = RobotPath::forWorld(office, 1, 300.0, 2);
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      const PeopleFigures f = peopleFigures(office, path, 10, seed);
+      EXPECT_GT(f.nearest_gap, 0.0) << "building " << building << ", seed " << seed;
+      EXPECT_GE(f.least_seen, 1.0) << "building " << building << ", seed " << seed;
+      gap = std::min(gap, f.nearest_gap);
+      least_seen = std::min(least_seen, f.least_seen);
+    }
+  }
+  RecordProperty("nearest_leg_gap_mm", static_cast<int>(gap * 1000.0));
+  RecordProperty("least_seen_s", std::to_string(least_seen));
+}
+
+// The Nav2 warehouse's map ends in free pixels at its south edge: placed by beams alone, one of
+// five people on the 720 s run with three returns walked off it. Every leg's centre keeps a
+// clearance bound of more than 0.1 m (0.23 m measured) from unknown space, the edge and
+// occupied cells.
+TEST(SimScannerTest, PeopleInAMapKeepToItsKnownFreeSpace) {
+  const World warehouse =
+      World::fromMapFile(testing::sharedPath("data/maps/nav2_warehouse/warehouse.yaml"));
+  const RobotPath path = RobotPath::forWorld(warehouse, 1, 720.0, 3);
+  SimOptions o = noiseless(1);
+  o.people = 5;
+  const SimulatedScanner sim(warehouse, path, o);
+  const ClearanceGrid grid(warehouse, 0.05);
+  double least = std::numeric_limits<double>::infinity();
+  for (double t = 0.0; t <= path.duration(); t += 0.25) {
+    for (const Circle& leg : sim.peopleAt(t))
+      least = std::min(least, grid.clearanceAt(leg.cx, leg.cy));
+  }
+  RecordProperty("least_leg_clearance_mm", static_cast<int>(least * 1000.0));
+  EXPECT_GT(least, 0.1);
+  EXPECT_GE(peopleFigures(warehouse, path, 5, 1).least_seen, 1.0);
 }
 
 }  // namespace
