@@ -20,9 +20,9 @@ namespace lidarmap::sim {
 // corridor between pillars. Walls are solid with two faces: 0.15 m inside, 0.30 m outside.
 // Furniture is tables on 40 mm legs, cabinets, shelves and racks (rectangles), carts standing
 // at an angle, bins and pillars; it keeps 1.4 m in front of every door free, and free-standing
-// pieces keep an aisle of 0.8-1.2 m. Everything is in metres, with the origin in the lobby.
-// Deterministic: the same seed gives the same segments and circles, bit for bit, on any
-// platform (the generator draws from std::mt19937_64, whose output the standard fixes).
+// pieces keep an aisle of 0.6-1.2 m. Everything is in metres, with the origin in the lobby.
+// Deterministic: the same seed gives the same segments and circles, bit for bit (the draws come
+// from std::mt19937_64, whose output the standard fixes, not from the library's distributions).
 class OfficeLayout {
  public:
   struct Rect {
