@@ -4,37 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sim/furniture.h"
 #include "sim/world.h"
 
 namespace lidarmap::sim {
 namespace {
-
-// Table legs are 40 mm tubes; the table top is above the scan plane, so only legs are seen.
-constexpr double kLegRadius = 0.020;
-constexpr double kLegInset = 0.05;  // leg centre from the table-top corner
-
-// A table with its top's corner at (x, y) and the given size: four legs.
-void addTable(World& w, double x, double y, double width, double depth) {
-  const double x0 = x + kLegInset, x1 = x + width - kLegInset;
-  const double y0 = y + kLegInset, y1 = y + depth - kLegInset;
-  w.addCircle({x0, y0, kLegRadius});
-  w.addCircle({x1, y0, kLegRadius});
-  w.addCircle({x1, y1, kLegRadius});
-  w.addCircle({x0, y1, kLegRadius});
-}
-
-// A box of the given size centred at (cx, cy), rotated by yaw (rad).
-void addRotatedBox(World& w, double cx, double cy, double length, double width, double yaw) {
-  const double c = std::cos(yaw), s = std::sin(yaw);
-  const double hx = length / 2, hy = width / 2;
-  const double corners[4][2] = {{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}};
-  std::vector<double> xy;
-  for (const auto& p : corners) {
-    xy.push_back(cx + c * p[0] - s * p[1]);
-    xy.push_back(cy + s * p[0] + c * p[1]);
-  }
-  w.addPolyline(xy, true);
-}
 
 // The automatic control lab and its corridor.
 //
@@ -90,6 +64,18 @@ World makeCorridor() {
   return w;
 }
 
+// A rectangular ring corridor 2 m wide around a 62 m x 14 m block (outside 66 m x 18 m): the
+// robot starts in the middle of the south leg. Its centre line is a 64 m x 16 m rectangle: along
+// the middle 26 m of a long leg both end walls are more than 20 m (the LMS100's range) away, and
+// the scanner sees two parallel lines only. Bare walls, no door recess, nothing else.
+World makeLoop() {
+  World w;
+  w.setName("loop");
+  w.addRectangle(-33.0, -1.0, 66.0, 18.0);  // outer wall
+  w.addRectangle(-31.0, 1.0, 62.0, 14.0);   // the block
+  return w;
+}
+
 // One flat wall 20 m long, 1 m ahead of the origin (perpendicular to +x).
 World makeWall() {
   World w;
@@ -108,13 +94,17 @@ World makeRoom() {
 
 }  // namespace
 
-std::vector<std::string> World::builtinNames() { return {"lab", "corridor", "wall", "room"}; }
+std::vector<std::string> World::builtinNames() {
+  return {"lab", "corridor", "wall", "room", "office", "loop"};
+}
 
 World World::builtin(const std::string& name) {
   if (name == "lab") return makeLab();
   if (name == "corridor") return makeCorridor();
   if (name == "wall") return makeWall();
   if (name == "room") return makeRoom();
+  if (name == "office") return office(1);
+  if (name == "loop") return makeLoop();
   std::string known;
   for (const std::string& n : builtinNames()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown world '" + name + "' (built-in worlds: " + known + ")");
