@@ -104,21 +104,24 @@ RobotPath roomLoop() {
       0.8, true, 0.0);
 }
 
-// The ring corridor of "loop" on its centre line (a 64 m x 16 m rectangle): one lap
-// counter-clockwise back to the origin and 4 m past it, a half turn on the spot, back over the
-// origin and one lap clockwise, ending at the origin. 328 m and 9 turns, 839.6 s (14.0 min).
+// The ring corridor of "loop" on its centre line (a 64 m x 16 m rectangle), starting 4 m short
+// of the south-east corner, facing it: one lap counter-clockwise to that corner, a half turn on
+// the spot there, one lap clockwise and back to the start. 328 m and 9 turns, 839.6 s (14.0 min).
+// The start and the half turn are where the scans see the corner's walls: from the middle of a
+// long leg nothing in range tells how fast the robot moves, so a mapper without odometry that
+// started there (or turned there) could not know it was moving at all.
 RobotPath loopLaps() {
-  return RobotPath({{0.0, 0.0},
+  return RobotPath({{28.0, 0.0},
                     {32.0, 0.0},
                     {32.0, 16.0},
                     {-32.0, 16.0},
                     {-32.0, 0.0},
-                    {4.0, 0.0},  // past the start
+                    {32.0, 0.0},  // the half turn
                     {-32.0, 0.0},
                     {-32.0, 16.0},
                     {32.0, 16.0},
                     {32.0, 0.0},
-                    {0.0, 0.0}},
+                    {28.0, 0.0}},
                    0.4, 0.8, false, 0.0);
 }
 

@@ -147,16 +147,18 @@ TEST(RobotPathTest, BuiltinPathsKeepClearOfObstacles) {
   }
 }
 
-// The loop's tour: one lap counter-clockwise, past the start, back over it and one lap
-// clockwise, at 0.4 m/s, 8-15 minutes. The angle of the robot seen from the middle of the block
-// (0, 8) goes up by a full turn and comes back down by one.
+// The loop's tour: from 4 m short of the south-east corner one lap counter-clockwise to that
+// corner, a half turn there and one lap clockwise back to the start, at 0.4 m/s, 8-15 minutes.
+// The angle of the robot seen from the middle of the block (0, 8) goes up by a full turn and
+// comes back down by one.
 TEST(RobotPathTest, LoopTourDrivesALapEachWay) {
   const RobotPath loop = RobotPath::builtinFor("loop");
   EXPECT_GE(loop.duration(), 8.0 * 60.0);
   EXPECT_LE(loop.duration(), 15.0 * 60.0);
   RecordProperty("loop_tour_s", std::to_string(loop.duration()));
-  expectPose(loop.startPose(), 0, 0, 0);
-  double angle = -M_PI / 2.0, previous = angle;  // unwrapped
+  expectPose(loop.startPose(), 28, 0, 0);
+  const double start_angle = std::atan2(-8.0, 28.0);
+  double angle = start_angle, previous = angle;  // unwrapped
   double highest = angle, highest_t = 0.0, lowest_after = angle;
   double length = 0.0;
   Pose2D last = loop.startPose();
@@ -174,23 +176,24 @@ TEST(RobotPathTest, LoopTourDrivesALapEachWay) {
     lowest_after = std::min(lowest_after, angle);
   }
   EXPECT_NEAR(length, 328.0, 0.01);
-  // Counter-clockwise: a full turn and 4 m past the start (7 degrees seen from (0, 8)).
-  EXPECT_NEAR(highest - (-M_PI / 2.0), 2.0 * M_PI + std::atan2(4.0, 8.0), 1e-6);
+  // Counter-clockwise: a full turn and the 4 m to the corner.
+  const double corner_angle = std::atan2(-8.0, 32.0);
+  EXPECT_NEAR(highest - start_angle, 2.0 * M_PI + corner_angle - start_angle, 1e-6);
   // Then clockwise: back down a full turn and a bit, ending where it started.
-  EXPECT_NEAR(lowest_after, -M_PI / 2.0, 1e-6);
-  EXPECT_NEAR(angle, -M_PI / 2.0, 1e-6);
-  expectPose(loop.poseAt(loop.duration()), 0, 0, M_PI);
-  // The turn-around is 4 m past the start, and the start is passed between the laps.
-  expectPose(loop.poseAt(highest_t), 4, 0, 0, 0.25);
+  EXPECT_NEAR(lowest_after, start_angle, 1e-6);
+  EXPECT_NEAR(angle, start_angle, 1e-6);
+  expectPose(loop.poseAt(loop.duration()), 28, 0, M_PI);
+  // The half turn is at the corner, and the start is passed between the laps.
+  expectPose(loop.poseAt(highest_t), 32, 0, 0, 0.25);
   int passes = 0;
   bool near = true;
   for (double t = 0.0; t <= loop.duration(); t += 0.05) {
     const Pose2D p = loop.poseAt(t);
-    const bool now = std::hypot(p.x, p.y) < 0.05;
+    const bool now = std::hypot(p.x - 28.0, p.y) < 0.05;
     passes += now && !near ? 1 : 0;
     near = now;
   }
-  EXPECT_EQ(passes, 3);  // end of the first lap, after the turn-around, the end
+  EXPECT_EQ(passes, 3);  // near the end of the first lap, just after the half turn, the end
 }
 
 }  // namespace
