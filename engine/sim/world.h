@@ -55,7 +55,8 @@ class World {
   // Built-in worlds: "lab" (the automatic control lab with tables on 40 mm legs and a doorway to
   // its corridor), "corridor" (a long, featureless corridor loop), "wall" (one flat wall 1 m in
   // front of the origin, for the RMSE test), "room" (a plain 8 m x 6 m room), "office"
-  // (office(1)) and "loop" (a bare ring corridor 2 m wide with legs of 66 m and 18 m outside).
+  // (office(1)) and "loop" (a ring corridor 2 m wide with legs of 66 m and 18 m outside, plain but
+  // for one alcove in each long leg).
   static std::vector<std::string> builtinNames();
   // Throws std::invalid_argument naming the known worlds when `name` is unknown.
   static World builtin(const std::string& name);

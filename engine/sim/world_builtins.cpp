@@ -64,15 +64,19 @@ World makeCorridor() {
   return w;
 }
 
-// A rectangular ring corridor 2 m wide around a 62 m x 14 m block (outside 66 m x 18 m): the
-// robot starts in the middle of the south leg. Its centre line is a 64 m x 16 m rectangle: along
-// the middle 26 m of a long leg both end walls are more than 20 m (the LMS100's range) away, and
-// the scanner sees two parallel lines only. Bare walls, no door recess, nothing else.
+// A rectangular ring corridor 2 m wide around a 62 m x 14 m block (outside 66 m x 18 m). Its
+// centre line is a 64 m x 16 m rectangle. Plain walls but for one alcove (a fire-door niche,
+// 1 m wide and 0.5 m deep) in the outer wall of each long leg, off its middle: at x -7..-6 in the
+// south leg and 3.5..4.5 in the north one. Between an alcove and the far corner the scanner sees
+// two parallel lines only for up to ~18 m (nothing ahead within its 20 m, the alcove behind in
+// its blind 90 degrees), and the alcoves themselves are thin targets from afar (3 beams at 20 m).
 World makeLoop() {
   World w;
   w.setName("loop");
-  w.addRectangle(-33.0, -1.0, 66.0, 18.0);  // outer wall
-  w.addRectangle(-31.0, 1.0, 62.0, 14.0);   // the block
+  w.addPolyline({-33.0, -1.0, -7.5, -1.0, -7.5, -1.5, -6.5, -1.5, -6.5, -1.0, 33.0, -1.0, 33.0,
+                 17.0, 4.5, 17.0, 4.5, 17.5, 3.5, 17.5, 3.5, 17.0, -33.0, 17.0},
+                true);                                    // outer wall with the two alcoves
+  w.addRectangle(-31.0, 1.0, 62.0, 14.0);  // the block
   return w;
 }
 

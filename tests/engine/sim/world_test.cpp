@@ -252,20 +252,26 @@ TEST(WorldTest, LabHasDoorwayCorridorAndTableLegs) {
   EXPECT_NEAR(w.raycast(15.0, 4.7, 1.0, 0.0, 20.0), 1.0, 1e-9);
 }
 
-// The loop: a bare ring corridor 2 m wide whose long legs are 66 m outside; from the middle of a
-// long leg neither end wall is within the LMS100's 20 m, and only the side walls are seen.
-TEST(WorldTest, LoopIsABareRingCorridorWithLongLegs) {
+// The loop: a ring corridor 2 m wide whose long legs are 66 m outside, plain but for one alcove
+// 1 m wide and 0.5 m deep in the outer wall of each long leg; from between an alcove and the far
+// corner nothing ahead is within the LMS100's 20 m, and only the side walls are seen.
+TEST(WorldTest, LoopIsARingCorridorWithLongPlainLegs) {
   const World w = World::builtin("loop");
-  EXPECT_EQ(w.segments().size(), 8u);
+  EXPECT_EQ(w.segments().size(), 16u);  // 12 of the outer wall with its alcoves, 4 of the block
   EXPECT_TRUE(w.circles().empty());
   const Bounds b = w.bounds();
   EXPECT_DOUBLE_EQ(b.max_x - b.min_x, 66.0);
-  EXPECT_DOUBLE_EQ(b.max_y - b.min_y, 18.0);
+  EXPECT_DOUBLE_EQ(b.max_y - b.min_y, 19.0);  // 18 m and the two alcoves
   EXPECT_DOUBLE_EQ(w.raycast(0.0, 0.0, 0.0, 1.0, 20.0) + w.raycast(0.0, 0.0, 0.0, -1.0, 20.0), 2.0);
-  for (const double x : {-12.9, 0.0, 12.9}) {
+  // The alcoves: 0.5 m deeper across the corridor there.
+  EXPECT_DOUBLE_EQ(w.raycast(-7.0, 0.0, 0.0, -1.0, 20.0), 1.5);
+  EXPECT_DOUBLE_EQ(w.raycast(4.0, 16.0, 0.0, 1.0, 20.0), 1.5);
+  // Along the centre lines between an alcove and the far corner: no wall within 20 m ahead.
+  for (const double x : {-5.0, 0.0, 12.9}) {
     EXPECT_EQ(w.raycast(x, 0.0, 1.0, 0.0, 20.0), kInf) << x;
-    EXPECT_EQ(w.raycast(x, 0.0, -1.0, 0.0, 20.0), kInf) << x;
-    EXPECT_EQ(w.raycast(x, 16.0, 1.0, 0.0, 20.0), kInf) << x;
+  }
+  for (const double x : {2.0, -5.0, -12.9}) {
+    EXPECT_EQ(w.raycast(x, 16.0, -1.0, 0.0, 20.0), kInf) << x;
   }
   EXPECT_DOUBLE_EQ(w.raycast(13.5, 0.0, 1.0, 0.0, 20.0), 19.5);
   // The short legs are 18 m outside: across the block from the south leg to the north one.
