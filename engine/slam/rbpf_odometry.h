@@ -43,6 +43,9 @@ class RbpfOdometry {
 
   Pose2D process(const LaserScan& scan, const std::optional<Pose2D>& wheel);
 
+  // The pose the filter should give the last scan between two of its updates, when the chain
+  // has its own (nullopt: the filter follows the odometry pose process() returned).
+  std::optional<Pose2D> localPose() const { return std::nullopt; }
   // What ran: "wheel", "laser" or "laser+wheel" (kAuto: "laser" until a scan had wheel odometry).
   std::string describe() const;
   // The scan matcher, null with kWheel.
