@@ -17,10 +17,14 @@ target_link_libraries(lidarmap PRIVATE lidarmap_app)
 install(TARGETS lidarmap RUNTIME DESTINATION bin)
 endif()
 
-# The headless tool: no Qt at all.
+# The headless tool: no Qt at all. Its commands are a library, so that tests can run a command
+# (e.g. `map` with a mapper registered by the test) exactly as the tool does.
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(lidarmap-cli ${CLI_SOURCES})
-target_include_directories(lidarmap-cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(lidarmap-cli PRIVATE lidarmap_engine)
+list(FILTER CLI_SOURCES EXCLUDE REGEX ".*/cli/main\\.cpp$")
+add_library(lidarmap_cli STATIC ${CLI_SOURCES})
+target_include_directories(lidarmap_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(lidarmap_cli PUBLIC lidarmap_engine)
+add_executable(lidarmap-cli cli/main.cpp)
+target_link_libraries(lidarmap-cli PRIVATE lidarmap_cli)
 
 install(TARGETS lidarmap-cli RUNTIME DESTINATION bin)

@@ -28,8 +28,12 @@
 #include <QtCharts/QValueAxis>
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
+#include <variant>
 
 #include "map_view.h"
+#include "slam/mapper_registry.h"
 
 namespace lidarmap::app {
 
@@ -50,16 +54,21 @@ const QColor kSideB(0xf0, 0x62, 0x92);
 
 QString sideName(int side) { return side == 0 ? QStringLiteral("A") : QStringLiteral("B"); }
 
-QString kindTitle(session::ComparedMapper k) {
-  switch (k) {
-    case session::ComparedMapper::kHector:
-      return QObject::tr("Hector (scan matching)");
-    case session::ComparedMapper::kRbpf:
-      return QObject::tr("Particle filter (rbpf)");
-    case session::ComparedMapper::kOdometry:
-      return QObject::tr("Laser odometry (ICP)");
+// Whether the mapper `name` has the option `option` (the sides' particles and use_odometry
+// fields set it where it has).
+bool hasOption(const std::string& name, const std::string& option) {
+  const slam::MapperType* t = slam::MapperRegistry::global().find(name);
+  return t && t->defaults()->spec(option) != nullptr;
+}
+
+// The default of `option` in the first registered mapper that has it (the field's start value).
+double defaultOf(const std::string& option, double otherwise) {
+  for (const slam::MapperType* t : slam::MapperRegistry::global().types()) {
+    const std::unique_ptr<slam::MapperOptions> o = t->defaults();
+    if (const std::optional<slam::OptionValue> v = o->get(option))
+      if (const double* x = std::get_if<double>(&*v)) return *x;
   }
-  return {};
+  return otherwise;
 }
 
 QValueAxis* makeAxis(QChart* chart, Qt::Alignment where, const QString& title,
@@ -297,8 +306,8 @@ CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
   poll_->setInterval(100);
   connect(poll_, &QTimer::timeout, this, &CompareWindow::pollProgress);
 
-  setConfiguration(0, session::ComparedMapper::kHector);
-  setConfiguration(1, session::ComparedMapper::kOdometry);
+  setConfiguration(0, "hector");
+  setConfiguration(1, "odometry");
   resize(1280, 960);
 }
 
@@ -313,9 +322,12 @@ QWidget* CompareWindow::createSide(int side) {
   auto* form = new QFormLayout(box);
   s.mapper = new QComboBox(box);
   s.mapper->setObjectName(QStringLiteral("compareMapper%1").arg(sideName(side)));
-  for (auto k :
-       {session::ComparedMapper::kHector, session::ComparedMapper::kRbpf, session::ComparedMapper::kOdometry}) {
-    s.mapper->addItem(kindTitle(k), static_cast<int>(k));
+  for (const slam::MapperType* t : slam::MapperRegistry::global().types()) {
+    s.mapper->addItem(QStringLiteral("%1 (%2)").arg(QString::fromStdString(t->title),
+                                                    QString::fromStdString(t->name)),
+                      QString::fromStdString(t->name));
+    s.mapper->setItemData(s.mapper->count() - 1, QString::fromStdString(t->description),
+                          Qt::ToolTipRole);
   }
   connect(s.mapper, qOverload<int>(&QComboBox::currentIndexChanged), this,
           [this, side] { mapperChanged(side); });
@@ -345,7 +357,7 @@ QWidget* CompareWindow::createSide(int side) {
   s.particles = new QSpinBox(box);
   s.particles->setObjectName(QStringLiteral("compareParticles%1").arg(sideName(side)));
   s.particles->setRange(1, 1000);
-  s.particles->setValue(session::MapperConfig{}.rbpf.particles);
+  s.particles->setValue(static_cast<int>(defaultOf("particles", 30)));
   form->addRow(tr("Particles"), s.particles);
   s.use_odometry = new QCheckBox(tr("Use the recording's odometry as the prior"), box);
   s.use_odometry->setObjectName(QStringLiteral("compareUseOdometry%1").arg(sideName(side)));
@@ -357,11 +369,11 @@ void CompareWindow::setRecordingPath(const QString& path) { recording_->setText(
 
 QString CompareWindow::recordingPath() const { return recording_->text().trimmed(); }
 
-void CompareWindow::setConfiguration(int side, session::ComparedMapper kind,
+void CompareWindow::setConfiguration(int side, const std::string& mapper,
                                      const QString& options_path, double resolution,
                                      bool use_odometry) {
   Side& s = sides_[static_cast<std::size_t>(side)];
-  s.mapper->setCurrentIndex(s.mapper->findData(static_cast<int>(kind)));
+  s.mapper->setCurrentIndex(s.mapper->findData(QString::fromStdString(mapper)));
   s.options->setText(options_path);
   s.resolution->setValue(resolution);
   s.use_odometry->setChecked(use_odometry);
@@ -369,15 +381,14 @@ void CompareWindow::setConfiguration(int side, session::ComparedMapper kind,
   mapperChanged(side);
 }
 
-session::ComparedMapper CompareWindow::mapperKind(int side) const {
-  return static_cast<session::ComparedMapper>(
-      sides_[static_cast<std::size_t>(side)].mapper->currentData().toInt());
+std::string CompareWindow::mapperName(int side) const {
+  return sides_[static_cast<std::size_t>(side)].mapper->currentData().toString().toStdString();
 }
 
 void CompareWindow::mapperChanged(int side) {
   Side& s = sides_[static_cast<std::size_t>(side)];
-  s.particles->setEnabled(mapperKind(side) == session::ComparedMapper::kRbpf);
-  s.use_odometry->setEnabled(mapperKind(side) != session::ComparedMapper::kRbpf);
+  s.particles->setEnabled(hasOption(mapperName(side), "particles"));
+  s.use_odometry->setEnabled(hasOption(mapperName(side), "use_odometry"));
 }
 
 void CompareWindow::browseRecording() {
@@ -402,34 +413,41 @@ void CompareWindow::optionsFileChosen(int side) {
   Side& s = sides_[static_cast<std::size_t>(side)];
   const QString path = s.options->text().trimmed();
   if (path.isEmpty()) return;
-  session::MapperConfig c;
-  c.kind = mapperKind(side);
-  if (Status st = session::loadMapperOptions(c, path.toStdString()); !st) {
-    showError(tr("%1: %2").arg(sideName(side), QString::fromStdString(st.error())));
+  const Result<slam::MapperConfig> c =
+      slam::MapperRegistry::global().load(mapperName(side), path.toStdString());
+  if (!c) {
+    showError(tr("%1: %2").arg(sideName(side), QString::fromStdString(c.error())));
     return;
   }
-  if (c.kind != session::ComparedMapper::kOdometry) s.resolution->setValue(session::mapResolution(c));
-  s.particles->setValue(c.rbpf.particles);
-  if (c.kind == session::ComparedMapper::kHector) s.use_odometry->setChecked(c.hector.use_odometry);
+  const slam::MapperOptions& o = c->options();
+  s.resolution->setValue(o.resolution());
+  if (const auto v = o.get("particles"))
+    s.particles->setValue(static_cast<int>(std::get<double>(*v)));
+  if (const auto v = o.get("use_odometry")) s.use_odometry->setChecked(std::get<double>(*v) != 0.0);
 }
 
-Result<session::MapperConfig> CompareWindow::configuration(int side) const {
+Result<session::CompareConfig> CompareWindow::configuration(int side) const {
+  using R = Result<session::CompareConfig>;
   const Side& s = sides_[static_cast<std::size_t>(side)];
-  session::MapperConfig c;
-  c.kind = mapperKind(side);
-  if (Status st = session::loadMapperOptions(c, s.options->text().trimmed().toStdString()); !st) {
-    return Result<session::MapperConfig>::failure(sideName(side).toStdString() + ": " + st.error());
+  Result<slam::MapperConfig> loaded = slam::MapperRegistry::global().load(
+      mapperName(side), s.options->text().trimmed().toStdString());
+  if (!loaded) return R::failure(sideName(side).toStdString() + ": " + loaded.error());
+  session::CompareConfig c;
+  c.mapper = std::move(loaded).value();
+  slam::MapperOptions& o = c.mapper.options();
+  o.setResolution(s.resolution->value());
+  // The fields a mapper has no option for are disabled (mapperChanged) and left out.
+  if (o.spec("particles")) o.set("particles", static_cast<double>(s.particles->value()));
+  bool odometry = false;
+  if (o.spec("use_odometry")) {
+    odometry = s.use_odometry->isChecked();
+    o.set("use_odometry", odometry ? 1.0 : 0.0);
   }
-  session::setMapResolution(c, s.resolution->value());
-  c.rbpf.particles = s.particles->value();
-  if (c.kind != session::ComparedMapper::kRbpf) c.hector.use_odometry = s.use_odometry->isChecked();
   // "A: hector 0.05 m +odom": tells two option sets of one mapper apart in the table's header.
   c.label = QStringLiteral("%1: %2 %3 m%4")
-                .arg(sideName(side), QString::fromLatin1(session::comparedMapperName(c.kind)))
-                .arg(session::mapResolution(c), 0, 'g', 3)
-                .arg(c.kind != session::ComparedMapper::kRbpf && c.hector.use_odometry
-                         ? QStringLiteral(" +odom")
-                         : QString())
+                .arg(sideName(side), QString::fromStdString(c.mapper.name()))
+                .arg(o.resolution(), 0, 'g', 3)
+                .arg(odometry ? QStringLiteral(" +odom") : QString())
                 .toStdString();
   return c;
 }
@@ -530,9 +548,9 @@ void CompareWindow::setRunning(bool on) {
     s.mapper->setEnabled(!on);
     s.options->setEnabled(!on);
     s.resolution->setEnabled(!on);
-    const bool pf = s.mapper->currentData().toInt() == static_cast<int>(session::ComparedMapper::kRbpf);
-    s.particles->setEnabled(!on && pf);
-    s.use_odometry->setEnabled(!on && !pf);
+    const std::string mapper = s.mapper->currentData().toString().toStdString();
+    s.particles->setEnabled(!on && hasOption(mapper, "particles"));
+    s.use_odometry->setEnabled(!on && hasOption(mapper, "use_odometry"));
   }
 }
 

@@ -4,6 +4,7 @@
 #include <QWidget>
 #include <array>
 #include <memory>
+#include <string>
 
 #include "session/compare_run.h"
 
@@ -50,9 +51,10 @@ class CompareWindow : public QWidget {
   QString recordingPath() const;
   // Configuration of side 0 (A) or 1 (B): mapper, options file (empty: defaults), map resolution
   // and use_odometry; the values an options file gives replace the last two.
-  void setConfiguration(int side, session::ComparedMapper kind, const QString& options_path = {},
+  void setConfiguration(int side, const std::string& mapper, const QString& options_path = {},
                         double resolution = 0.05, bool use_odometry = false);
-  session::ComparedMapper mapperKind(int side) const;
+  // The registry name of the mapper side 0 or 1 runs.
+  std::string mapperName(int side) const;
   // The relations the next run scores against (defaults: slam::RelationOptions').
   void setRelationOptions(const slam::RelationOptions& options) { relation_options_ = options; }
   const slam::RelationOptions& relationOptions() const { return relation_options_; }
@@ -101,8 +103,8 @@ class CompareWindow : public QWidget {
     QComboBox* mapper = nullptr;
     QLineEdit* options = nullptr;
     QDoubleSpinBox* resolution = nullptr;
-    QSpinBox* particles = nullptr;
-    QCheckBox* use_odometry = nullptr;  // hector_mapping's use_odometry (Hector, laser odometry)
+    QSpinBox* particles = nullptr;      // the mapper's particles, where it has them
+    QCheckBox* use_odometry = nullptr;  // the mapper's use_odometry, where it has it
     QLabel* caption = nullptr;
   };
 
@@ -113,7 +115,7 @@ class CompareWindow : public QWidget {
   // Loads side's options file into the spin boxes (so they show what is in force).
   void optionsFileChosen(int side);
   void mapperChanged(int side);
-  Result<session::MapperConfig> configuration(int side) const;
+  Result<session::CompareConfig> configuration(int side) const;
   void pollProgress();
   void onRunFinished();
   void showResult(const session::CompareResult& r);

@@ -13,6 +13,10 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 #include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
 #include <vector>
 
 #include "costmap/footprint.h"
@@ -112,96 +116,94 @@ ControlsPanel::ControlsPanel(QWidget* parent) : QWidget(parent) {
   mg->setColumnStretch(1, 1);
   mapper_box_ = new QComboBox(map);
   mapper_box_->setObjectName(QStringLiteral("controlsMapperBox"));
-  mapper_box_->addItem(tr("Hector"), static_cast<int>(session::MapperKind::kHector));
-  mapper_box_->addItem(tr("Particle filter"), static_cast<int>(session::MapperKind::kRbpf));
+  for (const slam::MapperType* t : slam::MapperRegistry::global().types()) {
+    mapper_box_->addItem(QString::fromStdString(t->title), QString::fromStdString(t->name));
+    mapper_box_->setItemData(mapper_box_->count() - 1, QString::fromStdString(t->description),
+                             Qt::ToolTipRole);
+  }
   mapper_box_->setToolTip(
-      tr("Hector (scan matching on a multi-resolution map) or the gmapping-style "
-         "Rao-Blackwellized particle filter; the toolbar's Mapper box shows the one running"));
+      tr("The mapper a restart starts; the toolbar's Mapper box shows the one "
+         "running"));
   resolution_spin_ = metreSpin(map, "mapResolution", kMinResolution, kMaxResolution, 0.01, 3);
   resolution_spin_->setToolTip(
-      tr("map_resolution: the size of the finest map cells (the particle filter's delta too)"));
+      tr("map_resolution: the size of the finest map cells, whichever mapper runs (the particle "
+         "filter's delta)"));
   mg->addWidget(new QLabel(tr("mapper"), map), 0, 0);
   mg->addWidget(mapper_box_, 0, 1);
   mg->addWidget(new QLabel(tr("map_resolution"), map), 1, 0);
   mg->addWidget(resolution_spin_, 1, 1);
 
-  // Names and ranges as HectorOptions / RbpfOptions and their validate() say. One grid for all
-  // rows, so that the fields line up; the rows of the mapper not chosen are hidden.
+  // Each mapper's rows, from the options its description marks as controls (names, ranges and
+  // help as its options say). One grid for all rows, so that the fields line up; the rows of
+  // the mappers not chosen are hidden.
   int next_row = 2;
-  const auto row = [mg, map, &next_row](std::vector<QWidget*>& rows, const QString& name,
-                                         QWidget* w, const QString& tip) {
-    auto* label = new QLabel(name, map);
-    label->setToolTip(tip);
-    w->setToolTip(tip);
-    mg->addWidget(label, next_row, 0);
-    mg->addWidget(w, next_row, 1);
-    ++next_row;
-    rows.push_back(label);
-    rows.push_back(w);
-  };
-  const auto spin = [map](const char* name, double lo, double hi, double step, int decimals,
-                          const QString& suffix) {
-    auto* s = new QDoubleSpinBox(map);
-    s->setObjectName(QString::fromLatin1(name));
-    s->setRange(lo, hi);
-    s->setSingleStep(step);
-    s->setDecimals(decimals);
-    s->setSuffix(suffix);
-    s->setKeyboardTracking(false);
-    return s;
-  };
-  levels_spin_ = new QSpinBox(map);
-  levels_spin_->setObjectName(QStringLiteral("map_multi_res_levels"));
-  levels_spin_->setRange(1, 6);
-  levels_spin_->setKeyboardTracking(false);
-  row(hector_rows_, QStringLiteral("map_multi_res_levels"), levels_spin_,
-      tr("Map levels (1..6), each half the resolution of the one before; matching starts on "
-         "the coarsest"));
-  distance_thresh_spin_ = spin("map_update_distance_thresh", 0.0, 5.0, 0.05, 2, tr(" m"));
-  row(hector_rows_, QStringLiteral("map_update_distance_thresh"), distance_thresh_spin_,
-      tr("Distance moved (m, >= 0) before the map is updated again"));
-  angle_thresh_spin_ = spin("map_update_angle_thresh", 0.0, 3.14, 0.05, 2, tr(" rad"));
-  row(hector_rows_, QStringLiteral("map_update_angle_thresh"), angle_thresh_spin_,
-      tr("Angle turned (rad, >= 0) before the map is updated again"));
-  factor_free_spin_ = spin("update_factor_free", 0.0, 0.5, 0.05, 2, QString());
-  row(hector_rows_, QStringLiteral("update_factor_free"), factor_free_spin_,
-      tr("Occupancy probability a free reading adds to a cell, in (0, 0.5)"));
-  factor_occupied_spin_ = spin("update_factor_occupied", 0.5, 1.0, 0.05, 2, QString());
-  row(hector_rows_, QStringLiteral("update_factor_occupied"), factor_occupied_spin_,
-      tr("Occupancy probability a hit adds to a cell, in (0.5, 1)"));
-  use_odometry_box_ = new QCheckBox(tr("use_odometry (the recording's, as the prior)"), map);
-  use_odometry_box_->setObjectName(QStringLiteral("use_odometry"));
-  use_odometry_box_->setToolTip(
-      tr("Use a recording's wheel odometry as the motion prior of each match; without it (or "
-         "without odometry in the source) the last motion is continued"));
-  mg->addWidget(use_odometry_box_, next_row++, 0, 1, 2);
-  hector_rows_.push_back(use_odometry_box_);
-
-  particles_spin_ = new QSpinBox(map);
-  particles_spin_->setObjectName(QStringLiteral("particles"));
-  particles_spin_->setRange(1, 1000);
-  particles_spin_->setKeyboardTracking(false);
-  row(rbpf_rows_, QStringLiteral("particles"), particles_spin_,
-      tr("Number of particles (1..1000), each with its own map: time and memory grow with it"));
-  linear_update_spin_ = spin("linearUpdate", 0.0, 10.0, 0.1, 2, tr(" m"));
-  row(rbpf_rows_, QStringLiteral("linearUpdate"), linear_update_spin_,
-      tr("Distance moved (m, >= 0) before the next filter update (matching, weighting, "
-         "resampling, map update); in between the particles follow the odometry"));
-  angular_update_spin_ = spin("angularUpdate", 0.0, 3.14, 0.05, 2, tr(" rad"));
-  row(rbpf_rows_, QStringLiteral("angularUpdate"), angular_update_spin_,
-      tr("Angle turned (rad, >= 0) before the next filter update"));
-  resample_spin_ = spin("resampleThreshold", 0.0, 1.0, 0.05, 2, QString());
-  row(rbpf_rows_, QStringLiteral("resampleThreshold"), resample_spin_,
-      tr("Resample when N_eff = 1 / sum(w\u00b2) falls below this fraction (0..1) of the "
-         "particles"));
-  auto* odometry = new QLabel(tr("Odometry: laser odometry (scan matching), seeded with the "
-                                 "recording's wheel odometry where it has some."),
-                              map);
-  odometry->setObjectName(QStringLiteral("rbpfOdometryNote"));
-  odometry->setWordWrap(true);
-  odometry->setStyleSheet(QStringLiteral("color: #9aa5b4;"));
-  mg->addWidget(odometry, next_row++, 0, 1, 2);
-  rbpf_rows_.push_back(odometry);
+  for (const slam::MapperType* t : slam::MapperRegistry::global().types()) {
+    MapperRows rows;
+    rows.mapper = t->name;
+    const std::unique_ptr<slam::MapperOptions> defaults = t->defaults();
+    for (const slam::OptionSpec& spec : defaults->describe()) {
+      if (!spec.control) continue;
+      const QString name = QString::fromStdString(spec.name);
+      const QString tip = QString::fromStdString(spec.help);
+      const QString object = QString::fromStdString(t->name + "." + spec.name);
+      const QString suffix =
+          spec.unit.empty() ? QString() : QStringLiteral(" ") + QString::fromStdString(spec.unit);
+      QWidget* field = nullptr;
+      switch (spec.type) {
+        case slam::OptionType::kBool: {
+          auto* box = new QCheckBox(name, map);
+          connect(box, &QCheckBox::toggled, this, [this] { updateNote(); });
+          field = box;
+          break;
+        }
+        case slam::OptionType::kInt: {
+          auto* spin = new QSpinBox(map);
+          spin->setRange(static_cast<int>(spec.min), static_cast<int>(spec.max));
+          spin->setSingleStep(spec.step > 0 ? static_cast<int>(spec.step) : 1);
+          spin->setSuffix(suffix);
+          spin->setKeyboardTracking(false);
+          connect(spin, QOverload<int>::of(&QSpinBox::valueChanged), this,
+                  [this] { updateNote(); });
+          field = spin;
+          break;
+        }
+        case slam::OptionType::kDouble: {
+          auto* spin = new QDoubleSpinBox(map);
+          spin->setRange(spec.min, spec.max);
+          spin->setSingleStep(spec.step > 0 ? spec.step : 1.0);
+          spin->setDecimals(spec.decimals);
+          spin->setSuffix(suffix);
+          spin->setKeyboardTracking(false);
+          connect(spin, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+                  [this] { updateNote(); });
+          field = spin;
+          break;
+        }
+        case slam::OptionType::kChoice: {
+          auto* box = new QComboBox(map);
+          for (const std::string& c : spec.choices) box->addItem(QString::fromStdString(c));
+          connect(box, QOverload<int>::of(&QComboBox::currentIndexChanged), this,
+                  [this] { updateNote(); });
+          field = box;
+          break;
+        }
+      }
+      field->setObjectName(object);
+      field->setToolTip(tip);
+      if (spec.type == slam::OptionType::kBool) {
+        mg->addWidget(field, next_row++, 0, 1, 2);
+      } else {
+        auto* label = new QLabel(name, map);
+        label->setToolTip(tip);
+        mg->addWidget(label, next_row, 0);
+        mg->addWidget(field, next_row++, 1);
+        rows.widgets.push_back(label);
+      }
+      rows.widgets.push_back(field);
+      rows.options.push_back({spec, field});
+    }
+    mapper_rows_.push_back(std::move(rows));
+  }
 
   settings_error_ = new QLabel(map);
   settings_error_->setObjectName(QStringLiteral("mapperSettingsError"));
@@ -225,14 +227,8 @@ ControlsPanel::ControlsPanel(QWidget* parent) : QWidget(parent) {
     showMapperOptions();
     updateNote();
   });
-  for (QDoubleSpinBox* s : {resolution_spin_, distance_thresh_spin_, angle_thresh_spin_,
-                            factor_free_spin_, factor_occupied_spin_, linear_update_spin_,
-                            angular_update_spin_, resample_spin_})
-    connect(s, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
-            [this] { updateNote(); });
-  for (QSpinBox* s : {levels_spin_, particles_spin_})
-    connect(s, QOverload<int>::of(&QSpinBox::valueChanged), this, [this] { updateNote(); });
-  connect(use_odometry_box_, &QCheckBox::toggled, this, [this] { updateNote(); });
+  connect(resolution_spin_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+          [this] { updateNote(); });
   connect(restart_button_, &QPushButton::clicked, this, &ControlsPanel::restartMapping);
 
   // The footprint.
@@ -280,18 +276,13 @@ ControlsPanel::ControlsPanel(QWidget* parent) : QWidget(parent) {
 }
 
 void ControlsPanel::setOptions(const session::SessionOptions& o) {
-  const QSignalBlocker b[] = {QSignalBlocker(gate_box_),        QSignalBlocker(gate_min_),
-                              QSignalBlocker(gate_max_),        QSignalBlocker(mean_box_),
-                              QSignalBlocker(mean_n_),          QSignalBlocker(mean_mode_),
-                              QSignalBlocker(resolution_spin_), QSignalBlocker(footprint_kind_),
-                              QSignalBlocker(radius_spin_),     QSignalBlocker(polygon_edit_),
-                              QSignalBlocker(padding_spin_),    QSignalBlocker(mapper_box_),
-                              QSignalBlocker(levels_spin_),     QSignalBlocker(distance_thresh_spin_),
-                              QSignalBlocker(angle_thresh_spin_), QSignalBlocker(factor_free_spin_),
-                              QSignalBlocker(factor_occupied_spin_),
-                              QSignalBlocker(use_odometry_box_), QSignalBlocker(particles_spin_),
-                              QSignalBlocker(linear_update_spin_),
-                              QSignalBlocker(angular_update_spin_), QSignalBlocker(resample_spin_)};
+  std::vector<QObject*> blocked = {gate_box_,    gate_min_,     gate_max_,        mean_box_,
+                                   mean_n_,      mean_mode_,    resolution_spin_, footprint_kind_,
+                                   radius_spin_, polygon_edit_, padding_spin_,    mapper_box_};
+  for (const MapperRows& rows : mapper_rows_)
+    for (const OptionRow& row : rows.options) blocked.push_back(row.field);
+  std::vector<std::unique_ptr<QSignalBlocker>> blockers;
+  for (QObject* object : blocked) blockers.push_back(std::make_unique<QSignalBlocker>(object));
   const session::ScanFilterOptions& f = o.scan_filter;
   gate_box_->setChecked(f.range_gate);
   gate_min_->setValue(f.range_gate_options.min_range);
@@ -299,19 +290,17 @@ void ControlsPanel::setOptions(const session::SessionOptions& o) {
   mean_box_->setChecked(f.mean_filter);
   mean_n_->setValue(f.mean_filter_options.scans);
   mean_mode_->setCurrentIndex(mean_mode_->findData(static_cast<int>(f.mean_filter_options.mode)));
-  active_ = session::normalized({o.mapper, o.hector, o.rbpf});
-  mapper_box_->setCurrentIndex(mapper_box_->findData(static_cast<int>(o.mapper)));
-  resolution_spin_->setValue(o.hector.map_resolution);
-  levels_spin_->setValue(o.hector.map_multi_res_levels);
-  distance_thresh_spin_->setValue(o.hector.map_update_distance_thresh);
-  angle_thresh_spin_->setValue(o.hector.map_update_angle_thresh);
-  factor_free_spin_->setValue(o.hector.update_factor_free);
-  factor_occupied_spin_->setValue(o.hector.update_factor_occupied);
-  use_odometry_box_->setChecked(o.hector.use_odometry);
-  particles_spin_->setValue(o.rbpf.particles);
-  linear_update_spin_->setValue(o.rbpf.linearUpdate);
-  angular_update_spin_->setValue(o.rbpf.angularUpdate);
-  resample_spin_->setValue(o.rbpf.resampleThreshold);
+  active_ = session::normalized(o.mappers);
+  mapper_box_->setCurrentIndex(mapper_box_->findData(QString::fromStdString(active_.mapper)));
+  resolution_spin_->setValue(active_.resolution());
+  for (const MapperRows& rows : mapper_rows_) {
+    const slam::MapperConfig* config = active_.find(rows.mapper);
+    if (!config) continue;
+    for (const OptionRow& row : rows.options) {
+      if (const std::optional<slam::OptionValue> v = config->options().get(row.spec.name))
+        showFieldValue(row, *v);
+    }
+  }
   showMapperOptions();
   const costmap::CostmapOptions& c = o.costmap_params.costmap;
   footprint_kind_->setCurrentIndex(c.footprint.empty() ? 1 : 0);
@@ -376,73 +365,128 @@ void ControlsPanel::footprintEdited() {
 
 double ControlsPanel::resolution() const { return resolution_spin_->value(); }
 
+slam::OptionValue ControlsPanel::fieldValue(const OptionRow& row) {
+  switch (row.spec.type) {
+    case slam::OptionType::kBool:
+      return static_cast<QCheckBox*>(row.field)->isChecked() ? 1.0 : 0.0;
+    case slam::OptionType::kInt:
+      return static_cast<double>(static_cast<QSpinBox*>(row.field)->value());
+    case slam::OptionType::kDouble:
+      return static_cast<QDoubleSpinBox*>(row.field)->value();
+    case slam::OptionType::kChoice:
+      return static_cast<QComboBox*>(row.field)->currentText().toStdString();
+  }
+  return 0.0;
+}
+
+void ControlsPanel::showFieldValue(const OptionRow& row, const slam::OptionValue& value) {
+  const double* number = std::get_if<double>(&value);
+  switch (row.spec.type) {
+    case slam::OptionType::kBool:
+      if (number) static_cast<QCheckBox*>(row.field)->setChecked(*number != 0.0);
+      break;
+    case slam::OptionType::kInt:
+      if (number)
+        static_cast<QSpinBox*>(row.field)->setValue(static_cast<int>(std::lround(*number)));
+      break;
+    case slam::OptionType::kDouble:
+      if (number) static_cast<QDoubleSpinBox*>(row.field)->setValue(*number);
+      break;
+    case slam::OptionType::kChoice:
+      if (const std::string* text = std::get_if<std::string>(&value)) {
+        auto* box = static_cast<QComboBox*>(row.field);
+        box->setCurrentIndex(box->findText(QString::fromStdString(*text)));
+      }
+      break;
+  }
+}
+
 session::MapperSettings ControlsPanel::mapperSettings() const {
   session::MapperSettings m = active_;
-  m.mapper = static_cast<session::MapperKind>(mapper_box_->currentData().toInt());
-  m.hector.map_resolution = resolution_spin_->value();
-  m.hector.map_multi_res_levels = levels_spin_->value();
-  m.hector.map_update_distance_thresh = distance_thresh_spin_->value();
-  m.hector.map_update_angle_thresh = angle_thresh_spin_->value();
-  m.hector.update_factor_free = factor_free_spin_->value();
-  m.hector.update_factor_occupied = factor_occupied_spin_->value();
-  m.hector.use_odometry = use_odometry_box_->isChecked();
-  m.rbpf.particles = particles_spin_->value();
-  m.rbpf.linearUpdate = linear_update_spin_->value();
-  m.rbpf.angularUpdate = angular_update_spin_->value();
-  m.rbpf.resampleThreshold = resample_spin_->value();
+  m.mapper = mapper_box_->currentData().toString().toStdString();
+  for (const MapperRows& rows : mapper_rows_) {
+    slam::MapperConfig* config = m.find(rows.mapper);
+    if (!config) continue;
+    for (const OptionRow& row : rows.options) {
+      const slam::OptionValue shown = fieldValue(row);
+      // A field shows a value rounded to its decimals (kf_dist_angular's 0.1745 as 0.175 with
+      // three): a value it shows unchanged is the one in force, not a change to the rounding.
+      if (row.spec.type == slam::OptionType::kDouble) {
+        const std::optional<slam::OptionValue> active = config->options().get(row.spec.name);
+        const double* a = active ? std::get_if<double>(&*active) : nullptr;
+        const double scale = std::pow(10.0, row.spec.decimals);
+        if (a && std::abs(std::get<double>(shown) - std::round(*a * scale) / scale) < 1e-12)
+          continue;
+      }
+      // The fields take only values of their option's kind, so set() cannot fail here.
+      config->options().set(row.spec.name, shown);
+    }
+  }
+  m.setResolution(resolution_spin_->value());
   return session::normalized(m);
 }
 
-void ControlsPanel::setMapper(session::MapperKind kind) {
-  mapper_box_->setCurrentIndex(mapper_box_->findData(static_cast<int>(kind)));
+void ControlsPanel::setMapper(const std::string& name) {
+  mapper_box_->setCurrentIndex(mapper_box_->findData(QString::fromStdString(name)));
 }
 
-bool ControlsPanel::showsRbpfOptions() const {
-  return !rbpf_rows_.empty() && !rbpf_rows_.front()->isHidden();
+std::string ControlsPanel::shownMapper() const {
+  return mapper_box_->currentData().toString().toStdString();
 }
 
 void ControlsPanel::showMapperOptions() {
-  const bool rbpf =
-      static_cast<session::MapperKind>(mapper_box_->currentData().toInt()) ==
-      session::MapperKind::kRbpf;
-  for (QWidget* w : hector_rows_) w->setVisible(!rbpf);
-  for (QWidget* w : rbpf_rows_) w->setVisible(rbpf);
+  const std::string chosen = shownMapper();
+  for (const MapperRows& rows : mapper_rows_)
+    for (QWidget* w : rows.widgets) w->setVisible(rows.mapper == chosen);
 }
 
 QStringList ControlsPanel::pendingChanges() const {
   const session::MapperSettings now = mapperSettings();
   const session::MapperSettings& was = active_;
   QStringList changes;
-  const auto number = [&changes](const char* name, double from, double to, const QString& unit) {
-    if (std::abs(from - to) > 1e-9)
-      changes << QStringLiteral("%1 %2 \u2192 %3%4")
-                     .arg(QString::fromLatin1(name))
-                     .arg(from, 0, 'g', 4)
-                     .arg(to, 0, 'g', 4)
-                     .arg(unit);
+  const auto title = [this](const std::string& name) {
+    return mapper_box_->itemText(mapper_box_->findData(QString::fromStdString(name)));
   };
   if (now.mapper != was.mapper)
-    changes << tr("mapper %1 \u2192 %2")
-                   .arg(mapper_box_->itemText(mapper_box_->findData(static_cast<int>(was.mapper))),
-                        mapper_box_->currentText());
-  const QString m = tr(" m"), rad = tr(" rad");
-  number("map_resolution", was.hector.map_resolution, now.hector.map_resolution, m);
-  // Options of either mapper count: they are what it starts with when chosen next.
-  number("map_multi_res_levels", was.hector.map_multi_res_levels,
-         now.hector.map_multi_res_levels, {});
-  number("map_update_distance_thresh", was.hector.map_update_distance_thresh,
-         now.hector.map_update_distance_thresh, m);
-  number("map_update_angle_thresh", was.hector.map_update_angle_thresh,
-         now.hector.map_update_angle_thresh, rad);
-  number("update_factor_free", was.hector.update_factor_free, now.hector.update_factor_free, {});
-  number("update_factor_occupied", was.hector.update_factor_occupied,
-         now.hector.update_factor_occupied, {});
-  if (now.hector.use_odometry != was.hector.use_odometry)
-    changes << (now.hector.use_odometry ? tr("use_odometry on") : tr("use_odometry off"));
-  number("particles", was.rbpf.particles, now.rbpf.particles, {});
-  number("linearUpdate", was.rbpf.linearUpdate, now.rbpf.linearUpdate, m);
-  number("angularUpdate", was.rbpf.angularUpdate, now.rbpf.angularUpdate, rad);
-  number("resampleThreshold", was.rbpf.resampleThreshold, now.rbpf.resampleThreshold, {});
+    changes << tr("mapper %1 \u2192 %2").arg(title(was.mapper), title(now.mapper));
+  const auto number = [](double x) { return QString::number(x, 'g', 4); };
+  if (std::abs(was.resolution() - now.resolution()) > 1e-9)
+    changes << QStringLiteral("map_resolution %1 \u2192 %2 m")
+                   .arg(number(was.resolution()), number(now.resolution()));
+  // Options of every mapper count: they are what it starts with when chosen next. Those of a
+  // mapper other than the chosen one are named with it.
+  for (const MapperRows& rows : mapper_rows_) {
+    const slam::MapperConfig* from = was.find(rows.mapper);
+    const slam::MapperConfig* to = now.find(rows.mapper);
+    if (!from || !to) continue;
+    const QString prefix =
+        rows.mapper == now.mapper ? QString() : title(rows.mapper) + QStringLiteral(": ");
+    for (const OptionRow& row : rows.options) {
+      const std::optional<slam::OptionValue> a = from->options().get(row.spec.name);
+      const std::optional<slam::OptionValue> b = to->options().get(row.spec.name);
+      if (!a || !b) continue;
+      const QString name = QString::fromStdString(row.spec.name);
+      const double* x = std::get_if<double>(&*a);
+      const double* y = std::get_if<double>(&*b);
+      if (row.spec.type == slam::OptionType::kBool && x && y) {
+        if ((*x != 0.0) != (*y != 0.0))
+          changes << prefix + name + (*y != 0.0 ? tr(" on") : tr(" off"));
+      } else if (x && y) {
+        if (std::abs(*x - *y) > 1e-9) {
+          const QString unit = row.spec.unit.empty()
+                                   ? QString()
+                                   : QStringLiteral(" ") + QString::fromStdString(row.spec.unit);
+          changes << prefix + QStringLiteral("%1 %2 \u2192 %3%4")
+                                  .arg(name, number(*x), number(*y), unit);
+        }
+      } else if (*a != *b) {
+        changes << prefix + QStringLiteral("%1 %2 \u2192 %3")
+                                .arg(name,
+                                     QString::fromStdString(slam::formatOptionValue(row.spec, *a)),
+                                     QString::fromStdString(slam::formatOptionValue(row.spec, *b)));
+      }
+    }
+  }
   return changes;
 }
 

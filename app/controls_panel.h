@@ -3,12 +3,15 @@
 #include <QString>
 #include <QStringList>
 #include <QWidget>
+#include <string>
 #include <vector>
 
 #include "costmap/layered_costmap.h"
+#include "session/mapper_settings.h"
 #include "session/mapping_session.h"
 #include "session/scan_filter_stage.h"
 #include "session/snapshot.h"
+#include "slam/mapper_options.h"
 
 class QCheckBox;
 class QComboBox;
@@ -21,8 +24,10 @@ class QSpinBox;
 namespace lidarmap::app {
 
 // The Controls dock's contents: the software filters before the mapper (range gate min/max in m,
-// mean filter over N scans, sliding or device-like), the mapping (the mapper, Hector or the
-// particle filter, the map resolution 0.02..0.2 m and the main options of the mapper chosen) and
+// mean filter over N scans, sliding or device-like), the mapping (the mapper, one of those the
+// slam::MapperRegistry has, the map resolution 0.02..0.2 m and the main options of the mapper
+// chosen: a row per option its description marks as a control, so that a new mapper brings its
+// rows with it; each field is named "MAPPER.OPTION", e.g. "rbpf.particles") and
 // the robot footprint for the costmap (a circle of robot_radius or a costmap_2d polygon string,
 // plus footprint_padding). Filters and footprint apply at once; a mapping change needs a new map,
 // so the panel lists what is pending and offers "Restart mapping", which applies all of it at
@@ -47,16 +52,16 @@ class ControlsPanel : public QWidget {
   // What the controls say now.
   session::ScanFilterOptions scanFilter() const;
   double resolution() const;
-  // The mapper and the options of both mappers as the controls say now (the fields the panel
-  // does not show as in force).
+  // The mapper and the options of every mapper as the controls say now (the options the panel
+  // has no field for as in force).
   session::MapperSettings mapperSettings() const;
   // The ones in force (those of the last restart).
   const session::MapperSettings& activeSettings() const { return active_; }
-  double activeResolution() const { return active_.hector.map_resolution; }
-  // Selects `kind` in the mapper box (without restarting; shows its options).
-  void setMapper(session::MapperKind kind);
-  // The options shown are those of the particle filter (else Hector's).
-  bool showsRbpfOptions() const;
+  double activeResolution() const { return active_.resolution(); }
+  // Selects the mapper `name` in the mapper box (without restarting; shows its options).
+  void setMapper(const std::string& name);
+  // The mapper whose option rows are shown (the one chosen in the box).
+  std::string shownMapper() const;
   // A restart is needed for what the controls say to take effect.
   bool restartPending() const;
   // "particles 30 → 7"-like entries, one per setting that differs from the one in force.
@@ -95,20 +100,20 @@ class ControlsPanel : public QWidget {
   QLabel* filter_status_ = nullptr;
   QComboBox* mapper_box_ = nullptr;
   QDoubleSpinBox* resolution_spin_ = nullptr;
-  // Hector's options (shown with Hector): their labels and fields.
-  std::vector<QWidget*> hector_rows_;
-  QSpinBox* levels_spin_ = nullptr;
-  QDoubleSpinBox* distance_thresh_spin_ = nullptr;
-  QDoubleSpinBox* angle_thresh_spin_ = nullptr;
-  QDoubleSpinBox* factor_free_spin_ = nullptr;
-  QDoubleSpinBox* factor_occupied_spin_ = nullptr;
-  QCheckBox* use_odometry_box_ = nullptr;
-  // The particle filter's options (shown with it).
-  std::vector<QWidget*> rbpf_rows_;
-  QSpinBox* particles_spin_ = nullptr;
-  QDoubleSpinBox* linear_update_spin_ = nullptr;
-  QDoubleSpinBox* angular_update_spin_ = nullptr;
-  QDoubleSpinBox* resample_spin_ = nullptr;
+  // One field per option a mapper's description marks as a control.
+  struct OptionRow {
+    slam::OptionSpec spec;
+    QWidget* field = nullptr;  // QSpinBox, QDoubleSpinBox, QCheckBox or QComboBox by spec.type
+  };
+  // A mapper's rows: its labels and fields (shown while it is chosen) and its options.
+  struct MapperRows {
+    std::string mapper;
+    std::vector<QWidget*> widgets;
+    std::vector<OptionRow> options;
+  };
+  std::vector<MapperRows> mapper_rows_;
+  static slam::OptionValue fieldValue(const OptionRow& row);
+  static void showFieldValue(const OptionRow& row, const slam::OptionValue& value);
   QLabel* settings_error_ = nullptr;
   QLabel* note_ = nullptr;
   QPushButton* restart_button_ = nullptr;

@@ -52,6 +52,7 @@
 #include "replay_controls.h"
 #include "sensor_panel.h"
 #include "sim/world.h"
+#include "slam/mapper_registry.h"
 #include "theme.h"
 
 namespace lidarmap::app {
@@ -438,13 +439,14 @@ void MainWindow::createConnectionBar() {
   bar->addWidget(new QLabel(tr("Mapper"), bar));
   mapper_box_ = new QComboBox(bar);
   mapper_box_->setObjectName(QStringLiteral("mapperBox"));
-  mapper_box_->addItem(tr("Hector"), static_cast<int>(session::MapperKind::kHector));
-  mapper_box_->addItem(tr("Particle filter"), static_cast<int>(session::MapperKind::kRbpf));
+  for (const slam::MapperType* t : slam::MapperRegistry::global().types()) {
+    mapper_box_->addItem(QString::fromStdString(t->title), QString::fromStdString(t->name));
+    mapper_box_->setItemData(mapper_box_->count() - 1, QString::fromStdString(t->description),
+                             Qt::ToolTipRole);
+  }
   mapper_box_->setCurrentIndex(
-      mapper_box_->findData(static_cast<int>(options_.session.mapper)));
-  mapper_box_->setToolTip(
-      tr("Hector (scan matching) or the gmapping-style particle filter; changing it restarts "
-         "mapping"));
+      mapper_box_->findData(QString::fromStdString(options_.session.mappers.mapper)));
+  mapper_box_->setToolTip(tr("The mapper that runs; changing it restarts mapping"));
   bar->addWidget(mapper_box_);
   connect(mapper_box_, QOverload<int>::of(&QComboBox::activated), this,
           &MainWindow::onMapperChosen);
@@ -1030,15 +1032,13 @@ void MainWindow::createControlsDock() {
   // Mapper box through the panel (onMapperChosen). The toolbar box shows the mapper in force.
   connect(controls_panel_, &ControlsPanel::restartRequested, this,
           [this, queue](const session::MapperSettings& m) {
-            options_.session.mapper = m.mapper;
-            options_.session.hector = m.hector;
-            options_.session.rbpf = m.rbpf;
-            mapper_box_->setCurrentIndex(mapper_box_->findData(static_cast<int>(m.mapper)));
+            options_.session.mappers = m;
+            mapper_box_->setCurrentIndex(mapper_box_->findData(QString::fromStdString(m.mapper)));
             queue([w = worker_, m] { w->restartMapping(m); });
             map_view_->fit();
             statusBar()->showMessage(tr("Mapping restarts from the next scan: %1, %2 m cells")
                                          .arg(mapper_box_->currentText())
-                                         .arg(m.hector.map_resolution, 0, 'g', 3),
+                                         .arg(m.resolution(), 0, 'g', 3),
                                      5000);
           });
   QAction* show = controls_dock_->toggleViewAction();
@@ -1274,13 +1274,14 @@ void MainWindow::onMapSaved(const QString& yaml_path, bool ok, const QString& me
 }
 
 void MainWindow::onMapperChosen(int index) {
-  const auto kind = static_cast<session::MapperKind>(mapper_box_->itemData(index).toInt());
-  if (kind == options_.session.mapper) return;
+  const std::string name = mapper_box_->itemData(index).toString().toStdString();
+  if (name == options_.session.mappers.mapper) return;
   // As choosing it in the Controls dock and pressing Restart mapping there (which applies the
   // dock's other pending changes too).
-  controls_panel_->setMapper(kind);
+  controls_panel_->setMapper(name);
   if (!controls_panel_->restartMapping()) {
-    mapper_box_->setCurrentIndex(mapper_box_->findData(static_cast<int>(options_.session.mapper)));
+    mapper_box_->setCurrentIndex(
+        mapper_box_->findData(QString::fromStdString(options_.session.mappers.mapper)));
     statusBar()->showMessage(
         tr("Mapper not changed: %1").arg(controls_panel_->settingsError()),
         8000);
@@ -1403,26 +1404,25 @@ void MainWindow::updateMapping(const session::Snapshot& s) {
   } else {
     setTextIfChanged(map_label_, tr("no map"));
   }
-  const slam::HectorStats& m = s.mapper_stats;
-  QString mapper = tr("%1 updates").arg(m.map_updates);
-  if (m.poor_matches > 0) {
-    mapper += tr(" \u00b7 %1 poor, %2 recovered").arg(m.poor_matches).arg(m.recoveries);
-  } else {
-    mapper += tr(" \u00b7 0 poor");
+  // The mapper's counters that have a status-bar label, e.g. "787 updates · 12 poor · 8
+  // recovered"; every counter in the tooltip; amber when one of them says something went wrong.
+  QStringList shown, tips;
+  bool warning = false;
+  if (s.mapper_counters) {
+    for (const slam::MapperCounter& c : *s.mapper_counters) {
+      const QString value = QString::fromStdString(c.value);
+      if (!c.label.empty()) shown << value + QStringLiteral(" ") + QString::fromStdString(c.label);
+      tips << QStringLiteral("%1: %2 (%3)")
+                  .arg(QString::fromStdString(c.name), value, QString::fromStdString(c.help));
+      warning = warning || c.warning;
+    }
   }
-  setTextIfChanged(mapper_label_, mapper);
-  mapper_label_->setToolTip(
-      tr("Map updates: %1 (the map is updated after the robot moved or turned enough)\n"
-         "Poor matches: %2, of which %3 recovered by the correlative search\n"
-         "Scans featureless along one direction (pose there from the motion prior): %4\n"
-         "Last match score: %5")
-          .arg(m.map_updates)
-          .arg(m.poor_matches)
-          .arg(m.recoveries)
-          .arg(m.unobservable)
-          .arg(m.last_score, 0, 'f', 2));
-  setStyleIfChanged(mapper_label_,
-                    m.poor_matches > m.recoveries ? QStringLiteral("color: #e0a83c;") : QString());
+  setTextIfChanged(mapper_label_, shown.join(QStringLiteral(" \u00b7 ")));
+  const QString tip = tips.isEmpty() ? tr("No mapper counters yet")
+                                     : QString::fromStdString(s.mapper) + QStringLiteral("\n") +
+                                           tips.join(QStringLiteral("\n"));
+  if (mapper_label_->toolTip() != tip) mapper_label_->setToolTip(tip);
+  setStyleIfChanged(mapper_label_, warning ? QStringLiteral("color: #e0a83c;") : QString());
 
   // The replay's progress.
   const session::ReplayStatus& r = s.replay;

@@ -410,20 +410,12 @@ void MappingWorker::resetMap() {
   cleared->has_pose = false;
   cleared->trajectory = session::emptyTrajectory();
   cleared->cloud = nullptr;
-  cleared->mapper_stats = slam::HectorStats{};
+  cleared->mapper_counters = nullptr;
   cleared->particles = nullptr;
   cleared->best_particle = -1;
   last_published_ = cleared;
   since_publish_.start();
   emit snapshotReady(std::move(cleared));
-}
-
-void MappingWorker::setMapper(session::MapperKind kind) {
-  session_options_.mapper = kind;
-  if (!session_) return;
-  retained_map_.reset();
-  session_->setMapper(kind);
-  publish(true);
 }
 
 void MappingWorker::setInflation(double inflation_radius, double cost_scaling_factor) {
@@ -456,20 +448,12 @@ void MappingWorker::setFootprint(const costmap::CostmapOptions& footprint) {
 
 void MappingWorker::restartMapping(const session::MapperSettings& settings) {
   if (!acceptOptions("Mapper options", session::validate(settings))) return;
-  const session::MapperSettings s = session::normalized(settings);
-  session_options_.mapper = s.mapper;
-  session_options_.hector = s.hector;
-  session_options_.rbpf = s.rbpf;
+  session_options_.mappers = session::normalized(settings);
   retained_map_.reset();
   if (session_) {
-    session_->restartMapping(s);
+    session_->restartMapping(session_options_.mappers);
     publish(true);
   }
-}
-
-void MappingWorker::restartMapping(const slam::HectorOptions& hector) {
-  session::MapperSettings s{session_options_.mapper, hector, session_options_.rbpf};
-  restartMapping(s);
 }
 
 void MappingWorker::pump() {

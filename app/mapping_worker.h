@@ -93,8 +93,6 @@ class MappingWorker : public QObject {
   void saveMap(const QString& yaml_path);
   // Forgets the map and the trajectory; the source goes on and mapping starts afresh.
   void resetMap();
-  // Runs `kind` from now on; a running session forgets its map and maps afresh with it.
-  void setMapper(session::MapperKind kind);
   // New inflation_radius (m) and cost_scaling_factor (1/m): the current session applies them at
   // its next costmap update, and the sessions opened later start with them. Invalid values
   // (the inflation layer's validate) change nothing and are answered with optionsRejected.
@@ -105,12 +103,10 @@ class MappingWorker : public QObject {
   // The robot footprint (CostmapOptions' footprint, robot_radius, footprint_padding) for the
   // costmap of the current session (no restart) and of later ones. Invalid values: optionsRejected.
   void setFootprint(const lidarmap::costmap::CostmapOptions& footprint);
-  // A mapper and options for both (e.g. map_resolution, particles): the current session
+  // A mapper and options for every mapper (e.g. map_resolution, particles): the current session
   // restarts mapping with them (a new map from the next scan; the source goes on), later
   // sessions start with them. Invalid settings (session::validate): optionsRejected.
   void restartMapping(const lidarmap::session::MapperSettings& settings);
-  // The same with new Hector options only (the mapper and the filter's options stay).
-  void restartMapping(const lidarmap::slam::HectorOptions& hector);
   // Loads the map_server map at `yaml_path` and makes it the costmap's static layer, for the
   // current session and the ones opened later (instead of the live map). Without a session the
   // costmap of the map alone is published, so it can be inspected without a sensor. Answers

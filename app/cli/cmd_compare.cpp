@@ -8,25 +8,29 @@
 #include "cli_args.h"
 #include "commands.h"
 #include "io/recording_io.h"
+#include "mapper_flags.h"
 #include "session/compare_run.h"
 
 namespace lidarmap::cli {
 namespace {
 
-session::MapperConfig configFrom(const Args& a, const std::string& side, const std::string& def) {
-  session::MapperConfig c;
-  auto kind = session::parseComparedMapper(a.get(side, def));
-  if (!kind) throw UsageError("--" + side + ": " + kind.error());
-  c.kind = *kind;
-  c.label = side == "a" ? "A" : "B";
-  c.label += std::string(": ") + session::comparedMapperName(c.kind);
-  if (auto s = session::loadMapperOptions(c, a.get(side + "-options")); !s)
-    throw UsageError(s.error());
-  if (a.has(side + "-resolution")) {
-    session::setMapResolution(c, a.getDouble(side + "-resolution", 0.05, 0.02, 0.2));
+session::CompareConfig configFrom(const Args& a, const std::string& side, const std::string& def) {
+  const slam::MapperRegistry& registry = slam::MapperRegistry::global();
+  const std::string name = a.get(side, def);
+  Result<slam::MapperConfig> mapper = registry.defaults(name);
+  if (!mapper) throw UsageError("--" + side + ": " + mapper.error());
+  if (a.has(side + "-options")) {
+    if (Status s = mapper->options().load(a.get(side + "-options")); !s)
+      throw UsageError(s.error());
   }
+  session::CompareConfig c;
+  c.mapper = std::move(mapper).value();
+  c.label = (side == "a" ? "A: " : "B: ") + name;
+  if (a.has(side + "-resolution"))
+    c.mapper.options().setResolution(a.getDouble(side + "-resolution", 0.05, 0.02, 0.2));
   if (a.has(side + "-particles"))
-    c.rbpf.particles = static_cast<int>(a.getInt(side + "-particles", 30, 1, 1000));
+    setMapperOption(c.mapper, side + "-particles", "particles",
+                    static_cast<double>(a.getInt(side + "-particles", 30, 1, 1000)));
   return c;
 }
 
@@ -40,8 +44,7 @@ int runCompare(const std::vector<std::string>& argv) {
          {});
   if (a.help() || !a.has("input")) {
     std::printf(
-        "usage: lidarmap-cli compare --input REC [--a hector|rbpf|odometry] [--b "
-        "hector|rbpf|odometry]\n"
+        "usage: lidarmap-cli compare --input REC [--a MAPPER] [--b MAPPER]\n"
         "                            [--a-options A.yaml] [--b-options B.yaml] [--a-resolution R] "
         "[--b-resolution R]\n"
         "                            [--a-particles N] [--b-particles N] [--out DIR]\n"
@@ -66,7 +69,9 @@ int runCompare(const std::vector<std::string>& argv) {
         "b_trans_mean_m=...'\n"
         "(the consecutive relations' mean translational error) and a_random_trans_mean_m, "
         "a_revisit_trans_mean_m,\n"
-        "a_all_trans_mean_m and likewise for b (nan where a kind has no relation).\n");
+        "a_all_trans_mean_m and likewise for b (nan where a kind has no relation).\n"
+        "MAPPER: %s, as 'lidarmap-cli map --mapper' names them.\n",
+        slam::MapperRegistry::global().namesText().c_str());
     if (!a.help()) throw UsageError("--input is required");
     return 0;
   }

@@ -1,7 +1,5 @@
 // lidarmap-cli map | truth: mapping recordings, and the ground truth to score them against.
 #include <sys/resource.h>
-#include <memory>
-#include <optional>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
+#include <optional>
 
 #include "cli_args.h"
 #include "commands.h"
@@ -22,14 +22,11 @@
 #include "io/map_file.h"
 #include "io/pcd_file.h"
 #include "io/recording_io.h"
+#include "mapper_flags.h"
+#include "session/mapping_pipeline.h"
 #include "session/point_cloud_builder.h"
-#include "slam/hector_mapper.h"
-#include "slam/occupancy_grid.h"
-#include "slam/particle_filter_mapper.h"
-#include "slam/rbpf_odometry.h"
-#include "slam/rbpf_options.h"
+#include "slam/mapper_registry.h"
 #include "slam/relation_error.h"
-#include "slam/scan_matcher_odometry.h"
 
 namespace lidarmap::cli {
 namespace {
@@ -55,42 +52,6 @@ void progress(std::size_t done, std::size_t total) {
   std::fflush(stderr);
 }
 
-// The known part of a grid (plus a margin) as a map_server map.
-io::OccupancyMap toMap(const slam::OccupancyGrid& g) {
-  const auto pct = g.toPercent();
-  int i0 = g.width(), j0 = g.height(), i1 = -1, j1 = -1;
-  for (int j = 0; j < g.height(); ++j) {
-    for (int i = 0; i < g.width(); ++i) {
-      if (pct[static_cast<std::size_t>(j) * g.width() + i] >= 0) {
-        i0 = std::min(i0, i), i1 = std::max(i1, i), j0 = std::min(j0, j), j1 = std::max(j1, j);
-      }
-    }
-  }
-  io::OccupancyMap m;
-  m.resolution = g.resolution();
-  if (i1 < 0) {
-    m.width = m.height = 1;
-    m.data = {-1};
-    m.origin_x = g.originX();
-    m.origin_y = g.originY();
-    return m;
-  }
-  const int margin = 5;
-  i0 = std::max(0, i0 - margin), j0 = std::max(0, j0 - margin);
-  i1 = std::min(g.width() - 1, i1 + margin), j1 = std::min(g.height() - 1, j1 + margin);
-  m.width = i1 - i0 + 1;
-  m.height = j1 - j0 + 1;
-  m.origin_x = g.originX() + i0 * g.resolution();
-  m.origin_y = g.originY() + j0 * g.resolution();
-  m.data.resize(static_cast<std::size_t>(m.width) * m.height);
-  for (int j = 0; j < m.height; ++j) {
-    for (int i = 0; i < m.width; ++i) {
-      m.data[static_cast<std::size_t>(j) * m.width + i] = pct[static_cast<std::size_t>(j + j0) * g.width() + (i + i0)];
-    }
-  }
-  return m;
-}
-
 }  // namespace
 
 int runMap(const std::vector<std::string>& argv) {
@@ -98,75 +59,63 @@ int runMap(const std::vector<std::string>& argv) {
                 "costmap", "costmap-options", "particles", "odometry-source", "pcd", "pcd-z-per-second",
                 "pcd-voxel"},
          {"use-odometry"});
+  const slam::MapperRegistry& registry = slam::MapperRegistry::global();
   if (a.help() || !a.has("input")) {
     std::printf(
-        "usage: lidarmap-cli map --input REC [--mapper hector|rbpf|odometry] [--options FILE.yaml] [--resolution R]\n"
-        "                        [--particles N] [--odometry-source wheel|laser|laser+wheel]\n"
-        "                        [--map OUT.yaml] [--trajectory OUT.txt] [--use-odometry] [--topic T]\n"
-        "                        [--mode trinary|scale|raw] [--image-format pgm|png]\n"
+        "usage: lidarmap-cli map --input REC [--mapper NAME] [--options FILE.yaml]\n"
+        "                        [--resolution R] [--particles N]\n"
+        "                        [--odometry-source wheel|laser|laser+wheel]\n"
+        "                        [--map OUT.yaml] [--trajectory OUT.txt] [--use-odometry]\n"
+        "                        [--topic T] [--mode trinary|scale|raw] [--image-format pgm|png]\n"
         "                        [--costmap DIR [--costmap-options COSTMAP_PARAMS.yaml]]\n"
         "                        [--pcd OUT.pcd [--pcd-z-per-second V] [--pcd-voxel S]]\n"
-        "Maps a recording (ROS 1 bag or CARMEN log) and writes a map_server map (pgm + yaml) and the\n"
-        "trajectory, one line per scan: 'timestamp x y theta' (s, m, rad; timestamps as in the input).\n"
-        "Options files use hector_mapping's parameter names (map_resolution, map_multi_res_levels,\n"
-        "update_factor_free, update_factor_occupied, map_update_distance_thresh, ...); with\n"
-        "--mapper odometry (laser odometry alone, for comparison) laser_scan_matcher's (kf_dist_linear,\n"
-        "kf_dist_angular, max_iterations, ...); with --mapper rbpf (the gmapping-style particle filter)\n"
-        "gmapping's (particles, delta, sigma, srr, srt, str, stt, linearUpdate, resampleThreshold, ...).\n"
-        "--odometry-source: what the particle filter runs on; by default (auto) laser odometry seeded\n"
-        "with the recording's wheel odometry where it has some, the wheels' increment taking over for a\n"
-        "scan where the scan matcher disagrees (laser+wheel; the same without wheels: laser).\n"
-        "--costmap DIR also writes the layered costmap of the final map (static layer), the last scan\n"
-        "(obstacle layer) and the inflation, as raw-cost PGM + YAML and PNG (lab robot by default).\n"
-        "--pcd writes the registered scans as a binary PCD point cloud (fields x y z intensity time,\n"
-        "map frame; z = V m per second of time, 0.05 by default, 0 = flat; one point per S m voxel,\n"
-        "0.05 by default), as the GUI's 3D View shows it.\n"
-        "Ends with a line 'RESULT scans=... seconds=... scans_per_s=... map_cells=WxH resolution=...\n"
-        "peak_rss_mb=... poor_matches=... recoveries=...' for scripts (rbpf: particles=...\n"
-        "resamplings=... updates=... odometry=... wheel_fallbacks=... map_memory_mb=...).\n");
+        "Maps a recording (ROS 1 bag or CARMEN log) as the window does (the same mapping\n"
+        "pipeline) and writes a map_server map (pgm + yaml) and the trajectory, one line per\n"
+        "scan: 'timestamp x y theta' (s, m, rad; timestamps as in the input). The mappers\n"
+        "(--mapper, default hector) and the parameter names of their --options files:\n");
+    for (const slam::MapperType* t : registry.types()) {
+      std::printf("  %-9s %s\n            (options: %s's names)\n", t->name.c_str(),
+                  t->description.c_str(), t->options_file.c_str());
+    }
+    std::printf(
+        "--resolution sets the map cells of any mapper; --particles N, --odometry-source S and\n"
+        "--use-odometry set the mapper's options particles, odometry_source and use_odometry\n"
+        "(an error for a mapper without it). rbpf's odometry_source: what the particle filter\n"
+        "runs on; by default (auto) laser odometry seeded with the recording's wheel odometry\n"
+        "where it has some, the wheels' increment taking over for a scan where the scan matcher\n"
+        "disagrees (laser+wheel; the same without wheels: laser).\n"
+        "--costmap DIR also writes the layered costmap of the final map (static layer), the\n"
+        "last scan (obstacle layer) and the inflation, as raw-cost PGM + YAML and PNG (lab\n"
+        "robot by default).\n"
+        "--pcd writes the registered scans as a binary PCD point cloud (fields x y z intensity\n"
+        "time, map frame; z = V m per second of time, 0.05 by default, 0 = flat; one point per\n"
+        "S m voxel, 0.05 by default), as the GUI's 3D View shows it.\n"
+        "Ends with a line 'RESULT mapper=... scans=... seconds=... scans_per_s=...\n"
+        "map_cells=WxH resolution=... peak_rss_mb=...' and the mapper's counters for scripts\n"
+        "(hector: map_updates=... poor_matches=... recoveries=... unobservable=...; rbpf:\n"
+        "particles=... resamplings=... updates=... odometry=... wheel_fallbacks=...\n"
+        "map_memory_mb=...; odometry: keyframes=... failed=... not_converged=...).\n");
     if (!a.help()) throw UsageError("--input is required");
     return 0;
   }
   const std::string mapper = a.get("mapper", "hector");
-  if (mapper != "hector" && mapper != "odometry" && mapper != "rbpf") {
-    throw UsageError("--mapper must be hector, rbpf or odometry");
+  Result<slam::MapperConfig> config = registry.defaults(mapper);
+  if (!config) throw UsageError("--mapper: " + config.error());
+  if (a.has("options")) {
+    if (Status s = config->options().load(a.get("options")); !s) {
+      std::fprintf(stderr, "lidarmap-cli map: %s\n", s.error().c_str());
+      return 1;
+    }
   }
-  slam::HectorOptions opts;
-  slam::ScanMatcherOdometryOptions odo_opts;
-  slam::RbpfOptions pf_opts;
-  if (a.has("options") && mapper == "rbpf") {
-    auto o = slam::loadRbpfOptions(a.get("options"));
-    if (!o) {
-      std::fprintf(stderr, "lidarmap-cli map: %s\n", o.error().c_str());
-      return 1;
-    }
-    pf_opts = *o;
-  } else if (a.has("options") && mapper == "odometry") {
-    auto o = slam::loadScanMatcherOdometryOptions(a.get("options"));
-    if (!o) {
-      std::fprintf(stderr, "lidarmap-cli map: %s\n", o.error().c_str());
-      return 1;
-    }
-    odo_opts = *o;
-  } else if (a.has("options")) {
-    auto o = slam::loadHectorOptions(a.get("options"));
-    if (!o) {
-      std::fprintf(stderr, "lidarmap-cli map: %s\n", o.error().c_str());
-      return 1;
-    }
-    opts = *o;
-  }
-  if (a.has("resolution")) opts.map_resolution = a.getDouble("resolution", 0.05, 0.02, 0.2);
-  if (a.has("resolution")) pf_opts.delta = opts.map_resolution;
-  if (a.has("particles")) pf_opts.particles = static_cast<int>(a.getInt("particles", 30, 1, 1000));
-  // rbpf's odometry: wheel (the recording's), laser (scan matcher), or laser+wheel (the scan
-  // matcher with the wheel increment as its prior). Default: laser+wheel when the recording has
-  // wheel odometry, else laser: between two filter updates the poses are the odometry's, and the
-  // scan matcher's increments are far better than wheels' over a second or two.
-  const auto odo_kind = slam::parseRbpfOdometrySource(a.get("odometry-source", "auto"));
-  if (!odo_kind) throw UsageError("--odometry-source must be wheel, laser or laser+wheel");
-  if (a.has("use-odometry")) opts.use_odometry = true;
-  if (auto v = slam::validate(opts); !v) throw UsageError(v.error());
+  if (a.has("resolution"))
+    config->options().setResolution(a.getDouble("resolution", 0.05, 0.02, 0.2));
+  if (a.has("particles"))
+    setMapperOption(*config, "particles", "particles",
+                    static_cast<double>(a.getInt("particles", 30, 1, 1000)));
+  if (a.has("odometry-source"))
+    setMapperOption(*config, "odometry-source", "odometry_source", a.get("odometry-source"));
+  if (a.has("use-odometry")) setMapperOption(*config, "use-odometry", "use_odometry", 1.0);
+  if (auto v = config->options().validate(); !v) throw UsageError(v.error());
   io::MapSaveOptions save;
   if (a.has("mode")) {
     const std::string m = a.get("mode");
@@ -185,9 +134,14 @@ int runMap(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "lidarmap-cli map: %s\n", rec.error().c_str());
     return 1;
   }
-  if (opts.use_odometry && std::none_of(rec->scans.begin(), rec->scans.end(), [](auto& s) { return s.odometry.has_value(); })) {
-    std::fprintf(stderr, "lidarmap-cli map: warning: --use-odometry, but the recording has no odometry\n");
+  const bool has_odometry = std::any_of(rec->scans.begin(), rec->scans.end(),
+                                        [](auto& s) { return s.odometry.has_value(); });
+  std::string warning;
+  if (Status s = config->options().checkOdometry(has_odometry, &warning); !s) {
+    std::fprintf(stderr, "lidarmap-cli map: %s\n", s.error().c_str());
+    return 1;
   }
+  if (!warning.empty()) std::fprintf(stderr, "lidarmap-cli map: warning: %s\n", warning.c_str());
   std::FILE* traj = nullptr;
   if (a.has("trajectory")) {
     traj = std::fopen(a.get("trajectory").c_str(), "w");
@@ -197,74 +151,42 @@ int runMap(const std::vector<std::string>& argv) {
     }
   }
   installSignalHandlers();
-  // hector: the Hector-style mapper. odometry: laser odometry alone (keyframe ICP), its scans
-  // integrated into a grid at the odometry poses, to compare.
-  std::unique_ptr<slam::HectorMapper> hector;
-  std::unique_ptr<slam::ScanMatcherOdometry> odo;
-  std::unique_ptr<slam::OccupancyGrid> odo_grid;
-  std::unique_ptr<slam::ParticleFilterMapper> pf;
-  std::unique_ptr<slam::RbpfOdometry> pf_odo;
-  if (mapper == "rbpf") {
-    const bool has_wheel = std::any_of(rec->scans.begin(), rec->scans.end(), [](auto& s) { return s.odometry.has_value(); });
-    if ((*odo_kind == slam::RbpfOdometrySource::kWheel || *odo_kind == slam::RbpfOdometrySource::kLaserOnWheel) &&
-        !has_wheel) {
-      std::fprintf(stderr, "lidarmap-cli map: the recording has no wheel odometry; use --odometry-source laser\n");
-      return 1;
-    }
-    pf = std::make_unique<slam::ParticleFilterMapper>(pf_opts);
-    pf_odo = std::make_unique<slam::RbpfOdometry>(*odo_kind, odo_opts);
-  } else if (mapper == "hector") {
-    hector = std::make_unique<slam::HectorMapper>(opts);
-  } else {
-    odo = std::make_unique<slam::ScanMatcherOdometry>(odo_opts);
-    slam::GridUpdateOptions g;
-    g.update_factor_free = opts.update_factor_free;
-    g.update_factor_occupied = opts.update_factor_occupied;
-    odo_grid = std::make_unique<slam::OccupancyGrid>(opts.map_resolution, 20.0, g);
-  }
+  // The window's pipeline without the parts whose output depends on wall time (the live costmap,
+  // detection) or that only the window shows; no software filters, so that trajectory line i is
+  // the recording's scan i.
+  session::PipelineOptions po;
+  po.mappers = session::settingsFor(*config);
+  po.costmap = false;
+  po.detect_objects = false;
+  po.point_cloud = false;
+  session::MappingPipeline pipeline(po);
+  if (Status v = pipeline.validate(); !v) throw UsageError(v.error());
   const auto t0 = std::chrono::steady_clock::now();
   std::size_t done = 0;
   const std::size_t total = rec->scans.size();
-  std::optional<Pose2D> last_odom, last_update;
-  std::vector<Pose2D> scan_poses;  // for --pcd
   for (const auto& s : rec->scans) {
     if (interrupted()) break;
-    Pose2D p;
-    if (pf) {
-      p = pf->process(s.scan, pf_odo->process(s.scan, s.odometry));
-    } else if (hector) {
-      p = hector->process(s.scan, s.odometry);
-    } else {
-      std::optional<Pose2D> prior;
-      if (opts.use_odometry && s.odometry && last_odom) prior = last_odom->inverse().compose(*s.odometry);
-      p = odo->process(s.scan, prior);
-      if (!last_update || std::hypot(p.x - last_update->x, p.y - last_update->y) >= opts.map_update_distance_thresh ||
-          std::abs(normalizeAngle(p.theta - last_update->theta)) >= opts.map_update_angle_thresh) {
-        odo_grid->update(s.scan, p, opts.laser_min_dist, opts.laser_max_dist);
-        last_update = p;
-      }
-    }
-    if (s.odometry) last_odom = s.odometry;
-    if (a.has("pcd")) scan_poses.push_back(p);
-    if (traj && !pf) {
-      writeStamp(traj, *rec, s.scan.stamp);
-      std::fprintf(traj, " %.6f %.6f %.6f\n", p.x, p.y, p.theta);
-    }
+    pipeline.process(s.scan, s.odometry);
     if (++done % 50 == 0 || done == total) progress(done, total);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (traj && pf) {
-    // The best particle's history: its poses at every scan, as corrected by later updates.
-    const std::vector<Pose2D> t = pf->trajectory();
-    for (std::size_t i = 0; i < t.size() && i < rec->scans.size(); ++i) {
-      writeStamp(traj, *rec, rec->scans[i].scan.stamp);
-      std::fprintf(traj, " %.6f %.6f %.6f\n", t[i].x, t[i].y, t[i].theta);
+  // The mapper's trajectory as it ends: the particle filter's best history, corrected by later
+  // updates, or the poses Hector and laser odometry gave each scan.
+  const std::vector<session::StampedPose> trajectory = pipeline.trajectory();
+  if (traj) {
+    for (const session::StampedPose& p : trajectory) {
+      writeStamp(traj, *rec, p.stamp);
+      std::fprintf(traj, " %.6f %.6f %.6f\n", p.pose.x, p.pose.y, p.pose.theta);
     }
+    std::fclose(traj);
   }
-  if (traj) std::fclose(traj);
-  std::unique_ptr<slam::OccupancyGrid> pf_grid;
-  if (pf) pf_grid = std::make_unique<slam::OccupancyGrid>(pf->map().toOccupancyGrid());
-  const io::OccupancyMap map = toMap(pf ? *pf_grid : hector ? hector->map(0) : *odo_grid);
+  // The map the window's Save Map writes.
+  const Result<io::OccupancyMap> current = pipeline.currentMap();
+  if (!current) {
+    std::fprintf(stderr, "lidarmap-cli map: %s\n", current.error().c_str());
+    return 1;
+  }
+  const io::OccupancyMap& map = *current;
   if (a.has("map")) {
     if (auto st = io::saveMap(map, a.get("map"), save); !st) {
       std::fprintf(stderr, "lidarmap-cli map: %s\n", st.error().c_str());
@@ -289,8 +211,7 @@ int runMap(const std::vector<std::string>& argv) {
         return 1;
       }
     }
-    const std::vector<Pose2D> pf_traj = pf ? pf->trajectory() : std::vector<Pose2D>{};
-    const Pose2D last_pose = pf ? (pf_traj.empty() ? Pose2D{} : pf_traj.back()) : hector ? hector->pose() : odo->pose();
+    const Pose2D last_pose = trajectory.empty() ? Pose2D{} : trajectory.back().pose;
     if (auto* obs = dynamic_cast<costmap::ObstacleLayer*>(layered->layer("obstacle")); obs && !rec->scans.empty()) {
       obs->addScan(rec->scans[done > 0 ? done - 1 : 0].scan, last_pose);
     }
@@ -307,11 +228,10 @@ int runMap(const std::vector<std::string>& argv) {
     co.z_per_second = a.getDouble("pcd-z-per-second", co.z_per_second, 0.0, 100.0);
     co.voxel_size = a.getDouble("pcd-voxel", co.voxel_size, 0.0, 10.0);
     if (auto v = session::validate(co); !v) throw UsageError("--pcd: " + v.error());
-    // The particle filter's best history is corrected by later updates: use it.
-    if (pf) scan_poses = pf->trajectory();
+    // At the mapper's final trajectory (the particle filter's best history, corrected).
     session::PointCloudBuilder cloud(co);
-    for (std::size_t i = 0; i < scan_poses.size() && i < rec->scans.size(); ++i)
-      cloud.add(rec->scans[i].scan, scan_poses[i]);
+    for (std::size_t i = 0; i < trajectory.size() && i < rec->scans.size(); ++i)
+      cloud.add(rec->scans[i].scan, trajectory[i].pose);
     if (auto st = io::writePcd(a.get("pcd"), cloud.cloud()); !st) {
       std::fprintf(stderr, "lidarmap-cli map: %s\n", st.error().c_str());
       return 1;
@@ -320,26 +240,13 @@ int runMap(const std::vector<std::string>& argv) {
                 cloud.cloud().size(), static_cast<unsigned long long>(cloud.cloud().merged),
                 static_cast<unsigned long long>(cloud.cloud().dropped), a.get("pcd").c_str());
   }
-  std::printf("RESULT mapper=%s scans=%zu seconds=%.3f scans_per_s=%.0f map_cells=%dx%d resolution=%g peak_rss_mb=%.0f",
-              mapper.c_str(), done, seconds, seconds > 0 ? done / seconds : 0.0, map.width, map.height,
-              opts.map_resolution, peakRssMb());
-  if (pf) {
-    const auto& st = pf->stats();
-    std::printf(" particles=%d resamplings=%llu updates=%llu odometry=%s wheel_fallbacks=%llu map_memory_mb=%.1f",
-                pf_opts.particles, static_cast<unsigned long long>(st.resamplings),
-                static_cast<unsigned long long>(st.updates), pf_odo->describe().c_str(),
-                static_cast<unsigned long long>(pf_odo->wheelFallbacks()), pf->memoryBytes() / 1048576.0);
-  } else if (hector) {
-    const auto& st = hector->stats();
-    std::printf(" map_updates=%llu poor_matches=%llu recoveries=%llu unobservable=%llu",
-                static_cast<unsigned long long>(st.map_updates), static_cast<unsigned long long>(st.poor_matches),
-                static_cast<unsigned long long>(st.recoveries),
-                static_cast<unsigned long long>(st.unobservable));
-  } else {
-    const auto& st = odo->stats();
-    std::printf(" keyframes=%llu failed=%llu not_converged=%llu", static_cast<unsigned long long>(st.keyframes),
-                static_cast<unsigned long long>(st.failed), static_cast<unsigned long long>(st.not_converged));
-  }
+  std::printf(
+      "RESULT mapper=%s scans=%zu seconds=%.3f scans_per_s=%.0f map_cells=%dx%d resolution=%g "
+      "peak_rss_mb=%.0f",
+      mapper.c_str(), done, seconds, seconds > 0 ? done / seconds : 0.0, map.width, map.height,
+      map.resolution, peakRssMb());
+  const slam::MapperCounters counters = pipeline.mapper()->counters();
+  if (!counters.empty()) std::printf(" %s", slam::formatCounters(counters).c_str());
   std::printf("\n");
   return interrupted() ? 130 : 0;
 }

@@ -5,7 +5,6 @@
 
 #include "costmap/cost_combination.h"
 #include "costmap/layered_costmap.h"
-#include "slam/occupancy_grid.h"
 
 namespace lidarmap::costmap {
 
@@ -115,15 +114,7 @@ void StaticLayer::updateCosts(Costmap2D& master, int min_i, int min_j, int max_i
   }
 }
 
-io::OccupancyMap occupancyMapFromGrid(const slam::OccupancyGrid& grid, double occupied_thresh,
-                                      double free_thresh) {
-  io::OccupancyMap map;
-  map.width = grid.width();
-  map.height = grid.height();
-  map.resolution = grid.resolution();
-  map.origin_x = grid.originX();
-  map.origin_y = grid.originY();
-  map.data = grid.toPercent();
+io::OccupancyMap trinaryMap(io::OccupancyMap map, double occupied_thresh, double free_thresh) {
   const long occ = std::lround(100.0 * occupied_thresh);
   const long free = std::lround(100.0 * free_thresh);
   for (int8_t& v : map.data) {

@@ -8,10 +8,6 @@
 #include "costmap/layer.h"
 #include "io/map_file.h"
 
-namespace lidarmap::slam {
-class OccupancyGrid;
-}
-
 namespace lidarmap::costmap {
 
 // Options of the static layer, named like costmap_2d's StaticLayer. Defaults here only.
@@ -31,7 +27,7 @@ struct StaticLayerOptions {
 // Checks ranges; the message names the option.
 Status validate(const StaticLayerOptions& options);
 
-// The costs of a map: a loaded map file or the live SLAM map (occupancyMapFromGrid). Without a
+// The costs of a map: a loaded map file or the live SLAM map (through trinaryMap). Without a
 // rolling window the master takes the map's size, resolution and origin; in a rolling window the
 // layer copies the part of the map under the window on every update.
 class StaticLayer : public Layer {
@@ -71,11 +67,12 @@ class StaticLayer : public Layer {
   bool has_updated_data_ = false;
 };
 
-// The live SLAM grid as a map, cell for cell, with the trinary rule of a map_server save and
-// load (io/map_file.h): percent <= round(100 * free_thresh) -> 0, >= round(100 *
-// occupied_thresh) -> 100, else and unknown -> -1. So the costmap of the live map equals the
-// costmap of the map file saved from it.
-io::OccupancyMap occupancyMapFromGrid(const slam::OccupancyGrid& grid,
-                                      double occupied_thresh = 0.65, double free_thresh = 0.25);
+// A map of occupancy percentages (the live SLAM map: -1 unknown, 0..100) with the trinary rule
+// of a map_server save and load (io/map_file.h): percent <= round(100 * free_thresh) -> 0,
+// >= round(100 * occupied_thresh) -> 100, else and unknown -> -1. So the costmap of the live map
+// equals the costmap of the map file saved from it. The costmap takes plain maps, not the
+// mapper's grid: it need not know how a mapper keeps its map.
+io::OccupancyMap trinaryMap(io::OccupancyMap percent, double occupied_thresh = 0.65,
+                            double free_thresh = 0.25);
 
 }  // namespace lidarmap::costmap

@@ -10,109 +10,10 @@
 
 #include "common/pending_file.h"
 #include "io/recording_io.h"
-#include "slam/hector_mapper.h"
-#include "slam/occupancy_grid.h"
-#include "slam/particle_filter_mapper.h"
-#include "slam/rbpf_odometry.h"
-#include "slam/scan_matcher_odometry.h"
+#include "session/mapping_pipeline.h"
 
 namespace lidarmap::session {
 namespace {
-
-// One configuration's mapper, fed one recorded scan at a time, as `lidarmap-cli map` runs it.
-class ConfiguredMapper {
- public:
-  explicit ConfiguredMapper(const MapperConfig& c) : config_(c) {
-    switch (c.kind) {
-      case ComparedMapper::kHector:
-        hector_ = std::make_unique<slam::HectorMapper>(c.hector);
-        break;
-      case ComparedMapper::kRbpf:
-        // As the CLI's --odometry-source auto: laser odometry, on top of the wheel odometry
-        // where the recording has it.
-        pf_ = std::make_unique<slam::ParticleFilterMapper>(c.rbpf);
-        pf_odo_ = std::make_unique<slam::RbpfOdometry>(slam::RbpfOdometrySource::kAuto, c.odometry);
-        break;
-      case ComparedMapper::kOdometry: {
-        odo_ = std::make_unique<slam::ScanMatcherOdometry>(c.odometry);
-        slam::GridUpdateOptions g;
-        g.update_factor_free = c.hector.update_factor_free;
-        g.update_factor_occupied = c.hector.update_factor_occupied;
-        grid_ = std::make_unique<slam::OccupancyGrid>(c.hector.map_resolution, 20.0, g);
-        break;
-      }
-    }
-  }
-
-  Pose2D process(const io::RecordedScan& s) {
-    Pose2D p;
-    if (pf_) {
-      p = pf_->process(s.scan, pf_odo_->process(s.scan, s.odometry));
-    } else if (hector_) {
-      p = hector_->process(s.scan, s.odometry);
-    } else {
-      const slam::HectorOptions& h = config_.hector;
-      std::optional<Pose2D> prior;
-      if (h.use_odometry && s.odometry && last_odom_)
-        prior = last_odom_->inverse().compose(*s.odometry);
-      p = odo_->process(s.scan, prior);
-      if (!last_update_ ||
-          std::hypot(p.x - last_update_->x, p.y - last_update_->y) >=
-              h.map_update_distance_thresh ||
-          std::abs(normalizeAngle(p.theta - last_update_->theta)) >= h.map_update_angle_thresh) {
-        grid_->update(s.scan, p, h.laser_min_dist, h.laser_max_dist);
-        last_update_ = p;
-      }
-    }
-    if (s.odometry) last_odom_ = s.odometry;
-    return p;
-  }
-
-  // The particle filter's best particle's history replaces the poses returned per scan (later
-  // updates correct it); the others keep them.
-  void finishTrajectory(std::vector<slam::TimedPose>& traj) const {
-    if (!pf_) return;
-    const std::vector<Pose2D> t = pf_->trajectory();
-    for (std::size_t i = 0; i < t.size() && i < traj.size(); ++i) traj[i].pose = t[i];
-  }
-
-  std::shared_ptr<const MapImage> map() const {
-    if (pf_)
-      return std::make_shared<const MapImage>(MapImage::fromGrid(pf_->map().toOccupancyGrid(), 1));
-    if (hector_) return std::make_shared<const MapImage>(MapImage::fromGrid(hector_->map(0), 1));
-    return std::make_shared<const MapImage>(MapImage::fromGrid(*grid_, 1));
-  }
-
-  std::string stats() const {
-    char buf[256];
-    if (pf_) {
-      const auto& st = pf_->stats();
-      std::snprintf(buf, sizeof buf,
-                    "particles=%d updates=%" PRIu64 " resamplings=%" PRIu64 " odometry=%s",
-                    config_.rbpf.particles, st.updates, st.resamplings, pf_odo_->describe().c_str());
-    } else if (hector_) {
-      const auto& st = hector_->stats();
-      std::snprintf(buf, sizeof buf,
-                    "map_updates=%" PRIu64 " poor_matches=%" PRIu64 " recoveries=%" PRIu64,
-                    st.map_updates, st.poor_matches, st.recoveries);
-    } else {
-      const auto& st = odo_->stats();
-      std::snprintf(buf, sizeof buf,
-                    "keyframes=%" PRIu64 " failed=%" PRIu64 " not_converged=%" PRIu64, st.keyframes,
-                    st.failed, st.not_converged);
-    }
-    return buf;
-  }
-
- private:
-  const MapperConfig config_;
-  std::unique_ptr<slam::HectorMapper> hector_;
-  std::unique_ptr<slam::ParticleFilterMapper> pf_;
-  std::unique_ptr<slam::RbpfOdometry> pf_odo_;
-  std::unique_ptr<slam::ScanMatcherOdometry> odo_;
-  std::unique_ptr<slam::OccupancyGrid> grid_;
-  std::optional<Pose2D> last_odom_, last_update_;
-};
 
 struct RunOutcome {
   MapperRunResult result;
@@ -121,31 +22,43 @@ struct RunOutcome {
 
 void runOne(int index, const io::Recording& rec, const CompareOptions& options,
             std::atomic<bool>& stop, RunOutcome& out) {
-  const MapperConfig& c = options.configs[static_cast<std::size_t>(index)];
+  const CompareConfig& c = options.configs[static_cast<std::size_t>(index)];
   MapperRunResult& r = out.result;
   r.label = c.label;
-  r.kind = c.kind;
+  r.mapper = c.mapper.name();
   try {
-    ConfiguredMapper mapper(c);
+    // The pipeline `lidarmap-cli map` runs: no filters, costmap, detection or point cloud.
+    PipelineOptions po;
+    po.mappers = settingsFor(c.mapper);
+    po.costmap = false;
+    po.detect_objects = false;
+    po.point_cloud = false;
+    MappingPipeline pipeline(po);
+    if (const Status v = pipeline.validate(); !v) {
+      out.error = v.error();
+      stop = true;
+      return;
+    }
     const std::size_t total = rec.scans.size();
-    r.trajectory.reserve(total);
     const auto t0 = std::chrono::steady_clock::now();
     const std::size_t every = std::max<std::size_t>(1, options.progress_every);
+    std::size_t done = 0;
     for (const io::RecordedScan& s : rec.scans) {
       if (stop || (options.cancel && options.cancel->load())) break;
-      r.trajectory.push_back({s.scan.stamp, mapper.process(s)});
-      const std::size_t done = r.trajectory.size();
+      pipeline.process(s.scan, s.odometry);
+      ++done;
       if (options.progress && done % every == 0 && done < total &&
           !options.progress(index, done, total)) {
         stop = true;
       }
     }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (const StampedPose& p : pipeline.trajectory()) r.trajectory.push_back({p.stamp, p.pose});
     r.scans = r.trajectory.size();
     r.scans_per_second = r.seconds > 0 ? r.scans / r.seconds : 0.0;
-    mapper.finishTrajectory(r.trajectory);
-    r.map = mapper.map();
-    r.stats = mapper.stats();
+    const slam::Mapper& mapper = *pipeline.mapper();
+    r.map = std::make_shared<const MapImage>(MapImage::fromGrid(mapper.map(), 1));
+    r.stats = slam::formatCounters(mapper.counters());
     if (options.progress && !options.progress(index, r.scans, total)) stop = true;
   } catch (const std::exception& e) {
     out.error = e.what();
@@ -155,68 +68,16 @@ void runOne(int index, const io::Recording& rec, const CompareOptions& options,
 
 }  // namespace
 
-const char* comparedMapperName(ComparedMapper kind) {
-  switch (kind) {
-    case ComparedMapper::kHector:
-      return "hector";
-    case ComparedMapper::kRbpf:
-      return "rbpf";
-    case ComparedMapper::kOdometry:
-      return "odometry";
-  }
-  return "?";
-}
-
-Result<ComparedMapper> parseComparedMapper(const std::string& name) {
-  if (name == "hector") return ComparedMapper::kHector;
-  if (name == "rbpf") return ComparedMapper::kRbpf;
-  if (name == "odometry") return ComparedMapper::kOdometry;
-  return Result<ComparedMapper>::failure("unknown mapper '" + name + "' (hector, rbpf or odometry)");
-}
-
-Status loadMapperOptions(MapperConfig& config, const std::string& yaml_path) {
-  if (yaml_path.empty()) return Status::success();
-  switch (config.kind) {
-    case ComparedMapper::kHector: {
-      auto o = slam::loadHectorOptions(yaml_path);
-      if (!o) return Status::failure(o.error());
-      config.hector = *o;
-      break;
-    }
-    case ComparedMapper::kRbpf: {
-      auto o = slam::loadRbpfOptions(yaml_path);
-      if (!o) return Status::failure(o.error());
-      config.rbpf = *o;
-      break;
-    }
-    case ComparedMapper::kOdometry: {
-      auto o = slam::loadScanMatcherOdometryOptions(yaml_path);
-      if (!o) return Status::failure(o.error());
-      config.odometry = *o;
-      break;
-    }
-  }
-  return Status::success();
-}
-
-void setMapResolution(MapperConfig& config, double resolution) {
-  config.hector.map_resolution = resolution;
-  config.rbpf.delta = resolution;
-}
-
-double mapResolution(const MapperConfig& config) {
-  return config.kind == ComparedMapper::kRbpf ? config.rbpf.delta : config.hector.map_resolution;
-}
-
 Status validate(const CompareOptions& options) {
   for (std::size_t i = 0; i < options.configs.size(); ++i) {
-    const MapperConfig& c = options.configs[i];
+    const CompareConfig& c = options.configs[i];
     const std::string side = c.label.empty() ? std::string(1, static_cast<char>('A' + i)) : c.label;
-    Status s = slam::validate(c.hector);
-    if (s && (c.kind == ComparedMapper::kOdometry || c.kind == ComparedMapper::kRbpf))
-      s = slam::validate(c.odometry);
-    if (s && c.kind == ComparedMapper::kRbpf) s = slam::validate(c.rbpf);
-    if (!s) return Status::failure(side + ": " + s.error());
+    const slam::MapperRegistry& registry = slam::MapperRegistry::global();
+    if (c.mapper.empty() || !registry.find(c.mapper.name()))
+      return Status::failure(side + ": unknown mapper '" + c.mapper.name() + "' (" +
+                             registry.namesText() + ")");
+    if (Status s = c.mapper.options().validate(); !s)
+      return Status::failure(side + ": " + s.error());
   }
   if (Status s = slam::validate(options.relations); !s)
     return Status::failure("relations: " + s.error());

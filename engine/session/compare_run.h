@@ -14,48 +14,30 @@
 #include "common/result.h"
 #include "io/recording.h"
 #include "session/map_image.h"
-#include "slam/hector_options.h"
-#include "slam/rbpf_options.h"
+#include "slam/mapper_registry.h"
 #include "slam/relation_error.h"
-#include "slam/scan_matcher_odometry.h"
 
 namespace lidarmap::session {
 
-// Which mapper a configuration runs, as `lidarmap-cli map --mapper` names them.
-enum class ComparedMapper { kHector, kRbpf, kOdometry };
-
-// "hector", "rbpf", "odometry".
-const char* comparedMapperName(ComparedMapper kind);
-Result<ComparedMapper> parseComparedMapper(const std::string& name);
-
-// One side of a comparison: a mapper and its options, as `lidarmap-cli map --mapper K --options
-// F` would run it. The odometry mapper integrates its scans into a grid with the Hector options'
-// map_resolution, update factors and update thresholds (as the CLI does).
-struct MapperConfig {
+// One side of a comparison: a mapper by its registry name with its options, as `lidarmap-cli
+// map --mapper NAME --options FILE` runs it (the same MappingPipeline).
+struct CompareConfig {
   std::string label;  // shown in reports ("A", "hector 0.05 m", ...)
-  ComparedMapper kind = ComparedMapper::kHector;
-  slam::HectorOptions hector;
-  slam::ScanMatcherOdometryOptions odometry;  // kOdometry, and kRbpf's laser odometry
-  slam::RbpfOptions rbpf;
+  slam::MapperConfig mapper = *slam::MapperRegistry::global().defaults("hector");
 };
-
-// Loads the options file of `kind` (hector_mapping, laser_scan_matcher or gmapping names, strict)
-// into `config`; an empty path keeps the defaults.
-Status loadMapperOptions(MapperConfig& config, const std::string& yaml_path);
-// Sets the map resolution of whichever mapper `config` runs (m/cell).
-void setMapResolution(MapperConfig& config, double resolution);
-double mapResolution(const MapperConfig& config);
 
 // What one configuration made of the recording.
 struct MapperRunResult {
   std::string label;
-  ComparedMapper kind = ComparedMapper::kHector;
-  std::vector<slam::TimedPose> trajectory;  // the laser pose at every processed scan, map frame
+  std::string mapper;  // its registry name
+  // The laser pose at every processed scan, map frame, as the mapper had it at the end (the
+  // particle filter's best history, corrected by later updates).
+  std::vector<slam::TimedPose> trajectory;
   std::shared_ptr<const MapImage> map;      // the final finest grid
   std::size_t scans = 0;                    // scans processed
   double seconds = 0.0;                     // wall time of the mapping (its own thread)
   double scans_per_second = 0.0;
-  std::string stats;  // the mapper's own counters, "map_updates=.. poor_matches=.." style
+  std::string stats;  // the mapper's counters as the RESULT line of `map` has them (name=value)
   // Against the recording's ground truth (Kuemmerle relations of each kind and all together),
   // when it has one.
   std::optional<slam::RelationScores> error;
@@ -88,7 +70,7 @@ struct CompareResult {
 };
 
 struct CompareOptions {
-  std::array<MapperConfig, 2> configs;
+  std::array<CompareConfig, 2> configs;
   slam::RelationOptions relations;  // which relations to score against, with ground truth
   double relation_tol = 0.1;        // s, as slam_score.py's --tol
   // Called from the mapping threads (both, concurrently: it must be thread-safe) after every
@@ -103,7 +85,9 @@ struct CompareOptions {
 // Checks both configurations' options; the message names the side and the option.
 Status validate(const CompareOptions& options);
 
-// Maps `recording` with both configurations, each on its own thread, and compares them. Blocks
+// Maps `recording` with both configurations, each through its own MappingPipeline on its own
+// thread (the filters, costmap and detection off, as `lidarmap-cli map` runs it), and compares
+// them. Blocks
 // until both are done (or cancelled through the progress callback). Deterministic: the result
 // does not depend on the timing of the threads.
 Result<CompareResult> compareMappers(const io::Recording& recording, const CompareOptions& options);

@@ -35,6 +35,17 @@ MapImage MapImage::fromGrid(const slam::OccupancyGrid& grid, uint64_t revision) 
   return m;
 }
 
+io::OccupancyMap toOccupancyMap(const MapImage& image) {
+  io::OccupancyMap out;
+  out.width = image.width;
+  out.height = image.height;
+  out.resolution = image.resolution;
+  out.origin_x = image.origin_x;
+  out.origin_y = image.origin_y;
+  out.data = image.cells;
+  return out;
+}
+
 io::OccupancyMap cropToKnown(const MapImage& image, int margin) {
   io::OccupancyMap out;
   out.resolution = image.resolution;

@@ -48,6 +48,9 @@ struct MapImage {
   static MapImage fromGrid(const slam::OccupancyGrid& grid, uint64_t revision);
 };
 
+// The whole of `image` as a map file's grid (the same cells, -1 unknown, 0..100).
+io::OccupancyMap toOccupancyMap(const MapImage& image);
+
 // The known part of `image` with `margin` cells of unknown around it (clipped to the image), as
 // a map file's grid; a single unknown cell at the origin when nothing is known.
 io::OccupancyMap cropToKnown(const MapImage& image, int margin = 5);

@@ -16,7 +16,7 @@
 #include "session/scan_filter_stage.h"
 #include "session/scan_source.h"
 #include "session/seen_object.h"
-#include "slam/hector_mapper.h"
+#include "slam/mapper.h"
 
 namespace lidarmap::session {
 
@@ -96,10 +96,12 @@ struct Snapshot {
   Pose2D pose;                          // the laser's pose at the latest scan
   // The laser's pose at every scan mapped so far, oldest first (never null).
   std::shared_ptr<const std::vector<Pose2D>> trajectory = emptyTrajectory();
-  slam::HectorStats mapper_stats;  // counters as of the latest scan (the particle filter's: scans
-                                   // and map_updates, its filter updates)
-  // With the particle filter: every particle's pose at the latest scan (map frame) and the index
-  // of the best one, whose map is `map`; null / -1 with Hector.
+  std::string mapper;  // the registry name of the mapper that runs (slam/mapper_registry.h)
+  // The mapper's counters (slam::Mapper::counters()), renewed with the trajectory; null before.
+  std::shared_ptr<const slam::MapperCounters> mapper_counters;
+  // The mapper's pose hypotheses at the latest scan (slam::Mapper::hypotheses(): the particle
+  // filter's particles, map frame) and the index of the one whose map is `map`; null / -1 for a
+  // mapper with one hypothesis (Hector).
   std::shared_ptr<const std::vector<Pose2D>> particles;
   int best_particle = -1;
   // The registered scans as a 3D cloud (when SessionOptions::point_cloud), map frame; renewed

@@ -5,6 +5,55 @@
 
 namespace lidarmap::slam {
 
+OptionSpec intSpec(std::string name, int min, int max, std::string help, bool control) {
+  OptionSpec s;
+  s.name = std::move(name);
+  s.type = OptionType::kInt;
+  s.min = min;
+  s.max = max;
+  s.step = 1;
+  s.decimals = 0;
+  s.help = std::move(help);
+  s.control = control;
+  return s;
+}
+
+OptionSpec realSpec(std::string name, double min, double max, double step, int decimals,
+                    std::string unit, std::string help, bool control) {
+  OptionSpec s;
+  s.name = std::move(name);
+  s.type = OptionType::kDouble;
+  s.min = min;
+  s.max = max;
+  s.step = step;
+  s.decimals = decimals;
+  s.unit = std::move(unit);
+  s.help = std::move(help);
+  s.control = control;
+  return s;
+}
+
+OptionSpec boolSpec(std::string name, std::string help, bool control) {
+  OptionSpec s;
+  s.name = std::move(name);
+  s.type = OptionType::kBool;
+  s.max = 1;
+  s.help = std::move(help);
+  s.control = control;
+  return s;
+}
+
+OptionSpec choiceSpec(std::string name, std::vector<std::string> choices, std::string help,
+                      bool control) {
+  OptionSpec s;
+  s.name = std::move(name);
+  s.type = OptionType::kChoice;
+  s.choices = std::move(choices);
+  s.help = std::move(help);
+  s.control = control;
+  return s;
+}
+
 const OptionSpec* MapperOptions::spec(const std::string& name) const {
   for (const OptionSpec& s : describe())
     if (s.name == name) return &s;

@@ -37,6 +37,14 @@ struct OptionSpec {
   bool control = false;              // a main option: the Controls dock shows it
 };
 
+// Specs by kind, for the descriptions' tables. `control`: the Controls dock shows the option.
+OptionSpec intSpec(std::string name, int min, int max, std::string help, bool control = true);
+OptionSpec realSpec(std::string name, double min, double max, double step, int decimals,
+                    std::string unit, std::string help, bool control = true);
+OptionSpec boolSpec(std::string name, std::string help, bool control = true);
+OptionSpec choiceSpec(std::string name, std::vector<std::string> choices, std::string help,
+                      bool control = true);
+
 // A mapper's options behind one face, so that the CLI, Compare, the session and the Controls
 // dock need not know the mapper's options struct: named values of the options it describes,
 // its map resolution, validation, and loading from its own options file format (strict, as

@@ -39,7 +39,8 @@ lidarmap_add_gui_test(gui_sensor_test gui_sensor_test.cpp)
 lidarmap_add_gui_test(gui_source_test gui_source_test.cpp)
 lidarmap_add_gui_test(gui_compare_test gui_compare_test.cpp)
 lidarmap_add_gui_test(gui_no_drop_test gui_no_drop_test.cpp)
-lidarmap_add_gui_test(gui_controls_test gui_controls_test.cpp)
+lidarmap_add_gui_test(gui_controls_test gui_controls_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/testing/odometry_replay_mapper.cpp)
 lidarmap_add_gui_test(gui_point_cloud_test gui_point_cloud_test.cpp)
 lidarmap_add_gui_test(gui_messages_test gui_messages_test.cpp)
 # The default layout at a second, smaller screen (the first run is at lidarmap_add_gui_test's).

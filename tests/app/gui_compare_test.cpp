@@ -34,7 +34,6 @@
 using lidarmap::app::CompareWindow;
 using lidarmap::app::MainWindow;
 using lidarmap::app::MainWindowOptions;
-using lidarmap::session::ComparedMapper;
 
 namespace {
 
@@ -115,8 +114,8 @@ class GuiCompareTest : public QObject {
     QVERIFY(c);
     QVERIFY(QTest::qWaitForWindowExposed(c));
     QCOMPARE(c->recordingPath(), bag_);  // the recording open in the main window
-    c->setConfiguration(0, ComparedMapper::kHector);
-    c->setConfiguration(1, ComparedMapper::kOdometry);
+    c->setConfiguration(0, "hector");
+    c->setConfiguration(1, "odometry");
     QSignalSpy done(c, &CompareWindow::finished);
     auto* run = c->findChild<QPushButton*>(QStringLiteral("compareRun"));
     QVERIFY(run && run->isEnabled());
@@ -157,8 +156,8 @@ class GuiCompareTest : public QObject {
 
     // The engine on the same file gives the same figures; the table shows them.
     lidarmap::session::CompareOptions eo;
-    eo.configs[0].kind = ComparedMapper::kHector;
-    eo.configs[1].kind = ComparedMapper::kOdometry;
+    eo.configs[0].mapper = *lidarmap::slam::MapperRegistry::global().defaults("hector");
+    eo.configs[1].mapper = *lidarmap::slam::MapperRegistry::global().defaults("odometry");
     auto rec = lidarmap::io::openRecording(bag_.toStdString());
     QVERIFY(rec);
     auto engine = lidarmap::session::compareMappers(*rec, eo);
@@ -246,15 +245,15 @@ class GuiCompareTest : public QObject {
     c.show();
     QVERIFY(QTest::qWaitForWindowExposed(&c));
     c.setRecordingPath(bag);
-    c.setConfiguration(0, ComparedMapper::kHector);
-    c.setConfiguration(1, ComparedMapper::kOdometry);
+    c.setConfiguration(0, "hector");
+    c.setConfiguration(1, "odometry");
     QSignalSpy done(&c, &CompareWindow::finished);
     QVERIFY(c.run());
     QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 90000);
     QVERIFY(c.result());
     lidarmap::session::CompareOptions eo;
-    eo.configs[0].kind = ComparedMapper::kHector;
-    eo.configs[1].kind = ComparedMapper::kOdometry;
+    eo.configs[0].mapper = *lidarmap::slam::MapperRegistry::global().defaults("hector");
+    eo.configs[1].mapper = *lidarmap::slam::MapperRegistry::global().defaults("odometry");
     auto rec = lidarmap::io::openRecording(bag.toStdString());
     QVERIFY(rec);
     auto engine = lidarmap::session::compareMappers(*rec, eo);
@@ -286,8 +285,8 @@ class GuiCompareTest : public QObject {
     c.show();
     QVERIFY(QTest::qWaitForWindowExposed(&c));
     c.setRecordingPath(bag_);
-    c.setConfiguration(0, ComparedMapper::kRbpf);  // slow enough to be caught under way
-    c.setConfiguration(1, ComparedMapper::kHector);
+    c.setConfiguration(0, "rbpf");  // slow enough to be caught under way
+    c.setConfiguration(1, "hector");
     QSignalSpy done(&c, &CompareWindow::finished);
     QVERIFY(c.run());
     QTRY_VERIFY_WITH_TIMEOUT(c.progressBar(0)->maximum() > 0 && c.progressBar(0)->value() > 0,
@@ -324,7 +323,7 @@ class GuiCompareTest : public QObject {
     f.write("map_resolutoin: 0.1\n");
     f.close();
     c.setRecordingPath(bag_);
-    c.setConfiguration(1, ComparedMapper::kHector, bad);
+    c.setConfiguration(1, "hector", bad);
     QVERIFY(!c.run());
     QVERIFY2(c.errorText().startsWith(QStringLiteral("B: ")) &&
                  c.errorText().contains(QStringLiteral("map_resolutoin")),
@@ -340,8 +339,8 @@ class GuiCompareTest : public QObject {
     c.show();
     QVERIFY(QTest::qWaitForWindowExposed(&c));
     c.setRecordingPath(plain);
-    c.setConfiguration(0, ComparedMapper::kHector, {}, 0.05);
-    c.setConfiguration(1, ComparedMapper::kHector, {}, 0.1, true);  // two option sets of one mapper
+    c.setConfiguration(0, "hector", {}, 0.05);
+    c.setConfiguration(1, "hector", {}, 0.1, true);  // two option sets of one mapper
     QSignalSpy done(&c, &CompareWindow::finished);
     QVERIFY(c.run());
     QTRY_COMPARE_WITH_TIMEOUT(done.count(), 1, 60000);

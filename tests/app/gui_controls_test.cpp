@@ -4,7 +4,8 @@
 // it, and the footprint reaches the costmap without a restart. The mapper and its options: chosen
 // in the dock (in step with the toolbar's Mapper box), pending until Restart mapping, refused
 // with the options' own message when invalid, and the running filter has the particles asked
-// for. The Live scan dock's Filtered view shows the gated scan the mapper got, Raw the whole one.
+// for. A mapper only the test registers brings its own rows and runs from the toolbar. The Live
+// scan dock's Filtered view shows the gated scan the mapper got, Raw the whole one.
 
 #include <QApplication>
 #include <QCheckBox>
@@ -28,6 +29,8 @@
 #include "scan_view.h"
 #include "sim/simulated_scanner.h"
 #include "test_support.h"
+#include "testing/mapper_testing.h"
+#include "testing/odometry_replay_mapper.h"
 #include "testing/sim_recording.h"
 #include "theme.h"
 
@@ -129,7 +132,7 @@ class GuiControlsTest : public QObject {
     auto* resolution = child<QDoubleSpinBox>(*panel, "mapResolution");
     auto* restart = child<QPushButton>(*panel, "restartMappingButton");
     QVERIFY(resolution && restart);
-    QVERIFY(!restart->isEnabled());
+    QVERIFY2(!restart->isEnabled(), qPrintable(panel->noteText()));
     resolution->setValue(0.1);
     QVERIFY(panel->restartPending());
     QVERIFY(restart->isEnabled());
@@ -186,12 +189,12 @@ class GuiControlsTest : public QObject {
     w.controlsDock()->raise();
     auto* toolbar_box = w.findChild<QComboBox*>(QStringLiteral("mapperBox"));
     auto* mapper = child<QComboBox>(*panel, "controlsMapperBox");
-    auto* particles = child<QSpinBox>(*panel, "particles");
+    auto* particles = child<QSpinBox>(*panel, "rbpf.particles");
     auto* restart = child<QPushButton>(*panel, "restartMappingButton");
-    auto* levels = child<QSpinBox>(*panel, "map_multi_res_levels");
+    auto* levels = child<QSpinBox>(*panel, "hector.map_multi_res_levels");
     QVERIFY(toolbar_box && mapper && particles && restart && levels);
     QCOMPARE(mapper->currentText(), QStringLiteral("Hector"));
-    QVERIFY(!panel->showsRbpfOptions() && levels->isVisible() && !particles->isVisible());
+    QVERIFY(panel->shownMapper() == "hector" && levels->isVisible() && !particles->isVisible());
     QCOMPARE(particles->value(), 30);  // RbpfOptions' default
     QVERIFY(w.openRecording(bag_));
     QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot() && w.lastSnapshot()->map, 15000);
@@ -199,7 +202,7 @@ class GuiControlsTest : public QObject {
 
     // The particle filter with 7 particles: pending until the restart, the toolbar unchanged.
     mapper->setCurrentIndex(mapper->findText(QStringLiteral("Particle filter")));
-    QVERIFY(panel->showsRbpfOptions() && particles->isVisible() && !levels->isVisible());
+    QVERIFY(panel->shownMapper() == "rbpf" && particles->isVisible() && !levels->isVisible());
     particles->setValue(7);
     QVERIFY(panel->restartPending() && restart->isEnabled());
     QVERIFY2(panel->noteText().contains(QStringLiteral("particles 30 \u2192 7")) &&
@@ -225,7 +228,7 @@ class GuiControlsTest : public QObject {
     // An invalid option is refused with the options' own message and never sent; the toolbar
     // then cannot switch either, and says why.
     mapper->setCurrentIndex(mapper->findText(QStringLiteral("Hector")));
-    auto* factor_free = child<QDoubleSpinBox>(*panel, "update_factor_free");
+    auto* factor_free = child<QDoubleSpinBox>(*panel, "hector.update_factor_free");
     QVERIFY(factor_free);
     factor_free->setValue(0.5);  // HectorOptions wants (0, 0.5)
     auto* error = child<QLabel>(*panel, "mapperSettingsError");
@@ -254,8 +257,9 @@ class GuiControlsTest : public QObject {
     emit toolbar_box->activated(hector_index);
     QCOMPARE(mapper->currentText(), QStringLiteral("Hector"));
     QVERIFY(!panel->restartPending());
-    QCOMPARE(panel->activeSettings().hector.update_factor_free, 0.35);
-    QCOMPARE(panel->activeSettings().rbpf.particles, 7);
+    const lidarmap::session::MapperSettings& active = panel->activeSettings();
+    QCOMPARE(std::get<double>(*active.find("hector")->options().get("update_factor_free")), 0.35);
+    QCOMPARE(std::get<double>(*active.find("rbpf")->options().get("particles")), 7.0);
     QTRY_VERIFY_WITH_TIMEOUT(!w.lastSnapshot()->particles && !w.mapView()->particles() &&
                                  w.lastSnapshot()->map && w.lastSnapshot()->has_pose,
                              15000);
@@ -269,6 +273,62 @@ class GuiControlsTest : public QObject {
     emit toolbar_box->activated(rbpf_index);
     QCOMPARE(mapper->currentText(), QStringLiteral("Particle filter"));
     QTRY_VERIFY_WITH_TIMEOUT(seven(), 15000);
+    w.disconnectSource();
+  }
+
+  // A mapper registered by name (one only the tests have) brings its rows to the dock and its
+  // entry to the toolbar's Mapper box, and the window runs it: nothing else in the window knows
+  // it.
+  void aRegisteredMapperBringsItsRowsAndRuns() {
+    lidarmap::testing::registerOdometryReplayMapper();
+    const QString name = QString::fromLatin1(lidarmap::testing::kOdometryReplayMapper);
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    o.replay_speed = 2.0;
+    o.session.publish_interval = std::chrono::milliseconds(100);
+    MainWindow w(o);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    ControlsPanel* panel = w.controlsPanel();
+    w.controlsDock()->show();
+    w.controlsDock()->raise();
+    auto* every = panel->findChild<QSpinBox*>(name + QStringLiteral(".map_every"));
+    auto* mapper = child<QComboBox>(*panel, "controlsMapperBox");
+    auto* toolbar_box = w.findChild<QComboBox*>(QStringLiteral("mapperBox"));
+    QVERIFY(every && mapper && toolbar_box);
+    QVERIFY(!every->isVisible());
+    QCOMPARE(every->value(), 1);  // its default
+    const int index = toolbar_box->findData(name);
+    QVERIFY(index >= 0);
+    QCOMPARE(toolbar_box->itemText(index), QStringLiteral("Odometry replay (test)"));
+    QVERIFY(w.openRecording(bag_));
+    QTRY_VERIFY_WITH_TIMEOUT(w.lastSnapshot() && w.lastSnapshot()->map, 15000);
+
+    // Its option in the dock, then the mapper from the toolbar: one restart with both.
+    mapper->setCurrentIndex(mapper->findData(name));
+    QVERIFY(every->isVisible());
+    every->setValue(4);
+    QVERIFY2(panel->noteText().contains(QStringLiteral("map_every 1 \u2192 4")),
+             qPrintable(panel->noteText()));
+    toolbar_box->setCurrentIndex(index);
+    emit toolbar_box->activated(index);
+    QVERIFY(!panel->restartPending());
+    const auto running = [&w, &name] {
+      const auto s = w.lastSnapshot();
+      return s && s->mapper == name.toStdString() && s->map &&
+             lidarmap::testing::counterOf(*s, "integrated") > 5;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(running(), 15000);
+    // map_every 4: a quarter of its scans went into the map.
+    const auto s = w.lastSnapshot();
+    QVERIFY(lidarmap::testing::counterOf(*s, "integrated") <=
+            static_cast<long long>(s->trajectory->size() + 3) / 4);
+    QVERIFY(!s->particles);
+    // The status bar shows its counter.
+    auto* label = w.findChild<QLabel*>(QStringLiteral("mapperLabel"));
+    QTRY_VERIFY_WITH_TIMEOUT(label && label->text().contains(QStringLiteral("integrated")), 5000);
+    QVERIFY(w.grab().save(
+        lidarmap::testing::screenshotPath(QStringLiteral("controls_registered_mapper.png"))));
     w.disconnectSource();
   }
 

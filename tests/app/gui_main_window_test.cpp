@@ -15,6 +15,7 @@
 #include "map_view.h"
 #include "scan_view.h"
 #include "test_support.h"
+#include "testing/mapper_testing.h"
 #include "theme.h"
 
 using lidarmap::app::MainWindow;
@@ -99,7 +100,7 @@ class GuiMainWindowTest : public QObject {
     QVERIFY2(w.lastSnapshot()->map->known_cells > 5000,
              qPrintable(QString::number(w.lastSnapshot()->map->known_cells)));
     QVERIFY(w.lastSnapshot()->trajectory->size() > 10);
-    QVERIFY(w.lastSnapshot()->mapper_stats.map_updates >= 2);
+    QVERIFY(lidarmap::testing::counterOf(*w.lastSnapshot(), "map_updates") >= 2);
     // The window shows what the snapshot has.
     QTRY_VERIFY_WITH_TIMEOUT(w.mapView()->map() == w.lastSnapshot()->map, 2000);
     QVERIFY(w.mapView()->hasPose());

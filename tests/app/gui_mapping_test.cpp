@@ -21,6 +21,7 @@
 #include "session/map_image.h"
 #include "sim/simulated_scanner.h"
 #include "test_support.h"
+#include "testing/mapper_testing.h"
 #include "testing/sim_recording.h"
 #include "theme.h"
 
@@ -76,13 +77,14 @@ class GuiMappingTest : public QObject {
     const auto ready = [&w] {
       const auto s = w.lastSnapshot();
       return s && s->particles && s->particles->size() == 30u && s->map &&
-             s->mapper_stats.map_updates >= 8 && w.mapView()->particles() == s->particles;
+             lidarmap::testing::counterOf(*s, "updates") >= 8 &&
+             w.mapView()->particles() == s->particles;
     };
     QTRY_VERIFY_WITH_TIMEOUT(ready(), 30000);
     const auto s = w.lastSnapshot();
     QVERIFY(s->total_scans > scans_before);  // the same replay went on
     // Mapping restarted: the filter has seen fewer scans than the session.
-    QVERIFY(s->mapper_stats.scans < s->total_scans);
+    QVERIFY(s->trajectory->size() < s->total_scans);
     QVERIFY(s->best_particle >= 0 && s->best_particle < 30);
     for (const auto& p : *s->particles)
       QVERIFY2(std::hypot(p.x - s->pose.x, p.y - s->pose.y) < 0.5,

@@ -132,7 +132,6 @@ class GuiNoDropTest : public QObject {
     QCOMPARE(s->source_status.scans, uint64_t{n});  // the source delivered them all
     QCOMPARE(s->total_scans, uint64_t{n});          // the session received them all
     QCOMPARE(s->mapped_scans, uint64_t{n});         // and handed every one to the mapper
-    QCOMPARE(s->mapper_stats.scans, uint64_t{n});
     QCOMPARE(s->trajectory->size(), n);
     QCOMPARE(s->dropped, uint64_t{0});
     QCOMPARE(s->scan_index, uint64_t{n});

@@ -423,8 +423,8 @@ class MappingWorkerTest : public QObject {
     WorkerOnThread w([o](const SourceSpec&) { return std::make_unique<FakeSource>(o); });
     QSignalSpy rejected(w.worker, &MappingWorker::optionsRejected);
     MappingWorker* worker = w.worker;
-    lidarmap::slam::HectorOptions bad;
-    bad.map_resolution = -0.05;
+    lidarmap::session::MapperSettings bad = lidarmap::session::defaultMapperSettings();
+    bad.setResolution(-0.05);
     QMetaObject::invokeMethod(
         worker, [worker, bad] { worker->restartMapping(bad); }, Qt::QueuedConnection);
     QTRY_COMPARE(rejected.count(), 1);

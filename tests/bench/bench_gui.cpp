@@ -227,7 +227,7 @@ int main(int argc, char** argv) {
   lidarmap::app::MainWindowOptions o;
   o.connect_at_start = false;
   o.replay_speed = speed;
-  o.session.hector.map_resolution = resolution;
+  o.session.mappers.setResolution(resolution);
   lidarmap::app::MainWindow w(o);
   w.show();
   Probe probe(w);

@@ -34,43 +34,19 @@ std::shared_ptr<const StructOptions<OdometryMapperOptions>::Traits> odometryTrai
     using F = OdometryMapperOptions;
     t->fields = {
         numberField<F>(
-            {"kf_dist_linear",
-             OptionType::kDouble,
-             0.0,
-             5.0,
-             0.05,
-             2,
-             "m",
-             {},
-             "Distance moved from the keyframe (m) before the scan matcher takes a "
-             "new one",
-             true},
+            realSpec("kf_dist_linear", 0.0, 5.0, 0.05, 2, "m",
+                     "Distance moved from the keyframe (m) before the scan matcher "
+                     "takes a new one"),
             [](auto& o) -> auto& { return o.matcher.kf_dist_linear; }),
         numberField<F>(
-            {"kf_dist_angular",
-             OptionType::kDouble,
-             0.0,
-             3.14,
-             0.05,
-             3,
-             "rad",
-             {},
-             "Angle turned from the keyframe (rad) before the scan matcher takes a "
-             "new one",
-             true},
+            realSpec("kf_dist_angular", 0.0, 3.14, 0.05, 4, "rad",
+                     "Angle turned from the keyframe (rad) before the scan matcher "
+                     "takes a new one"),
             [](auto& o) -> auto& { return o.matcher.kf_dist_angular; }),
         numberField<F>(
-            {"use_odometry",
-             OptionType::kBool,
-             0,
-             1,
-             0,
-             0,
-             "",
-             {},
-             "Use a recording's wheel odometry increment as the matcher's prior "
-             "(without it the last motion is continued)",
-             true},
+            boolSpec("use_odometry",
+                     "Use a recording's wheel odometry increment as the matcher's "
+                     "prior (without it the last motion is continued)"),
             [](auto& o) -> auto& { return o.use_odometry; }),
     };
     t->validate = [](const F& o) { return validate(o); };

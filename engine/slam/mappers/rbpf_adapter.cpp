@@ -49,87 +49,41 @@ std::shared_ptr<const StructOptions<RbpfMapperOptions>::Traits> rbpfTraits() {
     auto t = std::make_shared<StructOptions<RbpfMapperOptions>::Traits>();
     using F = RbpfMapperOptions;
     OptionField<F> source;
-    source.spec = {"odometry_source",
-                   OptionType::kChoice,
-                   0,
-                   0,
-                   0,
-                   0,
-                   "",
-                   odometrySourceNames(),
-                   "What the filter runs on: auto (laser odometry seeded with the recording's "
-                   "wheel odometry where it has some), wheel, laser, or laser+wheel",
-                   true};
+    source.spec = choiceSpec("odometry_source", odometrySourceNames(),
+                             "What the filter runs on: auto (laser odometry seeded with the "
+                             "recording's wheel odometry where it has some), wheel, laser, or "
+                             "laser+wheel");
     source.get = [](const F& o) { return OptionValue(odometrySourceName(o.odometry_source)); };
     source.set = [](F& o, const OptionValue& v) {
       o.odometry_source = *parseRbpfOdometrySource(std::get<std::string>(v));
     };
     t->fields = {
         numberField<F>(
-            {"particles",
-             OptionType::kInt,
-             1,
-             1000,
-             1,
-             0,
-             "",
-             {},
-             "Number of particles (1..1000), each with its own map: time and memory "
-             "grow with it",
-             true},
+            intSpec("particles", 1, 1000,
+                    "Number of particles (1..1000), each with its own map: time and "
+                    "memory grow with it"),
             [](auto& o) -> auto& { return o.filter.particles; }),
         numberField<F>(
-            {"linearUpdate",
-             OptionType::kDouble,
-             0.0,
-             10.0,
-             0.1,
-             2,
-             "m",
-             {},
-             "Distance moved (m, >= 0) before the next filter update (matching, "
-             "weighting, resampling, map update); in between the particles follow the "
-             "odometry",
-             true},
+            realSpec("linearUpdate", 0.0, 10.0, 0.1, 2, "m",
+                     "Distance moved (m, >= 0) before the next filter update "
+                     "(matching, weighting, resampling, map update); in between the "
+                     "particles follow the odometry"),
             [](auto& o) -> auto& { return o.filter.linearUpdate; }),
         numberField<F>(
-            {"angularUpdate",
-             OptionType::kDouble,
-             0.0,
-             3.14,
-             0.05,
-             2,
-             "rad",
-             {},
-             "Angle turned (rad, >= 0) before the next filter update",
-             true},
+            realSpec("angularUpdate", 0.0, 3.14, 0.05, 2, "rad",
+                     "Angle turned (rad, >= 0) before the next filter update"),
             [](auto& o) -> auto& { return o.filter.angularUpdate; }),
         numberField<F>(
-            {"resampleThreshold",
-             OptionType::kDouble,
-             0.0,
-             1.0,
-             0.05,
-             2,
-             "",
-             {},
-             "Resample when N_eff = 1 / sum(w^2) falls below this fraction (0..1) of "
-             "the particles",
-             true},
+            realSpec("resampleThreshold", 0.0, 1.0, 0.05, 2, "",
+                     "Resample when N_eff = 1 / sum(w^2) falls below this fraction "
+                     "(0..1) of the particles"),
             [](auto& o) -> auto& { return o.filter.resampleThreshold; }),
         std::move(source),
         numberField<F>(
-            {"threads",
-             OptionType::kInt,
-             1,
-             64,
-             1,
-             0,
-             "",
-             {},
-             "Worker threads for the per-particle work (the result does not depend "
-             "on them)",
-             false},
+            intSpec("threads", 1, 64,
+                    "Worker threads for the per-particle work (the result does not "
+                    "depend on them)",
+                    false),
             [](auto& o) -> auto& { return o.filter.threads; }),
     };
     t->validate = [](const F& o) {

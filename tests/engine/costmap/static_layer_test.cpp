@@ -6,7 +6,6 @@
 
 #include "costmap/layered_costmap.h"
 #include "io/map_file.h"
-#include "slam/occupancy_grid.h"
 #include "testing/test_data.h"
 
 namespace lidarmap::costmap {
@@ -114,23 +113,25 @@ TEST(StaticLayerTest, RollingWindowCopiesTheMapUnderIt) {
   EXPECT_EQ(costmap.costmap().getCost(i, j), kFreeSpace);
 }
 
-TEST(StaticLayerTest, LiveSlamGridAsTheSavedMapWouldBe) {
-  slam::OccupancyGrid grid(0.05, 2.0);
-  // Cell (5, 5) well occupied, (6, 5) well free, (7, 5) undecided (0.5 < p < 0.65), rest unknown.
-  grid.setLogOdds(5, 5, 3.0f);
-  grid.setLogOdds(6, 5, -3.0f);
-  grid.setLogOdds(7, 5, 0.2f);
-  const io::OccupancyMap map = occupancyMapFromGrid(grid);
-  EXPECT_EQ(map.width, grid.width());
-  EXPECT_EQ(map.at(5, 5), 100);
-  EXPECT_EQ(map.at(6, 5), 0);
-  EXPECT_EQ(map.at(7, 5), -1);
-  EXPECT_EQ(map.at(0, 0), -1);
+TEST(StaticLayerTest, LiveMapPercentagesAsTheSavedMapWouldBe) {
+  // A live map's percentages (what MapImage and OccupancyGrid::toPercent give), around the
+  // thresholds of a map_server save: occupied from round(65) up, free up to round(25).
+  io::OccupancyMap percent;
+  percent.width = 7;
+  percent.height = 1;
+  percent.resolution = 0.05;
+  percent.data = {95, 65, 64, 26, 25, 3, -1};
+  const io::OccupancyMap map = trinaryMap(percent);
+  EXPECT_EQ(map.width, 7);
+  EXPECT_EQ(map.resolution, 0.05);
+  const std::vector<int8_t> want = {100, 100, -1, -1, 0, 0, -1};
+  EXPECT_EQ(map.data, want);
   StaticLayer layer;
   ASSERT_TRUE(layer.setMap(map));
-  EXPECT_EQ(layer.grid()->getCost(5, 5), kLethalObstacle);
-  EXPECT_EQ(layer.grid()->getCost(6, 5), kFreeSpace);
-  EXPECT_EQ(layer.grid()->getCost(7, 5), kNoInformation);
+  EXPECT_EQ(layer.grid()->getCost(0, 0), kLethalObstacle);
+  EXPECT_EQ(layer.grid()->getCost(4, 0), kFreeSpace);
+  EXPECT_EQ(layer.grid()->getCost(2, 0), kNoInformation);
+  EXPECT_EQ(layer.grid()->getCost(6, 0), kNoInformation);
 }
 
 }  // namespace

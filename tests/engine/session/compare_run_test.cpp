@@ -23,12 +23,12 @@ namespace {
 
 using testing::labRecording;
 
-CompareOptions twoConfigs(ComparedMapper a, ComparedMapper b) {
+CompareOptions twoConfigs(const std::string& a, const std::string& b) {
   CompareOptions o;
   o.configs[0].label = "A";
-  o.configs[0].kind = a;
+  o.configs[0].mapper = *slam::MapperRegistry::global().defaults(a);
   o.configs[1].label = "B";
-  o.configs[1].kind = b;
+  o.configs[1].mapper = *slam::MapperRegistry::global().defaults(b);
   return o;
 }
 
@@ -39,7 +39,7 @@ const io::Recording& lab() {
 }
 
 TEST(CompareRun, IdenticalConfigurationsGiveNoDifference) {
-  auto r = compareMappers(lab(), twoConfigs(ComparedMapper::kHector, ComparedMapper::kHector));
+  auto r = compareMappers(lab(), twoConfigs("hector", "hector"));
   ASSERT_TRUE(r) << r.error();
   EXPECT_FALSE(r->cancelled);
   ASSERT_EQ(r->runs[0].scans, lab().scans.size());
@@ -58,9 +58,10 @@ TEST(CompareRun, IdenticalConfigurationsGiveNoDifference) {
 
 // The particle filter runs its own worker threads inside each run: still the same result.
 TEST(CompareRun, TwoParticleFiltersOnTwoThreadsAgree) {
-  CompareOptions o = twoConfigs(ComparedMapper::kRbpf, ComparedMapper::kRbpf);
-  o.configs[0].rbpf.particles = o.configs[1].rbpf.particles = 10;
-  o.configs[1].rbpf.threads = 1;  // the result depends on the seed only
+  CompareOptions o = twoConfigs("rbpf", "rbpf");
+  for (CompareConfig& c : o.configs) ASSERT_TRUE(c.mapper.options().set("particles", 10.0));
+  // The result depends on the seed only.
+  ASSERT_TRUE(o.configs[1].mapper.options().set("threads", 1.0));
   auto r = compareMappers(lab(), o);
   ASSERT_TRUE(r) << r.error();
   ASSERT_EQ(r->difference.size(), lab().scans.size());
@@ -72,7 +73,7 @@ TEST(CompareRun, TwoParticleFiltersOnTwoThreadsAgree) {
 }
 
 TEST(CompareRun, HectorAndLaserOdometryDiffer) {
-  auto r = compareMappers(lab(), twoConfigs(ComparedMapper::kHector, ComparedMapper::kOdometry));
+  auto r = compareMappers(lab(), twoConfigs("hector", "odometry"));
   ASSERT_TRUE(r) << r.error();
   ASSERT_EQ(r->difference.size(), lab().scans.size());
   // Aligned at the first pose, both start at the origin.
@@ -112,7 +113,7 @@ TEST(CompareRun, HectorAndLaserOdometryDiffer) {
 // slam_score.py: the window's figures. The revisits' gap is 2 s so that 8 s of the lab have some.
 TEST(CompareRun, RelationErrorMatchesSlamScorePy) {
   if (!testing::slamScoreAvailable()) GTEST_SKIP() << "python3 or slam_score.py not available";
-  CompareOptions o = twoConfigs(ComparedMapper::kHector, ComparedMapper::kOdometry);
+  CompareOptions o = twoConfigs("hector", "odometry");
   o.relations.revisit_min_gap = 2.0;
   auto r = compareMappers(lab(), o);
   ASSERT_TRUE(r) << r.error();
@@ -180,7 +181,7 @@ TEST(RelationError, ScaledTrajectoryFromFirstPrinciples) {
 }
 
 TEST(CompareRun, ProgressReturningFalseStopsBothRunsEarly) {
-  CompareOptions o = twoConfigs(ComparedMapper::kHector, ComparedMapper::kOdometry);
+  CompareOptions o = twoConfigs("hector", "odometry");
   o.progress_every = 10;
   // Run 0 asks to stop at 40 scans, but only once run 1 is in its first callback (at 10 scans;
   // a thread may start late on a loaded machine), and run 1 waits there until run 0 has asked,
@@ -217,7 +218,7 @@ TEST(CompareRun, BackgroundRunOnABagMatchesTheBlockingOne) {
   io::Recording rec = lab();
   for (auto& s : rec.scans) s.scan.stamp += 1.7e9;  // a host clock, as recorded
   ASSERT_TRUE(io::writeRosBag(rec, bag));
-  CompareOptions o = twoConfigs(ComparedMapper::kHector, ComparedMapper::kOdometry);
+  CompareOptions o = twoConfigs("hector", "odometry");
   std::atomic<int> finished{0};
   CompareRun run(bag, o);
   run.start([&] { ++finished; });
@@ -239,7 +240,7 @@ TEST(CompareRun, BackgroundRunOnABagMatchesTheBlockingOne) {
 }
 
 TEST(CompareRun, CancelStopsABackgroundRun) {
-  CompareOptions o = twoConfigs(ComparedMapper::kHector, ComparedMapper::kHector);
+  CompareOptions o = twoConfigs("hector", "hector");
   auto rec = labRecording(30.0);  // 1501 scans
   std::atomic<bool> seen{false};
   o.progress_every = 5;
@@ -261,7 +262,7 @@ TEST(CompareRun, CancelStopsABackgroundRun) {
 TEST(CompareRun, AnUnreadableRecordingIsAClearError) {
   testing::TempDir dir;
   const std::string path = dir.file("missing.bag");
-  CompareRun run(path, twoConfigs(ComparedMapper::kHector, ComparedMapper::kOdometry));
+  CompareRun run(path, twoConfigs("hector", "odometry"));
   run.start();
   run.wait();
   ASSERT_FALSE(run.result());
@@ -269,7 +270,7 @@ TEST(CompareRun, AnUnreadableRecordingIsAClearError) {
 }
 
 TEST(CompareRun, SavesTheComparisonIntoADirectory) {
-  auto r = compareMappers(lab(), twoConfigs(ComparedMapper::kHector, ComparedMapper::kOdometry));
+  auto r = compareMappers(lab(), twoConfigs("hector", "odometry"));
   ASSERT_TRUE(r) << r.error();
   testing::TempDir dir;
   const std::string out = dir.file("out/nested");
@@ -303,8 +304,8 @@ TEST(CompareRun, SavesTheComparisonIntoADirectory) {
 }
 
 TEST(CompareRun, InvalidOptionsNameTheSide) {
-  CompareOptions o = twoConfigs(ComparedMapper::kHector, ComparedMapper::kHector);
-  o.configs[1].hector.map_resolution = 5.0;
+  CompareOptions o = twoConfigs("hector", "hector");
+  o.configs[1].mapper.options().setResolution(5.0);
   auto r = compareMappers(lab(), o);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().rfind("B: ", 0), 0u) << r.error();
@@ -318,15 +319,17 @@ TEST(CompareRun, LoadsTheOptionsFileOfTheMapperKind) {
     std::fputs("map_resolution: 0.1\n", f);
     std::fclose(f);
   }
-  MapperConfig c;
-  ASSERT_TRUE(loadMapperOptions(c, dir.file("h.yaml")));
-  EXPECT_EQ(c.hector.map_resolution, 0.1);
-  c.kind = ComparedMapper::kOdometry;
-  const Status s = loadMapperOptions(c, dir.file("h.yaml"));  // not a laser_scan_matcher key
-  ASSERT_FALSE(s);
-  EXPECT_NE(s.error().find("map_resolution"), std::string::npos) << s.error();
-  EXPECT_FALSE(parseComparedMapper("gmapping"));
-  EXPECT_EQ(*parseComparedMapper("rbpf"), ComparedMapper::kRbpf);
+  const slam::MapperRegistry& registry = slam::MapperRegistry::global();
+  Result<slam::MapperConfig> c = registry.load("hector", dir.file("h.yaml"));
+  ASSERT_TRUE(c) << c.error();
+  EXPECT_EQ(c->options().resolution(), 0.1);
+  c = registry.load("odometry", dir.file("h.yaml"));  // not a laser_scan_matcher key
+  ASSERT_FALSE(c);
+  EXPECT_NE(c.error().find("map_resolution"), std::string::npos) << c.error();
+  c = registry.defaults("gmapping");
+  ASSERT_FALSE(c);
+  EXPECT_NE(c.error().find("hector, rbpf"), std::string::npos) << c.error();
+  EXPECT_EQ(registry.defaults("rbpf")->name(), "rbpf");
 }
 
 }  // namespace

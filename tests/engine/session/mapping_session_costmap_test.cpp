@@ -174,7 +174,7 @@ TEST_F(MappingSessionCostmap, SetInflationWidensTheInflationBandWithoutARestart)
   EXPECT_DOUBLE_EQ(after->costmap->cost_scaling_factor, 5.0);
   const std::size_t band_after = after->costmap->layer(CostLayer::kInflation)->count(1, 252);
   EXPECT_GT(band_after, band_before + 1000);
-  EXPECT_GT(after->mapper_stats.scans, before->mapper_stats.scans);  // the same session went on
+  EXPECT_GT(after->mapped_scans, before->mapped_scans);  // the same session went on
 
   // The options survive a map reset.
   session.resetMap();

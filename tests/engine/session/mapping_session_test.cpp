@@ -1,4 +1,3 @@
-#include "testing/sim_recording.h"
 #include "session/mapping_session.h"
 
 #include <gtest/gtest.h>
@@ -17,6 +16,10 @@
 #include "session/sensor_control.h"
 #include "session/source_spec.h"
 #include "sim/simulated_scanner.h"
+#include "slam/mappers/hector_adapter.h"
+#include "slam/mappers/rbpf_adapter.h"
+#include "testing/mapper_testing.h"
+#include "testing/sim_recording.h"
 #include "testing/temp_dir.h"
 
 namespace lidarmap::session {
@@ -24,7 +27,19 @@ namespace {
 
 using std::chrono::milliseconds;
 
+using testing::counterOf;
 using testing::labRecording;
+using testing::optionsOf;
+
+const slam::ParticleFilterMapper* filterOf(const MappingSession& session) {
+  const auto* rbpf = dynamic_cast<const slam::RbpfAdapter*>(session.mapper());
+  return rbpf ? &rbpf->filter() : nullptr;
+}
+
+const slam::HectorMapper* hectorOf(const MappingSession& session) {
+  const auto* hector = dynamic_cast<const slam::HectorAdapter*>(session.mapper());
+  return hector ? &hector->hector() : nullptr;
+}
 
 // Steps `session` until its source is finished (at most `limit` steps).
 void runToEnd(MappingSession& session, int limit = 100000) {
@@ -40,14 +55,15 @@ std::size_t knownCells(const io::OccupancyMap& m) {
 TEST(MappingSession, ParticleFilterMapsTheLabAndPublishesItsParticles) {
   const auto rec = labRecording(30.0);
   SessionOptions o;
-  o.mapper = MapperKind::kRbpf;
-  o.rbpf.particles = 12;
-  o.rbpf.linearUpdate = 0.5;
-  o.rbpf.angularUpdate = 0.25;
+  o.mappers.mapper = "rbpf";
+  slam::RbpfOptions& rbpf = optionsOf<slam::RbpfMapperOptions>(o.mappers, "rbpf").filter;
+  rbpf.particles = 12;
+  rbpf.linearUpdate = 0.5;
+  rbpf.angularUpdate = 0.25;
   o.publish_interval = milliseconds(0);
   MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0), o);
-  EXPECT_EQ(session.mapper(), nullptr);
-  ASSERT_NE(session.particleFilter(), nullptr);
+  EXPECT_EQ(hectorOf(session), nullptr);
+  ASSERT_NE(filterOf(session), nullptr);
   ASSERT_TRUE(session.start());
   bool saw_particles = false;
   for (int i = 0; i < 100000 && !session.finished(); ++i) {
@@ -58,14 +74,16 @@ TEST(MappingSession, ParticleFilterMapsTheLabAndPublishesItsParticles) {
   ASSERT_TRUE(session.finished());
   EXPECT_TRUE(saw_particles);
   const auto snap = session.snapshot();
-  const auto* pf = session.particleFilter();
+  const auto* pf = filterOf(session);
   ASSERT_TRUE(snap->particles);
   ASSERT_EQ(snap->particles->size(), 12u);
   ASSERT_GE(snap->best_particle, 0);
   EXPECT_EQ(snap->best_particle, pf->bestIndex());
   EXPECT_EQ((*snap->particles)[snap->best_particle].x, pf->best().pose.x);
-  EXPECT_EQ(snap->mapper_stats.scans, rec->scans.size());
-  EXPECT_EQ(snap->mapper_stats.map_updates, pf->stats().updates);
+  EXPECT_EQ(snap->mapper, "rbpf");
+  EXPECT_EQ(session.mapper()->scans(), rec->scans.size());
+  EXPECT_EQ(counterOf(*snap, "updates"), static_cast<long long>(pf->stats().updates));
+  EXPECT_EQ(counterOf(*snap, "particles"), 12);
   EXPECT_GT(pf->stats().updates, 10u);
   // The map is the best particle's; the trajectory its history, in the first scan's frame.
   ASSERT_TRUE(snap->map);
@@ -83,7 +101,7 @@ TEST(MappingSession, ParticleFilterMapsTheLabAndPublishesItsParticles) {
   // A reset starts the filter afresh: no particles until the next scan.
   session.resetMap();
   EXPECT_FALSE(session.snapshot()->particles);
-  EXPECT_EQ(session.particleFilter()->stats().scans, 0u);
+  EXPECT_EQ(filterOf(session)->stats().scans, 0u);
 }
 
 TEST(MappingSession, ParticleFilterRunsOnLaserOdometryOnTopOfPoorWheelOdometry) {
@@ -95,8 +113,8 @@ TEST(MappingSession, ParticleFilterRunsOnLaserOdometryOnTopOfPoorWheelOdometry) 
   ro.sim.odometry = {0.1, 0.1, 0.1};
   const auto rec = testing::simulatedRecording("lab", 30.0, ro);
   SessionOptions o;
-  o.mapper = MapperKind::kRbpf;
-  o.rbpf.particles = 8;
+  o.mappers.mapper = "rbpf";
+  optionsOf<slam::RbpfMapperOptions>(o.mappers, "rbpf").filter.particles = 8;
   o.publish_interval = milliseconds(0);
   MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0), o);
   ASSERT_TRUE(session.start());
@@ -122,8 +140,8 @@ TEST(MappingSession, ParticleFilterRunsOnLaserOdometryOnTopOfPoorWheelOdometry) 
 
 TEST(MappingSession, RejectsBadParticleFilterOptionsAtStart) {
   SessionOptions o;
-  o.mapper = MapperKind::kRbpf;
-  o.rbpf.particles = 0;
+  o.mappers.mapper = "rbpf";
+  optionsOf<slam::RbpfMapperOptions>(o.mappers, "rbpf").filter.particles = 0;
   MappingSession session(std::make_unique<RecordingPlayer>(labRecording(1.0), 0.0), o);
   const Status st = session.start();
   ASSERT_FALSE(st);
@@ -161,8 +179,9 @@ TEST(MappingSession, MapsAReplayedLabRecordingOntoTheGroundTruth) {
   EXPECT_EQ(snap->trajectory->back().x, est.x);
   EXPECT_TRUE(snap->has_pose);
   EXPECT_EQ(snap->pose.x, est.x);
-  EXPECT_EQ(snap->mapper_stats.scans, rec->scans.size());
-  EXPECT_EQ(snap->mapper_stats.map_updates, session.mapper()->stats().map_updates);
+  EXPECT_EQ(session.mapper()->scans(), rec->scans.size());
+  EXPECT_EQ(counterOf(*snap, "map_updates"),
+            static_cast<long long>(hectorOf(session)->stats().map_updates));
   EXPECT_TRUE(snap->replay.active);
   EXPECT_EQ(snap->replay.index, rec->scans.size());
 
@@ -208,7 +227,8 @@ TEST(MappingSession, MapImageIsRenewedOnlyWhenTheMapperUpdatedTheMap) {
   while (!session.finished()) {
     session.step(milliseconds(50));
     const auto snap = session.snapshot();
-    const bool changed = snap->mapper_stats.map_updates != last_updates;
+    const auto updates = static_cast<uint64_t>(std::max(0LL, counterOf(*snap, "map_updates")));
+    const bool changed = updates != last_updates;
     EXPECT_EQ(snap->map != last_map, changed) << "at scan " << snap->total_scans;
     if (snap->map != last_map) {
       ++images;
@@ -216,9 +236,9 @@ TEST(MappingSession, MapImageIsRenewedOnlyWhenTheMapperUpdatedTheMap) {
       last_revision = snap->map->revision;
     }
     last_map = snap->map;
-    last_updates = snap->mapper_stats.map_updates;
+    last_updates = updates;
   }
-  EXPECT_EQ(static_cast<uint64_t>(images), session.mapper()->stats().map_updates);
+  EXPECT_EQ(static_cast<uint64_t>(images), hectorOf(session)->stats().map_updates);
   EXPECT_LT(images, static_cast<int>(rec->scans.size()) / 4);  // not one per scan
 }
 
@@ -265,8 +285,9 @@ TEST(MappingSession, RecordedOdometryReachesTheMapper) {
   }
   for (const bool use : {true, false}) {
     SessionOptions o;
-    o.hector.use_odometry = use;
-    o.hector.constant_velocity_prior = false;
+    slam::HectorOptions& h = optionsOf<slam::HectorOptions>(o.mappers, "hector");
+    h.use_odometry = use;
+    h.constant_velocity_prior = false;
     MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0), o);
     ASSERT_TRUE(session.start());
     runToEnd(session);
@@ -288,7 +309,8 @@ TEST(MappingSession, ResetMapStartsAfresh) {
   EXPECT_FALSE(cleared->map);
   EXPECT_FALSE(cleared->has_pose);
   EXPECT_TRUE(cleared->trajectory->empty());
-  EXPECT_EQ(cleared->mapper_stats.scans, 0u);
+  EXPECT_FALSE(cleared->mapper_counters);
+  EXPECT_EQ(session.mapper()->scans(), 0u);
   EXPECT_TRUE(session.trajectory().empty());
   EXPECT_FALSE(session.currentMap().ok());
   session.step(milliseconds(50));
@@ -304,53 +326,64 @@ TEST(MappingSession, RestartMappingSwitchesTheMapperWithNewOptions) {
   MappingSession session(std::make_unique<RecordingPlayer>(rec, 0.0));
   ASSERT_TRUE(session.start());
   for (int i = 0; i < 40; ++i) session.step(milliseconds(50));
-  ASSERT_NE(session.mapper(), nullptr);
+  ASSERT_NE(hectorOf(session), nullptr);
 
   MapperSettings m = session.mapperSettings();
-  EXPECT_EQ(m.mapper, MapperKind::kHector);
-  m.mapper = MapperKind::kRbpf;
-  m.rbpf.particles = 5;
-  m.rbpf.linearUpdate = 0.2;
-  m.hector.map_resolution = 0.1;
-  m.rbpf.delta = 0.3;  // ignored: the filter's cells follow map_resolution
+  EXPECT_EQ(m.mapper, "hector");
+  m.mapper = "rbpf";
+  optionsOf<slam::RbpfMapperOptions>(m, "rbpf").filter.particles = 5;
+  optionsOf<slam::RbpfMapperOptions>(m, "rbpf").filter.linearUpdate = 0.2;
+  m.setResolution(0.1);                                              // every mapper's cells
+  optionsOf<slam::HectorOptions>(m, "hector").map_resolution = 0.3;  // follows the running one's
   ASSERT_TRUE(session.restartMapping(m));
-  EXPECT_EQ(session.mapper(), nullptr);
-  ASSERT_NE(session.particleFilter(), nullptr);
-  EXPECT_EQ(session.mapperKind(), MapperKind::kRbpf);
-  EXPECT_EQ(session.options().rbpf.particles, 5);
-  EXPECT_DOUBLE_EQ(session.options().rbpf.delta, 0.1);
-  EXPECT_DOUBLE_EQ(session.mapperSettings().rbpf.delta, 0.1);
+  EXPECT_EQ(hectorOf(session), nullptr);
+  ASSERT_NE(filterOf(session), nullptr);
+  EXPECT_EQ(session.mapperSettings().mapper, "rbpf");
+  const auto& running = optionsOf<slam::RbpfMapperOptions>(session.mapperSettings(), "rbpf");
+  EXPECT_EQ(running.filter.particles, 5);
+  EXPECT_DOUBLE_EQ(running.filter.delta, 0.1);
+  EXPECT_DOUBLE_EQ(
+      optionsOf<slam::HectorOptions>(session.mapperSettings(), "hector").map_resolution, 0.1);
+  EXPECT_EQ(optionsOf<slam::RbpfMapperOptions>(session.options().mappers, "rbpf").filter.particles,
+            5);
   EXPECT_FALSE(session.snapshot()->particles);  // a new map
   for (int i = 0; i < 40; ++i) session.step(milliseconds(50));
   const auto snap = session.snapshot();
   ASSERT_TRUE(snap->particles);
   EXPECT_EQ(snap->particles->size(), 5u);
+  EXPECT_EQ(snap->mapper, "rbpf");
   ASSERT_TRUE(snap->map);
   EXPECT_DOUBLE_EQ(snap->map->resolution, 0.1);
 
   // Invalid settings of either mapper are refused with the option named; nothing changes.
   MapperSettings bad = session.mapperSettings();
-  bad.mapper = MapperKind::kHector;
-  bad.hector.update_factor_free = 0.5;
+  bad.mapper = "hector";
+  optionsOf<slam::HectorOptions>(bad, "hector").update_factor_free = 0.5;
   Status st = session.restartMapping(bad);
   ASSERT_FALSE(st);
   EXPECT_NE(st.error().find("Hector: update_factor_free"), std::string::npos) << st.error();
   bad = session.mapperSettings();
-  bad.rbpf.particles = 0;
+  optionsOf<slam::RbpfMapperOptions>(bad, "rbpf").filter.particles = 0;
   st = session.restartMapping(bad);
   ASSERT_FALSE(st);
-  EXPECT_NE(st.error().find("particle filter: particles"), std::string::npos) << st.error();
+  EXPECT_NE(st.error().find("Particle filter: particles"), std::string::npos) << st.error();
   EXPECT_FALSE(validate(bad));
-  EXPECT_EQ(session.mapperKind(), MapperKind::kRbpf);
+  bad = session.mapperSettings();
+  bad.mapper = "no-such-mapper";
+  st = session.restartMapping(bad);
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.error().find("hector, rbpf"), std::string::npos) << st.error();
+  EXPECT_EQ(session.mapperSettings().mapper, "rbpf");
   EXPECT_EQ(session.snapshot()->particles->size(), 5u);
 
-  // The Hector-only overload keeps the mapper and the filter's options.
-  slam::HectorOptions h = session.options().hector;
-  h.map_resolution = 0.05;
-  ASSERT_TRUE(session.restartMapping(h));
-  EXPECT_EQ(session.mapperKind(), MapperKind::kRbpf);
-  EXPECT_EQ(session.options().rbpf.particles, 5);
-  EXPECT_DOUBLE_EQ(session.options().rbpf.delta, 0.05);
+  // Only the resolution changes: the mapper and the filter's options stay.
+  MapperSettings finer = session.mapperSettings();
+  finer.setResolution(0.05);
+  ASSERT_TRUE(session.restartMapping(finer));
+  EXPECT_EQ(session.mapperSettings().mapper, "rbpf");
+  EXPECT_EQ(optionsOf<slam::RbpfMapperOptions>(session.mapperSettings(), "rbpf").filter.particles,
+            5);
+  EXPECT_DOUBLE_EQ(session.mapperSettings().resolution(), 0.05);
 }
 
 TEST(MappingSession, MappingOffLeavesTheMapOut) {
@@ -428,7 +461,7 @@ TEST(MappingSession, OnlyLms100SourcesOfferSensorControl) {
 
 TEST(MappingSession, InvalidMapperOptionsFailTheStart) {
   SessionOptions o;
-  o.hector.map_resolution = 5.0;
+  o.mappers.setResolution(5.0);
   MappingSession session(std::make_unique<RecordingPlayer>(labRecording(0.1), 0.0), o);
   const Status s = session.start();
   ASSERT_FALSE(s.ok());

@@ -122,7 +122,7 @@ TEST(MappingSessionFilters, EveryScanIsMappedAndAccountedForWithoutFilters) {
   const auto snap = session.snapshot();
   EXPECT_EQ(snap->total_scans, rec->scans.size());
   EXPECT_EQ(snap->mapped_scans, rec->scans.size());
-  EXPECT_EQ(snap->mapper_stats.scans, rec->scans.size());
+  EXPECT_EQ(snap->trajectory->size(), rec->scans.size());  // the mapper's poses
   EXPECT_EQ(snap->source_status.scans, rec->scans.size());
   EXPECT_EQ(snap->dropped, 0u);
   EXPECT_EQ(snap->mapped_scan, snap->scan);  // no copy without filters
@@ -169,7 +169,7 @@ TEST(MappingSessionFilters, DeviceMeanFilterMapsOneScanPerWindow) {
   const auto snap = session.snapshot();
   EXPECT_EQ(snap->total_scans, 101u);
   EXPECT_EQ(snap->mapped_scans, 20u);
-  EXPECT_EQ(snap->mapper_stats.scans, 20u);
+  EXPECT_EQ(snap->trajectory->size(), 20u);
   EXPECT_EQ(snap->filter_stats.window, 1);
   EXPECT_EQ(snap->filter_stats.scans_in,
             snap->filter_stats.passed_on + snap->filter_stats.averaged + 1u);
@@ -196,8 +196,8 @@ TEST(MappingSessionFilters, RestartMappingTakesTheNewResolution) {
   ASSERT_TRUE(session.snapshot()->map);
   EXPECT_DOUBLE_EQ(session.snapshot()->map->resolution, 0.05);
 
-  slam::HectorOptions h = session.options().hector;
-  h.map_resolution = 0.1;
+  MapperSettings h = session.mapperSettings();
+  h.setResolution(0.1);
   ASSERT_TRUE(session.restartMapping(h));
   EXPECT_FALSE(session.snapshot()->map);  // the old map is gone
   EXPECT_TRUE(session.trajectory().empty());
@@ -206,9 +206,9 @@ TEST(MappingSessionFilters, RestartMappingTakesTheNewResolution) {
   EXPECT_DOUBLE_EQ(session.snapshot()->map->resolution, 0.1);
   EXPECT_EQ(session.trajectory().size(), 50u);
 
-  h.map_resolution = 5.0;  // out of range: refused, mapping goes on at 0.1
+  h.setResolution(5.0);  // out of range: refused, mapping goes on at 0.1
   EXPECT_FALSE(session.restartMapping(h));
-  EXPECT_DOUBLE_EQ(session.options().hector.map_resolution, 0.1);
+  EXPECT_DOUBLE_EQ(session.mapperSettings().resolution(), 0.1);
 }
 
 TEST(MappingSessionFilters, FootprintChangesTheInscribedRadiusWithoutRestart) {
