@@ -1,10 +1,14 @@
 // Hector-style mapper throughput: scans per second at 0.05 m with 3 levels on 541-beam scans of
 // the simulated lab (datasheet noise), the usual 0.4 m / 0.9 rad map-update throttling. The
 // scans are made before timing; the mapper runs from an empty map through the whole tour.
+// BM_HectorPipeline*: the same through session::MappingPipeline as `lidarmap-cli map` runs it
+// (the registry's "hector" behind slam::Mapper, the filter stage, the trajectory's stamps), to
+// see what the pipeline costs against the mapper alone.
 #include <benchmark/benchmark.h>
 
 #include <map>
 
+#include "session/mapping_pipeline.h"
 #include "sim/simulated_scanner.h"
 #include "slam/hector_mapper.h"
 
@@ -41,15 +45,28 @@ void run(benchmark::State& state, int count, double res_deg, int levels) {
   state.counters["map_updates"] = static_cast<double>(updates);
 }
 
+void runPipeline(benchmark::State& state, int count, double res_deg) {
+  const auto& scans = labScans(count, res_deg);
+  session::PipelineOptions o;  // the defaults: hector, 0.05 m, 3 levels
+  o.costmap = o.detect_objects = o.point_cloud = false;
+  for (auto _ : state) {
+    session::MappingPipeline pipeline(o);
+    for (const auto& s : scans) benchmark::DoNotOptimize(pipeline.process(s, std::nullopt));
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(scans.size()));
+}
+
 // 60 s of the lab tour at 50 Hz (3,000 scans).
 void BM_Hector541Beams3Levels(benchmark::State& state) { run(state, 3000, 0.5, 3); }
 void BM_Hector541Beams2Levels(benchmark::State& state) { run(state, 3000, 0.5, 2); }
 // 120 s at 25 Hz, 0.25 deg (3,000 scans of 1081 beams).
 void BM_Hector1081Beams3Levels(benchmark::State& state) { run(state, 3000, 0.25, 3); }
+void BM_HectorPipeline541Beams3Levels(benchmark::State& state) { runPipeline(state, 3000, 0.5); }
 
 }  // namespace
 
 BENCHMARK(BM_Hector541Beams3Levels)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_Hector541Beams2Levels)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK(BM_Hector1081Beams3Levels)->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_HectorPipeline541Beams3Levels)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 BENCHMARK_MAIN();

@@ -8,13 +8,18 @@
 //    resamplings, the maps' memory (shared tiles once) and the process's peak RSS (getrusage).
 //    Second argument 1: the filter's odometry is laser odometry on top of the wheel odometry (the
 //    program's default when a recording has wheel odometry), the scan matcher timed with the filter.
+//  - BM_RbpfPipelineRun/<particles>: BM_RbpfRun/<particles>/1 through session::MappingPipeline
+//    as `lidarmap-cli map` runs it (the registry's "rbpf": the filter on its odometry chain behind
+//    slam::Mapper), to see what the pipeline costs against the filter and chain alone.
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
 #include <chrono>
 #include <memory>
 
+#include "session/mapping_pipeline.h"
 #include "sim/simulated_scanner.h"
+#include "slam/mappers/rbpf_adapter.h"
 #include "slam/particle_filter_mapper.h"
 #include "slam/rbpf_odometry.h"
 
@@ -93,6 +98,36 @@ void BM_RbpfRun(benchmark::State& state) {
   state.counters["peak_rss_MB"] = peakRssMb();
 }
 
+void BM_RbpfPipelineRun(benchmark::State& state) {
+  const int particles = static_cast<int>(state.range(0));
+  const sim::World world = sim::World::builtin("lab");
+  const sim::RobotPath path = sim::RobotPath::explore(world, 600.0, 1);
+  const sim::BeamGeometry g;
+  const uint64_t scans = static_cast<uint64_t>(600.0 / g.scan_period);
+  session::PipelineOptions o;
+  o.mappers = session::defaultMapperSettings("rbpf");
+  o.mappers.find("rbpf")->as<slam::RbpfMapperOptions>()->filter.particles = particles;
+  o.costmap = o.detect_objects = o.point_cloud = false;
+  double seconds = 0;
+  uint64_t updates = 0;
+  for (auto _ : state) {
+    sim::SimulatedScanner sc(world, path);
+    session::MappingPipeline pipeline(o);
+    seconds = 0;
+    for (uint64_t k = 0; k < scans; ++k) {
+      const sim::SimulatedScan s = sc.scan(k, g);
+      const auto t0 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(pipeline.process(s.scan, s.odometry));
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    state.SetIterationTime(seconds);
+    updates = pipeline.mapper()->mapRevision();
+  }
+  state.counters["scans_per_s"] = scans / seconds;
+  state.counters["x_real_time"] = scans * g.scan_period / seconds;
+  state.counters["updates"] = static_cast<double>(updates);
+}
+
 }  // namespace
 
 BENCHMARK(BM_RbpfFilterUpdate)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond)->MinTime(3.0);
@@ -101,6 +136,12 @@ BENCHMARK(BM_RbpfRun)
     ->Args({30, 0})
     ->Args({10, 1})
     ->Args({30, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->Iterations(1);
+BENCHMARK(BM_RbpfPipelineRun)
+    ->Arg(10)
+    ->Arg(30)
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->Iterations(1);

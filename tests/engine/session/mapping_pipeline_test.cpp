@@ -171,7 +171,7 @@ TEST(MappingPipeline, ARewrittenHistoryShowsInTheSnapshot) {
   EXPECT_GT(moved, checked * 8 / 10) << moved << " of " << checked;
 }
 
-TEST(MappingPipeline, TheCliOptionsOfEachMapperAreItsOwn) {
+TEST(MappingPipeline, RunsTheConfigItIsGivenAndRefusesInvalidOptions) {
   // What a pipeline runs is the config it was given: another mapper's options stay with it.
   MapperSettings s = defaultMapperSettings("rbpf");
   s.setResolution(0.1);
