@@ -204,7 +204,8 @@ int runMap(const std::vector<std::string>& argv) {
   std::unique_ptr<slam::RbpfOdometry> pf_odo;
   if (mapper == "rbpf") {
     const bool has_wheel = std::any_of(rec->scans.begin(), rec->scans.end(), [](auto& s) { return s.odometry.has_value(); });
-    if ((*odo_kind == slam::RbpfOdometrySource::kWheel || *odo_kind == slam::RbpfOdometrySource::kLaserOnWheel) &&
+    if ((*odo_kind == slam::RbpfOdometrySource::kWheel || *odo_kind == slam::RbpfOdometrySource::kLaserOnWheel ||
+         *odo_kind == slam::RbpfOdometrySource::kWheelLaser) &&
         !has_wheel) {
       std::fprintf(stderr, "lidarmap-cli map: the recording has no wheel odometry; use --odometry-source laser\n");
       return 1;
@@ -229,7 +230,8 @@ int runMap(const std::vector<std::string>& argv) {
     if (interrupted()) break;
     Pose2D p;
     if (pf) {
-      p = pf->process(s.scan, pf_odo->process(s.scan, s.odometry));
+      const Pose2D motion = pf_odo->process(s.scan, s.odometry);
+      p = pf->process(s.scan, motion, pf_odo->localPose());
     } else if (hector) {
       p = hector->process(s.scan, s.odometry);
     } else {

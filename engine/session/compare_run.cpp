@@ -47,7 +47,8 @@ class ConfiguredMapper {
   Pose2D process(const io::RecordedScan& s) {
     Pose2D p;
     if (pf_) {
-      p = pf_->process(s.scan, pf_odo_->process(s.scan, s.odometry));
+      const Pose2D motion = pf_odo_->process(s.scan, s.odometry);
+      p = pf_->process(s.scan, motion, pf_odo_->localPose());
     } else if (hector_) {
       p = hector_->process(s.scan, s.odometry);
     } else {

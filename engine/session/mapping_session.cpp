@@ -330,7 +330,8 @@ const slam::OccupancyGrid& MappingSession::grid() const {
 Pose2D MappingSession::processRbpf(const LaserScan& scan, const std::optional<Pose2D>& odometry) {
   // Laser odometry with the wheel increment as prior where the recording has some (RbpfOdometry).
   if (!pf_odometry_) pf_odometry_ = std::make_unique<slam::RbpfOdometry>(slam::RbpfOdometrySource::kAuto, options_.laser_odometry);
-  return pf_->process(scan, pf_odometry_->process(scan, odometry));
+  const Pose2D motion = pf_odometry_->process(scan, odometry);
+  return pf_->process(scan, motion, pf_odometry_->localPose());
 }
 
 void MappingSession::makeCostmap() {

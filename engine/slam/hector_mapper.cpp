@@ -5,6 +5,9 @@
 #include <cmath>
 
 #include "slam/scan_normals.h"
+#include <cstdio>
+#include <cstdlib>
+static const bool kDbg = std::getenv("HDBG") != nullptr;
 
 namespace lidarmap::slam {
 
@@ -77,7 +80,8 @@ void HectorMapper::computeNormals(const std::vector<double>& px, const std::vect
 
 double HectorMapper::translationalConditioning(const std::vector<double>& px, const std::vector<double>& py,
                                                const Pose2D& pose, double* weak_x, double* weak_y) const {
-  const OccupancyGrid& g = *levels_[0];
+  static const int kLev = std::getenv("HCOND_LEVEL") ? std::atoi(std::getenv("HCOND_LEVEL")) : 0;
+  const OccupancyGrid& g = *levels_[std::min(kLev, levels() - 1)];
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   double a = 0, b = 0, d = 0;  // [[a, b], [b, d]]
   for (std::size_t k = 0; k < px.size(); ++k) {
@@ -242,6 +246,25 @@ Pose2D HectorMapper::estimatedVelocity() const {
   return {c * lin.vx + s * lin.vy, -s * lin.vx + c * lin.vy, ang.w};
 }
 
+void HectorMapper::updateCruiseVelocity() {
+  // The constrained poses of the current straight stretch within the window, newest first.
+  const StampedPose& last = history_.back();
+  std::vector<StampedPose> run;
+  for (auto it = history_.rbegin(); it != history_.rend(); ++it) {
+    if (last.stamp - it->stamp > options_.cruise_velocity_window + 1e-9) break;
+    if (std::abs(normalizeAngle(it->pose.theta - last.pose.theta)) > options_.cruise_segment_turn) break;
+    if (it->constrained) run.push_back(*it);
+  }
+  if (run.size() < 2 || run.front().stamp - run.back().stamp < options_.cruise_min_span) return;
+  std::reverse(run.begin(), run.end());
+  Slopes v;
+  if (!fitSlopes(run, 0, &v)) return;
+  const double c = std::cos(v.mid_heading), s = std::sin(v.mid_heading);
+  cruise_vx_ = c * v.vx + s * v.vy;
+  cruise_vy_ = -s * v.vx + c * v.vy;
+  cruise_valid_ = true;
+}
+
 Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>& odometry) {
   ++stats_.scans;
   std::vector<double> px, py;
@@ -281,6 +304,7 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
   if (odometry) last_odometry_ = odometry;
 
   Pose2D estimate = prior;
+  bool constrained = true;
   if (have_map_ && px.size() >= 10) {
     // With normal projection the map's gradient at each point counts only along the point's
     // surface normal (and sparse points on no surface not at all), so that the cell texture along
@@ -294,10 +318,19 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
       // Judged at the prior: the match may already have slid along the weak direction to where
       // some structure is (the corner the robot just left), where it would look well conditioned.
       const double cond = translationalConditioning(px, py, prior, &wx, &wy);
+      if (kDbg) std::fprintf(stderr, "DBG %.3f cond %.5f weak %.2f %.2f ", scan.stamp, cond, wx, wy);
       if (cond < options_.unobservable_ratio) {
-        const double along = (estimate.x - prior.x) * wx + (estimate.y - prior.y) * wy;
+        // Along the weak direction: the cruise velocity where there is one, else the prior.
+        Pose2D anchor = prior;
+        if (cruise_valid_ && options_.cruise_velocity_window > 0 && !odometry_prior_) {
+          const double dt = scan.stamp - stamp_;
+          const double interval = dt > 1e-6 ? dt : (scan.scan_time > 0 ? scan.scan_time : 0.02);
+          anchor = pose_.compose({cruise_vx_ * interval, cruise_vy_ * interval, 0.0});
+        }
+        const double along = (estimate.x - anchor.x) * wx + (estimate.y - anchor.y) * wy;
         estimate.x -= along * wx;
         estimate.y -= along * wy;
+        constrained = false;
         ++stats_.unobservable;
       }
     }
@@ -337,11 +370,14 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
       typical_score_ = 0.95 * typical_score_ + 0.05 * s;
     }
   }
+  if (kDbg) std::fprintf(stderr, "prior %.3f %.3f %.3f est %.3f %.3f %.3f score %.3f\n", prior.x, prior.y, prior.theta, estimate.x, estimate.y, estimate.theta, stats_.last_score);
   pose_ = estimate;
   stamp_ = scan.stamp;
-  history_.push_back({scan.stamp, pose_});
+  history_.push_back({scan.stamp, pose_, constrained});
+  if (options_.cruise_velocity_window > 0) updateCruiseVelocity();
   // Keep the poses of the velocity windows, and always the last two.
-  const double window = std::max(options_.velocity_window, options_.angular_velocity_window);
+  const double window = std::max({options_.velocity_window, options_.angular_velocity_window,
+                                  options_.cruise_velocity_window});
   while (history_.size() > 2 && history_.back().stamp - history_[1].stamp > window + 1e-9) {
     history_.pop_front();
   }

@@ -76,8 +76,13 @@ class HectorMapper {
   struct StampedPose {
     double stamp;
     Pose2D pose;
+    bool constrained = true;  // the scan constrained every direction (not unobservable)
   };
-  std::deque<StampedPose> history_;  // the estimates of the velocity window
+  // Refits the cruise velocity from history_ (see HectorOptions::cruise_velocity_window).
+  void updateCruiseVelocity();
+  std::deque<StampedPose> history_;  // the estimates of the velocity windows
+  bool cruise_valid_ = false;
+  double cruise_vx_ = 0, cruise_vy_ = 0;  // robot frame, m/s
   Pose2D last_update_pose_;
   std::optional<Pose2D> last_odometry_;
   bool have_map_ = false;

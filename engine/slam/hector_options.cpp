@@ -54,6 +54,11 @@ Status validate(const HectorOptions& o) {
     return bad("odometry_prior_weight_angular", "must be >= 0");
   if (!(o.unobservable_ratio >= 0 && o.unobservable_ratio <= 1))
     return bad("unobservable_ratio", "must be 0..1");
+  if (!(o.cruise_velocity_window >= 0 && o.cruise_velocity_window <= 60))
+    return bad("cruise_velocity_window", "must be 0..60 s");
+  if (!(o.cruise_min_span > 0 && o.cruise_min_span <= 60)) return bad("cruise_min_span", "must be in (0, 60] s");
+  if (!(o.cruise_segment_turn > 0 && o.cruise_segment_turn <= 3.2))
+    return bad("cruise_segment_turn", "must be in (0, pi] rad");
   if (!(o.max_map_cells >= 1e4)) return bad("max_map_cells", "must be >= 10000");
   if (!(o.endpoint_connect_distance >= 0 && o.endpoint_connect_distance <= 2))
     return bad("endpoint_connect_distance", "must be 0..2 m");
@@ -106,6 +111,11 @@ Result<HectorOptions> parseHectorOptions(const std::string& text) {
       {"max_map_cells", [&](const YAML::Node& n) { o.max_map_cells = n.as<double>(); }},
       {"normal_projection", [&](const YAML::Node& n) { o.normal_projection = n.as<bool>(); }},
       {"unobservable_ratio", [&](const YAML::Node& n) { o.unobservable_ratio = n.as<double>(); }},
+      {"cruise_velocity_window",
+       [&](const YAML::Node& n) { o.cruise_velocity_window = n.as<double>(); }},
+      {"cruise_min_span", [&](const YAML::Node& n) { o.cruise_min_span = n.as<double>(); }},
+      {"cruise_segment_turn",
+       [&](const YAML::Node& n) { o.cruise_segment_turn = n.as<double>(); }},
       {"endpoint_connect_distance",
        [&](const YAML::Node& n) { o.endpoint_connect_distance = n.as<double>(); }},
   };

@@ -70,6 +70,15 @@ struct HectorOptions {
   // lambda_min / lambda_max of the translational information below which a direction counts as
   // unobservable: ~1e-4 along a bare corridor, 5e-3..5e-2 with its end wall 10-17 m ahead.
   double unobservable_ratio = 0.003;
+  // Along a direction the scan leaves unconstrained the pose follows the robot's cruise velocity
+  // rather than the last second's: the least-squares velocity of the poses the scans did
+  // constrain, over up to cruise_velocity_window s of the current straight stretch (since the
+  // heading last differed by more than cruise_segment_turn rad), or, where that stretch has fewer
+  // than cruise_min_span s of them (the robot just turned in place), the velocity of the stretch
+  // before. 0 = the constant-velocity prior of velocity_window.
+  double cruise_velocity_window = 5.0;  // s
+  double cruise_min_span = 1.0;         // s
+  double cruise_segment_turn = 0.15;    // rad
   // Neighbouring endpoints closer than this are joined by an occupied line in the map (m; 0 off).
   double endpoint_connect_distance = 0.3;
 };

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <thread>
 
 #include "slam/rbpf_resampling.h"
@@ -127,12 +128,15 @@ RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams
   return p;
 }
 
-Pose2D ParticleFilterMapper::process(const LaserScan& scan, const Pose2D& odometry) {
+Pose2D ParticleFilterMapper::process(const LaserScan& scan, const Pose2D& odometry,
+                                     const std::optional<Pose2D>& local_pose) {
+  const Pose2D local = local_pose.value_or(odometry);
   const double max_range = options_.maxRange > 0 ? options_.maxRange : scan.range_max - 0.01;
   const double max_urange =
       options_.maxUrange > 0 ? std::min(options_.maxUrange, max_range) : max_range;
   last_was_update_ = false;
   odometry_log_.push_back(odometry);
+  local_log_.push_back(local);
   ++stats_.scans;
   if (!started_) {
     // All particles start at the first odometry pose with one map, shared by all.
@@ -141,10 +145,11 @@ Pose2D ParticleFilterMapper::process(const LaserScan& scan, const Pose2D& odomet
                        TiledGrid(options_.delta, gridOptions(options_)), nullptr};
     first.map.update(scan, odometry, scan.range_min, max_urange);
     first.node = std::make_shared<const RbpfTrajectoryNode>(
-        RbpfTrajectoryNode{odometry, odometry, 0, nullptr});
+        RbpfTrajectoryNode{odometry, odometry, local, 0, nullptr});
     particles_.assign(options_.particles, first);
     best_ = 0;
     last_update_odometry_ = last_odometry_ = odometry;
+    last_update_local_ = local;
     last_update_stamp_ = scan.stamp;
     travelled_ = turned_ = 0.0;
     last_was_update_ = true;
@@ -159,17 +164,19 @@ Pose2D ParticleFilterMapper::process(const LaserScan& scan, const Pose2D& odomet
       travelled_ >= options_.linearUpdate || turned_ >= options_.angularUpdate ||
       (options_.temporalUpdate >= 0 && scan.stamp - last_update_stamp_ >= options_.temporalUpdate);
   if (due) {
-    filterUpdate(scan, odometry, max_urange);
+    filterUpdate(scan, odometry, local, max_urange);
   } else {
-    // Just motion: every particle follows the odometry from its last update.
-    const Pose2D delta = last_update_odometry_.inverse().compose(odometry);
+    // Just motion: every particle follows the (local) odometry from its last update.
+    const Pose2D delta = last_update_local_.inverse().compose(local);
     for (auto& p : particles_) p.pose = p.node->pose.compose(delta);
   }
   return particles_[best_].pose;
 }
 
 void ParticleFilterMapper::filterUpdate(const LaserScan& scan, const Pose2D& odometry,
-                                        double max_urange) {
+                                        const Pose2D& local, double max_urange) {
+  static const int kStart = std::getenv("PF_START") ? std::atoi(std::getenv("PF_START")) : 1;
+  const Pose2D local_delta = last_update_local_.inverse().compose(local);
   const auto t0 = std::chrono::steady_clock::now();
   const uint64_t update = stats_.updates;
   const uint64_t scan_index = stats_.scans - 1;
@@ -191,9 +198,20 @@ void ParticleFilterMapper::filterUpdate(const LaserScan& scan, const Pose2D& odo
     // sample keeps the particles diverse, the prediction saves a particle whose sample fell
     // outside the matcher's basin (a turn's noise is ~6 degrees with gmapping's stt).
     const Pose2D predicted = from.compose(delta);
-    const bool from_sample =
-        matcher_.score(p.map, beams, sampled) >= matcher_.score(p.map, beams, predicted);
-    const RbpfProposal prop = propose(p.map, beams, from_sample ? sampled : predicted, from, delta);
+    Pose2D start = sampled;
+    double best_start = matcher_.score(p.map, beams, sampled);
+    if (const double sc = matcher_.score(p.map, beams, predicted); sc > best_start) {
+      start = predicted;
+      best_start = sc;
+    }
+    if (kStart) {
+      const Pose2D local_predicted = from.compose(local_delta);
+      if (const double sc = matcher_.score(p.map, beams, local_predicted); sc > best_start) {
+        start = local_predicted;
+        best_start = sc;
+      }
+    }
+    const RbpfProposal prop = propose(p.map, beams, start, from, delta);
     if (prop.score < min_score) {
       failed[i] = 1;
       p.pose = sampled;
@@ -246,9 +264,10 @@ void ParticleFilterMapper::filterUpdate(const LaserScan& scan, const Pose2D& odo
     RbpfParticle& p = particles_[i];
     p.map.update(scan, p.pose, scan.range_min, max_urange);
     p.node = std::make_shared<const RbpfTrajectoryNode>(
-        RbpfTrajectoryNode{p.pose, odometry, scan_index, p.node});
+        RbpfTrajectoryNode{p.pose, odometry, local, scan_index, p.node});
   });
   last_update_odometry_ = odometry;
+  last_update_local_ = local;
   last_update_stamp_ = scan.stamp;
   travelled_ = turned_ = 0.0;
   last_was_update_ = true;
@@ -269,13 +288,13 @@ std::vector<Pose2D> ParticleFilterMapper::trajectory() const {
   for (std::size_t s = 0; s < odometry_log_.size(); ++s) {
     while (k + 1 < nodes.size() && nodes[k + 1]->scan <= s) ++k;
     const RbpfTrajectoryNode* n = nodes[k];
-    Pose2D pose = n->pose.compose(n->odometry.inverse().compose(odometry_log_[s]));
+    Pose2D pose = n->pose.compose(n->local.inverse().compose(local_log_[s]));
     if (k + 1 < nodes.size() && s > n->scan) {
-      // Between two updates: the odometry from the earlier one, plus the share of the correction
-      // that the later one found (the odometry's increment against the filter's), spread over the
-      // scans in between, so that the trajectory has no jump at the update.
+      // Between two updates: the (local) odometry from the earlier one, plus the share of the
+      // correction that the later one found (the odometry's increment against the filter's),
+      // spread over the scans in between, so that the trajectory has no jump at the update.
       const RbpfTrajectoryNode* m = nodes[k + 1];
-      const Pose2D odo_step = n->odometry.inverse().compose(m->odometry);
+      const Pose2D odo_step = n->local.inverse().compose(m->local);
       const Pose2D pf_step = n->pose.inverse().compose(m->pose);
       const Pose2D e = odo_step.inverse().compose(pf_step);
       const double f = static_cast<double>(s - n->scan) / static_cast<double>(m->scan - n->scan);

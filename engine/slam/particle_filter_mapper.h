@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -19,6 +20,7 @@ namespace lidarmap::slam {
 struct RbpfTrajectoryNode {
   Pose2D pose;        // the particle's laser pose at the update, map frame
   Pose2D odometry;    // the odometry pose of that scan
+  Pose2D local;       // the local (laser odometry) pose of that scan, = odometry without one
   uint64_t scan = 0;  // index of that scan among the processed ones (0-based)
   std::shared_ptr<const RbpfTrajectoryNode> parent;  // the previous update, null at the first scan
 };
@@ -71,7 +73,12 @@ class ParticleFilterMapper {
   // Processes one scan with the laser's odometry pose at that scan (any fixed odometry frame).
   // Returns the best particle's laser pose in the map frame, whose origin is the first scan's
   // odometry pose (so the map frame is the odometry frame where odometry has not drifted).
-  Pose2D process(const LaserScan& scan, const Pose2D& odometry);
+  // `local`, where given (for every scan), is a smoother odometry of the same motion (laser
+  // odometry beside wheel odometry): between two updates the particles follow it instead of
+  // `odometry`, and the filter's matches may start from its prediction; the motion model, its
+  // noise and the matching prior stay `odometry`'s.
+  Pose2D process(const LaserScan& scan, const Pose2D& odometry,
+                 const std::optional<Pose2D>& local = std::nullopt);
 
   // Whether the last process() call ran a filter update.
   bool lastWasUpdate() const { return last_was_update_; }
@@ -100,7 +107,8 @@ class ParticleFilterMapper {
   static std::mt19937_64 makeRng(uint64_t seed, uint64_t a, uint64_t b);
 
  private:
-  void filterUpdate(const LaserScan& scan, const Pose2D& odometry, double max_urange);
+  void filterUpdate(const LaserScan& scan, const Pose2D& odometry, const Pose2D& local,
+                    double max_urange);
   // Runs fn(i) for every particle index, spread over the worker threads.
   template <typename Fn>
   void forEachParticle(const Fn& fn);
@@ -117,6 +125,8 @@ class ParticleFilterMapper {
   double last_update_stamp_ = 0.0;
   double travelled_ = 0.0, turned_ = 0.0;  // since the last update
   std::vector<Pose2D> odometry_log_;       // every processed scan's odometry pose
+  std::vector<Pose2D> local_log_;          // ... and local pose (= odometry without one)
+  Pose2D last_update_local_;
   RbpfStats stats_;
 };
 

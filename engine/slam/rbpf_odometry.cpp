@@ -1,6 +1,7 @@
 #include "slam/rbpf_odometry.h"
 
 #include <cmath>
+#include <cstdlib>
 
 namespace lidarmap::slam {
 
@@ -9,6 +10,7 @@ std::optional<RbpfOdometrySource> parseRbpfOdometrySource(const std::string& nam
   if (name == "wheel") return RbpfOdometrySource::kWheel;
   if (name == "laser") return RbpfOdometrySource::kLaser;
   if (name == "laser+wheel") return RbpfOdometrySource::kLaserOnWheel;
+  if (name == "wheel+laser") return RbpfOdometrySource::kWheelLaser;
   return std::nullopt;
 }
 
@@ -25,12 +27,19 @@ Pose2D RbpfOdometry::process(const LaserScan& scan, const std::optional<Pose2D>&
     last_wheel_ = wheel;
     saw_wheel_ = true;
   }
+  static const bool kOld = std::getenv("PF_OLDAUTO") != nullptr;
+  local_.reset();
   switch (source_) {
     case RbpfOdometrySource::kWheel:
       return last_wheel_.value_or(Pose2D{});
     case RbpfOdometrySource::kLaser:
       return laser_->process(scan, std::nullopt);
     case RbpfOdometrySource::kAuto:
+      if (!saw_wheel_ || kOld) break;
+      [[fallthrough]];
+    case RbpfOdometrySource::kWheelLaser:
+      local_ = laser_->process(scan, prior);
+      return last_wheel_.value_or(Pose2D{});
     case RbpfOdometrySource::kLaserOnWheel:
       break;
   }
@@ -63,10 +72,12 @@ std::string RbpfOdometry::describe() const {
       return "laser";
     case RbpfOdometrySource::kLaserOnWheel:
       return "laser+wheel";
+    case RbpfOdometrySource::kWheelLaser:
+      return "wheel+laser";
     case RbpfOdometrySource::kAuto:
       break;
   }
-  return saw_wheel_ ? "laser+wheel" : "laser";
+  return saw_wheel_ ? "wheel+laser" : "laser";
 }
 
 }  // namespace lidarmap::slam

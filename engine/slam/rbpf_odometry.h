@@ -16,9 +16,10 @@ enum class RbpfOdometrySource {
   kWheel,         // the recording's wheel odometry as it is
   kLaser,         // laser odometry alone (the wheels ignored)
   kLaserOnWheel,  // laser odometry with the wheel increment as its prior
+  kWheelLaser,    // the wheels for the filter's motion, laser odometry for the poses in between
 };
 
-// "auto", "wheel", "laser", "laser+wheel"; nullopt for anything else.
+// "auto", "wheel", "laser", "laser+wheel", "wheel+laser"; nullopt for anything else.
 std::optional<RbpfOdometrySource> parseRbpfOdometrySource(const std::string& name);
 
 // The odometry pose the particle filter gets for each scan, as laser_scan_matcher supplies it in
@@ -42,6 +43,9 @@ class RbpfOdometry {
                         ScanMatcherOdometryOptions laser = {});
 
   Pose2D process(const LaserScan& scan, const std::optional<Pose2D>& wheel);
+  // With kWheelLaser (and kAuto on wheels): the laser odometry pose of the last processed scan,
+  // for the filter's poses between its updates; nullopt for the other sources.
+  const std::optional<Pose2D>& localPose() const { return local_; }
 
   // What ran: "wheel", "laser" or "laser+wheel" (kAuto: "laser" until a scan had wheel odometry).
   std::string describe() const;
@@ -58,6 +62,7 @@ class RbpfOdometry {
   bool started_ = false;
   Pose2D pose_;        // the pose returned last
   Pose2D last_laser_;  // the scan matcher's pose at the last scan
+  std::optional<Pose2D> local_;
   uint64_t wheel_fallbacks_ = 0;
 };
 
