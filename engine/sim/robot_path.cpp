@@ -104,12 +104,34 @@ RobotPath roomLoop() {
       0.8, true, 0.0);
 }
 
+// The ring corridor of "loop" on its centre line (a 64 m x 16 m rectangle), starting 4 m short
+// of the south-east corner, facing it: one lap counter-clockwise to that corner, a half turn on
+// the spot there, one lap clockwise and back to the start. 328 m and 9 turns, 839.6 s (14.0 min).
+// The start and the half turn are where the scans see the corner's walls: from the middle of a
+// long leg nothing in range tells how fast the robot moves, so a mapper without odometry that
+// started there (or turned there) could not know it was moving at all.
+RobotPath loopLaps() {
+  return RobotPath({{28.0, 0.0},
+                    {32.0, 0.0},
+                    {32.0, 16.0},
+                    {-32.0, 16.0},
+                    {-32.0, 0.0},
+                    {32.0, 0.0},  // the half turn
+                    {-32.0, 0.0},
+                    {-32.0, 16.0},
+                    {32.0, 16.0},
+                    {32.0, 0.0},
+                    {28.0, 0.0}},
+                   0.4, 0.8, false, 0.0);
+}
+
 }  // namespace
 
 RobotPath RobotPath::builtinFor(const std::string& world_name) {
   if (world_name == "lab") return labTour();
   if (world_name == "corridor") return corridorLaps();
   if (world_name == "room") return roomLoop();
+  if (world_name == "loop") return loopLaps();
   return stationary({0.0, 0.0, 0.0});
 }
 
