@@ -101,7 +101,7 @@ int runMap(const std::vector<std::string>& argv) {
   if (a.help() || !a.has("input")) {
     std::printf(
         "usage: lidarmap-cli map --input REC [--mapper hector|rbpf|odometry] [--options FILE.yaml] [--resolution R]\n"
-        "                        [--particles N] [--odometry-source wheel|laser|laser+wheel]\n"
+        "                        [--particles N] [--odometry-source wheel|wheel+hector|wheel+laser|laser|laser+wheel]\n"
         "                        [--map OUT.yaml] [--trajectory OUT.txt] [--use-odometry] [--topic T]\n"
         "                        [--mode trinary|scale|raw] [--image-format pgm|png]\n"
         "                        [--costmap DIR [--costmap-options COSTMAP_PARAMS.yaml]]\n"
@@ -113,9 +113,10 @@ int runMap(const std::vector<std::string>& argv) {
         "--mapper odometry (laser odometry alone, for comparison) laser_scan_matcher's (kf_dist_linear,\n"
         "kf_dist_angular, max_iterations, ...); with --mapper rbpf (the gmapping-style particle filter)\n"
         "gmapping's (particles, delta, sigma, srr, srt, str, stt, linearUpdate, resampleThreshold, ...).\n"
-        "--odometry-source: what the particle filter runs on; by default (auto) laser odometry seeded\n"
-        "with the recording's wheel odometry where it has some, the wheels' increment taking over for a\n"
-        "scan where the scan matcher disagrees (laser+wheel; the same without wheels: laser).\n"
+        "--odometry-source: what the particle filter runs on; by default (auto) the recording's wheel\n"
+        "odometry drives its motion model and a Hector tracker gives the poses between its updates\n"
+        "(wheel+hector; wheel+laser: the keyframe scan matcher instead); without wheel odometry laser\n"
+        "odometry alone (laser). laser+wheel: the scan matcher seeded with the wheels as the motion.\n"
         "--costmap DIR also writes the layered costmap of the final map (static layer), the last scan\n"
         "(obstacle layer) and the inflation, as raw-cost PGM + YAML and PNG (lab robot by default).\n"
         "--pcd writes the registered scans as a binary PCD point cloud (fields x y z intensity time,\n"
@@ -159,12 +160,10 @@ int runMap(const std::vector<std::string>& argv) {
   if (a.has("resolution")) opts.map_resolution = a.getDouble("resolution", 0.05, 0.02, 0.2);
   if (a.has("resolution")) pf_opts.delta = opts.map_resolution;
   if (a.has("particles")) pf_opts.particles = static_cast<int>(a.getInt("particles", 30, 1, 1000));
-  // rbpf's odometry: wheel (the recording's), laser (scan matcher), or laser+wheel (the scan
-  // matcher with the wheel increment as its prior). Default: laser+wheel when the recording has
-  // wheel odometry, else laser: between two filter updates the poses are the odometry's, and the
-  // scan matcher's increments are far better than wheels' over a second or two.
+  // rbpf's odometry (slam::RbpfOdometry): by default the wheels for the motion model and a Hector
+  // tracker for the poses between updates where the recording has wheel odometry, else laser.
   const auto odo_kind = slam::parseRbpfOdometrySource(a.get("odometry-source", "auto"));
-  if (!odo_kind) throw UsageError("--odometry-source must be wheel, laser or laser+wheel");
+  if (!odo_kind) throw UsageError("--odometry-source must be wheel, laser, laser+wheel, wheel+laser or wheel+hector");
   if (a.has("use-odometry")) opts.use_odometry = true;
   if (auto v = slam::validate(opts); !v) throw UsageError(v.error());
   io::MapSaveOptions save;
@@ -207,7 +206,7 @@ int runMap(const std::vector<std::string>& argv) {
   if (mapper == "rbpf") {
     const bool has_wheel = std::any_of(rec->scans.begin(), rec->scans.end(), [](auto& s) { return s.odometry.has_value(); });
     if ((*odo_kind == slam::RbpfOdometrySource::kWheel || *odo_kind == slam::RbpfOdometrySource::kLaserOnWheel ||
-         *odo_kind == slam::RbpfOdometrySource::kWheelLaser) &&
+         *odo_kind == slam::RbpfOdometrySource::kWheelLaser || *odo_kind == slam::RbpfOdometrySource::kWheelHector) &&
         !has_wheel) {
       std::fprintf(stderr, "lidarmap-cli map: the recording has no wheel odometry; use --odometry-source laser\n");
       return 1;

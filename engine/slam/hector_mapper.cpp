@@ -5,9 +5,6 @@
 #include <cmath>
 
 #include "slam/scan_normals.h"
-#include <cstdio>
-#include <cstdlib>
-static const bool kDbg = std::getenv("HDBG") != nullptr;
 
 namespace lidarmap::slam {
 
@@ -80,8 +77,7 @@ void HectorMapper::computeNormals(const std::vector<double>& px, const std::vect
 
 double HectorMapper::translationalConditioning(const std::vector<double>& px, const std::vector<double>& py,
                                                const Pose2D& pose, double* weak_x, double* weak_y) const {
-  static const int kLev = std::getenv("HCOND_LEVEL") ? std::atoi(std::getenv("HCOND_LEVEL")) : 0;
-  const OccupancyGrid& g = *levels_[std::min(kLev, levels() - 1)];
+  const OccupancyGrid& g = *levels_[0];
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   double a = 0, b = 0, d = 0;  // [[a, b], [b, d]]
   for (std::size_t k = 0; k < px.size(); ++k) {
@@ -246,6 +242,20 @@ Pose2D HectorMapper::estimatedVelocity() const {
   return {c * lin.vx + s * lin.vy, -s * lin.vx + c * lin.vy, ang.w};
 }
 
+Pose2D HectorMapper::unobservableAnchor(const Pose2D& prior, const Pose2D& estimate,
+                                        const std::optional<Pose2D>& odometry_step,
+                                        const LaserScan& scan) const {
+  if (odometry_step && options_.unobservable_odometry) return pose_.compose(*odometry_step);
+  if (!cruise_valid_ || options_.cruise_velocity_window <= 0 || odometry_prior_) return prior;
+  const double dt = scan.stamp - stamp_;
+  const double interval = dt > 1e-6 ? dt : (scan.scan_time > 0 ? scan.scan_time : 0.02);
+  // A robot turning on the spot (the turn rate the walls show is a turn in place's) does not
+  // translate; one that drives resumes its cruise velocity.
+  const double rate = std::abs(normalizeAngle(estimate.theta - pose_.theta)) / interval;
+  if (rate > options_.cruise_turn_rate) return pose_;
+  return pose_.compose({cruise_vx_ * interval, cruise_vy_ * interval, 0.0});
+}
+
 void HectorMapper::updateCruiseVelocity() {
   // The constrained poses of the current straight stretch within the window, newest first.
   const StampedPose& last = history_.back();
@@ -301,6 +311,9 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
     if (ang > options_.max_velocity_angular) delta.theta *= options_.max_velocity_angular / ang;
     prior = pose_.compose(delta);
   }
+  // The odometry's increment since the last scan, for the directions the scan leaves open.
+  std::optional<Pose2D> odometry_step;
+  if (odometry && last_odometry_) odometry_step = last_odometry_->inverse().compose(*odometry);
   if (odometry) last_odometry_ = odometry;
 
   Pose2D estimate = prior;
@@ -318,21 +331,17 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
       // Judged at the prior: the match may already have slid along the weak direction to where
       // some structure is (the corner the robot just left), where it would look well conditioned.
       const double cond = translationalConditioning(px, py, prior, &wx, &wy);
-      if (kDbg) std::fprintf(stderr, "DBG %.3f cond %.5f weak %.2f %.2f ", scan.stamp, cond, wx, wy);
       if (cond < options_.unobservable_ratio) {
-        // Along the weak direction: the cruise velocity where there is one, else the prior.
-        Pose2D anchor = prior;
-        if (cruise_valid_ && options_.cruise_velocity_window > 0 && !odometry_prior_) {
-          const double dt = scan.stamp - stamp_;
-          const double interval = dt > 1e-6 ? dt : (scan.scan_time > 0 ? scan.scan_time : 0.02);
-          anchor = pose_.compose({cruise_vx_ * interval, cruise_vy_ * interval, 0.0});
-        }
+        const Pose2D anchor = unobservableAnchor(prior, estimate, odometry_step, scan);
         const double along = (estimate.x - anchor.x) * wx + (estimate.y - anchor.y) * wy;
         estimate.x -= along * wx;
         estimate.y -= along * wy;
-        constrained = false;
         ++stats_.unobservable;
       }
+      // Only well-constrained poses measure the cruise velocity: where the scan barely pins a
+      // direction (the wall ahead at 15-20 m), the poses along it lag or lead by centimetres, and
+      // a velocity fitted to them carries that error through the next unobservable stretch.
+      constrained = cond >= options_.cruise_min_conditioning;
     }
     project_ = false;
     double s = score(px, py, estimate);
@@ -370,7 +379,6 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
       typical_score_ = 0.95 * typical_score_ + 0.05 * s;
     }
   }
-  if (kDbg) std::fprintf(stderr, "prior %.3f %.3f %.3f est %.3f %.3f %.3f score %.3f\n", prior.x, prior.y, prior.theta, estimate.x, estimate.y, estimate.theta, stats_.last_score);
   pose_ = estimate;
   stamp_ = scan.stamp;
   history_.push_back({scan.stamp, pose_, constrained});

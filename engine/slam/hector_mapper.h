@@ -76,10 +76,14 @@ class HectorMapper {
   struct StampedPose {
     double stamp;
     Pose2D pose;
-    bool constrained = true;  // the scan constrained every direction (not unobservable)
+    bool constrained = true;  // well constrained (cruise_min_conditioning): it measures the cruise
   };
   // Refits the cruise velocity from history_ (see HectorOptions::cruise_velocity_window).
   void updateCruiseVelocity();
+  // Where the pose goes along a direction the scan leaves open (see HectorOptions::
+  // unobservable_odometry and cruise_velocity_window).
+  Pose2D unobservableAnchor(const Pose2D& prior, const Pose2D& estimate,
+                            const std::optional<Pose2D>& odometry_step, const LaserScan& scan) const;
   std::deque<StampedPose> history_;  // the estimates of the velocity windows
   bool cruise_valid_ = false;
   double cruise_vx_ = 0, cruise_vy_ = 0;  // robot frame, m/s

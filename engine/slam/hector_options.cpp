@@ -59,6 +59,9 @@ Status validate(const HectorOptions& o) {
   if (!(o.cruise_min_span > 0 && o.cruise_min_span <= 60)) return bad("cruise_min_span", "must be in (0, 60] s");
   if (!(o.cruise_segment_turn > 0 && o.cruise_segment_turn <= 3.2))
     return bad("cruise_segment_turn", "must be in (0, pi] rad");
+  if (!(o.cruise_min_conditioning >= 0 && o.cruise_min_conditioning <= 1))
+    return bad("cruise_min_conditioning", "must be 0..1");
+  if (!(o.cruise_turn_rate > 0)) return bad("cruise_turn_rate", "must be > 0 rad/s");
   if (!(o.max_map_cells >= 1e4)) return bad("max_map_cells", "must be >= 10000");
   if (!(o.endpoint_connect_distance >= 0 && o.endpoint_connect_distance <= 2))
     return bad("endpoint_connect_distance", "must be 0..2 m");
@@ -111,11 +114,16 @@ Result<HectorOptions> parseHectorOptions(const std::string& text) {
       {"max_map_cells", [&](const YAML::Node& n) { o.max_map_cells = n.as<double>(); }},
       {"normal_projection", [&](const YAML::Node& n) { o.normal_projection = n.as<bool>(); }},
       {"unobservable_ratio", [&](const YAML::Node& n) { o.unobservable_ratio = n.as<double>(); }},
+      {"unobservable_odometry",
+       [&](const YAML::Node& n) { o.unobservable_odometry = n.as<bool>(); }},
       {"cruise_velocity_window",
        [&](const YAML::Node& n) { o.cruise_velocity_window = n.as<double>(); }},
       {"cruise_min_span", [&](const YAML::Node& n) { o.cruise_min_span = n.as<double>(); }},
       {"cruise_segment_turn",
        [&](const YAML::Node& n) { o.cruise_segment_turn = n.as<double>(); }},
+      {"cruise_min_conditioning",
+       [&](const YAML::Node& n) { o.cruise_min_conditioning = n.as<double>(); }},
+      {"cruise_turn_rate", [&](const YAML::Node& n) { o.cruise_turn_rate = n.as<double>(); }},
       {"endpoint_connect_distance",
        [&](const YAML::Node& n) { o.endpoint_connect_distance = n.as<double>(); }},
   };

@@ -70,15 +70,26 @@ struct HectorOptions {
   // lambda_min / lambda_max of the translational information below which a direction counts as
   // unobservable: ~1e-4 along a bare corridor, 5e-3..5e-2 with its end wall 10-17 m ahead.
   double unobservable_ratio = 0.003;
-  // Along a direction the scan leaves unconstrained the pose follows the robot's cruise velocity
-  // rather than the last second's: the least-squares velocity of the poses the scans did
-  // constrain, over up to cruise_velocity_window s of the current straight stretch (since the
-  // heading last differed by more than cruise_segment_turn rad), or, where that stretch has fewer
-  // than cruise_min_span s of them (the robot just turned in place), the velocity of the stretch
-  // before. 0 = the constant-velocity prior of velocity_window.
-  double cruise_velocity_window = 5.0;  // s
-  double cruise_min_span = 1.0;         // s
-  double cruise_segment_turn = 0.15;    // rad
+  // Along a direction the scan leaves unconstrained (see unobservable_ratio) the pose follows,
+  // where the recording has odometry, the odometry's increment (unobservable_odometry: the
+  // wheels measure what the scans cannot, the distance driven between two parallel walls; the
+  // other directions stay the scan's). Without odometry: no translation while the robot turns
+  // faster than cruise_turn_rate (a turn on the spot), else its cruise velocity, the
+  // least-squares velocity of the well-constrained poses (conditioning at least
+  // cruise_min_conditioning) of its current straight stretch (since the heading last differed
+  // by more than cruise_segment_turn) over up to cruise_velocity_window s, or, where that stretch
+  // has fewer than cruise_min_span s of them (the robot just turned), the velocity of the
+  // stretch before: a robot that stops to turn drives on at its speed. Without either (0 s),
+  // the constant-velocity prior of velocity_window. On the simulated `loop` (18 m stretches with
+  // nothing ahead in range) without odometry this took the mean error of scans 1 s apart from
+  // 21 to 6 mm; the plain prior, fitted over one second that includes the end of a turn, ran
+  // 3-7 % slow or fast through each stretch.
+  bool unobservable_odometry = true;
+  double cruise_velocity_window = 10.0;   // s
+  double cruise_min_span = 3.0;           // s
+  double cruise_segment_turn = 0.05;      // rad
+  double cruise_min_conditioning = 0.05;  // lambda_min / lambda_max, as unobservable_ratio
+  double cruise_turn_rate = 0.3;          // rad/s
   // Neighbouring endpoints closer than this are joined by an occupied line in the map (m; 0 off).
   double endpoint_connect_distance = 0.3;
 };

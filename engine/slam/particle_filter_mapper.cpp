@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <thread>
 
 #include "slam/rbpf_resampling.h"
@@ -13,11 +12,17 @@ namespace lidarmap::slam {
 namespace {
 
 // Scale of the motion prior in the Gauss-Newton match against the scan's sum of squared
-// occupancy residuals (up to 1 per beam): 1 / sigma^2 (100 per m^2 for a 1-m update's 0.1-m
-// sigma) is weak against hundreds of beams on walls, so the odometry decides only where the scan
-// is degenerate. 0.1 to 10 gave the same errors within ~3 mm on tests/bench/slam_accuracy_all.sh.
-constexpr double kPriorGain = 1.0;
+// occupancy residuals (up to 1 per beam): 0.1 / sigma^2 (40 per m^2 for a 1-m update's 0.05-m
+// sigma) leaves the match to what little structure the scan has along a corridor (an alcove, an
+// end wall at 18 m) instead of the wheels' increment: on the simulated loop (66 m legs) the mean
+// error over whole runs went from 69 to 58 mm with 0.1 instead of 1 (0.01: 59 mm).
+constexpr double kPriorGain = 0.1;
 constexpr int kCoarseLevels = 2;
+// Where the local odometry's increment since the last update is more than kMotionGate of the
+// motion model's sigmas (floored at 1 cm, 0.01 rad) off the odometry's, it is the update's motion
+// (see filterUpdate). Without it the filter on the MIT CSAIL log's wheels (5 Hz, turns of up to
+// 0.8 rad between scans) tore its map, as it does on the bare wheels.
+constexpr double kMotionGate = 2.0;
 
 uint64_t splitmix64(uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -65,14 +70,15 @@ void ParticleFilterMapper::forEachParticle(const Fn& fn) {
 
 RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams& beams,
                                            const Pose2D& start, const Pose2D& from,
-                                           const Pose2D& delta) const {
+                                           const Pose2D& delta, double extra_xy,
+                                           double extra_theta) const {
   RbpfProposal p;
   // Hector's Gauss-Newton match from the start, with the motion model's prediction as its prior
   // (weighted by kPriorGain / sigma^2 of the increment's noise, sigmas floored so that a
   // standing robot is not pinned): the map decides where it has structure, the odometry where it
   // has none (a corridor's length).
   double sxy, sth;
-  motion_.sigmas(delta, sxy, sth);
+  motion_.sigmas(delta, sxy, sth, extra_xy, extra_theta);
   sxy = std::max(sxy, 0.02);
   sth = std::max(sth, 0.02);
   // Two coarse levels (0.1 and 0.2 m cells at delta 0.05): with one, the MIT CSAIL loops did not
@@ -81,6 +87,22 @@ RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams
   p.matched = matcher_.gaussNewton(map, beams, start, from.compose(delta),
                                    kPriorGain / (sxy * sxy), kPriorGain / (sth * sth),
                                    kCoarseLevels);
+  if (options_.unobservable_ratio > 0) {
+    // Along a direction the scan leaves open (a corridor with nothing ahead in range) the match
+    // moves only with the map's cell texture and the sample it started from: keep the motion
+    // model's prediction there, as HectorMapper does (its unobservable_ratio). Without this the
+    // particles random-walked along the loop's corridors by the motion noise of each update (the
+    // 66 m legs came out 0.2-0.45 m long or short; the mean error over the run was 100 mm, 69 mm
+    // with it).
+    const Pose2D predicted = from.compose(delta);
+    double wx, wy;
+    if (matcher_.translationalConditioning(map, beams, predicted, &wx, &wy) <
+        options_.unobservable_ratio) {
+      const double along = (p.matched.x - predicted.x) * wx + (p.matched.y - predicted.y) * wy;
+      p.matched.x -= along * wx;
+      p.matched.y -= along * wy;
+    }
+  }
   p.score = matcher_.score(map, beams, p.matched);
   // Sample a grid of poses around the mode (in the map frame's x, y).
   const int nl =
@@ -97,7 +119,8 @@ RbpfProposal ParticleFilterMapper::propose(const TiledGrid& map, const RbpfBeams
                                   a * options_.lasamplestep);
         const Pose2D x{p.matched.x + off.x(), p.matched.y + off.y(),
                        normalizeAngle(p.matched.theta + off.z())};
-        const double l = matcher_.logLikelihood(map, beams, x) + motion_.logDensity(from, delta, x);
+        const double l = matcher_.logLikelihood(map, beams, x) +
+                         motion_.logDensity(from, delta, x, extra_xy, extra_theta);
         offsets.push_back(off);
         logs.push_back(l);
       }
@@ -141,25 +164,29 @@ Pose2D ParticleFilterMapper::process(const LaserScan& scan, const Pose2D& odomet
   if (!started_) {
     // All particles start at the first odometry pose with one map, shared by all.
     started_ = true;
-    RbpfParticle first{odometry, 0.0, 1.0 / options_.particles,
+    RbpfParticle first{local, 0.0, 1.0 / options_.particles,
                        TiledGrid(options_.delta, gridOptions(options_)), nullptr};
-    first.map.update(scan, odometry, scan.range_min, max_urange);
+    first.map.update(scan, local, scan.range_min, max_urange);
     first.node = std::make_shared<const RbpfTrajectoryNode>(
-        RbpfTrajectoryNode{odometry, odometry, local, 0, nullptr});
+        RbpfTrajectoryNode{local, odometry, local, 0, nullptr});
     particles_.assign(options_.particles, first);
     best_ = 0;
-    last_update_odometry_ = last_odometry_ = odometry;
+    last_update_odometry_ = odometry;
+    last_local_ = local;
     last_update_local_ = local;
     last_update_stamp_ = scan.stamp;
     travelled_ = turned_ = 0.0;
     last_was_update_ = true;
     ++stats_.updates;
-    return odometry;
+    return local;
   }
-  const Pose2D step = last_odometry_.inverse().compose(odometry);
+  // The distance and turn that trigger an update: the local odometry's, which is the better
+  // measure where it is given (the MIT CSAIL log's wheels report turns short: counted on them,
+  // updates came late, after turns beyond the matcher's basin, and its map tore).
+  const Pose2D step = last_local_.inverse().compose(local);
   travelled_ += std::hypot(step.x, step.y);
   turned_ += std::abs(step.theta);
-  last_odometry_ = odometry;
+  last_local_ = local;
   const bool due =
       travelled_ >= options_.linearUpdate || turned_ >= options_.angularUpdate ||
       (options_.temporalUpdate >= 0 && scan.stamp - last_update_stamp_ >= options_.temporalUpdate);
@@ -175,12 +202,27 @@ Pose2D ParticleFilterMapper::process(const LaserScan& scan, const Pose2D& odomet
 
 void ParticleFilterMapper::filterUpdate(const LaserScan& scan, const Pose2D& odometry,
                                         const Pose2D& local, double max_urange) {
-  static const int kStart = std::getenv("PF_START") ? std::atoi(std::getenv("PF_START")) : 1;
+  Pose2D delta = last_update_odometry_.inverse().compose(odometry);
   const Pose2D local_delta = last_update_local_.inverse().compose(local);
+  // Where the local odometry disagrees with the odometry since the last update by more than the
+  // motion model allows (kMotionGate sigmas: wheels that slipped or turned badly, as the MIT
+  // CSAIL log's do), the local odometry's increment is the motion of this update; within the
+  // gate the motion model widens by the disagreement.
+  const Pose2D disagreement = delta.inverse().compose(local_delta);
+  double extra_xy = std::hypot(disagreement.x, disagreement.y);
+  double extra_th = std::abs(normalizeAngle(disagreement.theta));
+  {
+    double sxy, sth;
+    motion_.sigmas(delta, sxy, sth);
+    if (extra_xy > kMotionGate * std::max(sxy, 0.01) || extra_th > kMotionGate * std::max(sth, 0.01)) {
+      delta = local_delta;
+      extra_xy = extra_th = 0.0;
+      ++stats_.local_motion;
+    }
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const uint64_t update = stats_.updates;
   const uint64_t scan_index = stats_.scans - 1;
-  const Pose2D delta = last_update_odometry_.inverse().compose(odometry);
   const RbpfBeams beams = matcher_.prepare(scan, max_urange);
   const double min_score = options_.minimumScore * static_cast<double>(beams.size());
   std::vector<uint8_t> failed(particles_.size(), 0);
@@ -189,7 +231,7 @@ void ParticleFilterMapper::filterUpdate(const LaserScan& scan, const Pose2D& odo
     RbpfParticle& p = particles_[i];
     std::mt19937_64 rng = makeRng(options_.seed, static_cast<uint64_t>(i), update);
     const Pose2D from = p.node->pose;
-    const Pose2D sampled = motion_.sample(from, delta, rng);
+    const Pose2D sampled = motion_.sample(from, delta, rng, extra_xy, extra_th);
     if (beams.size() == 0) {
       p.pose = sampled;
       return;
@@ -204,19 +246,19 @@ void ParticleFilterMapper::filterUpdate(const LaserScan& scan, const Pose2D& odo
       start = predicted;
       best_start = sc;
     }
-    if (kStart) {
-      const Pose2D local_predicted = from.compose(local_delta);
-      if (const double sc = matcher_.score(p.map, beams, local_predicted); sc > best_start) {
-        start = local_predicted;
-        best_start = sc;
-      }
+    // ... or from the local odometry's prediction (laser odometry where it is given), which
+    // is the best start where the wheels slipped or turned badly.
+    const Pose2D local_predicted = from.compose(local_delta);
+    if (const double sc = matcher_.score(p.map, beams, local_predicted); sc > best_start) {
+      start = local_predicted;
+      best_start = sc;
     }
-    const RbpfProposal prop = propose(p.map, beams, start, from, delta);
+    const RbpfProposal prop = propose(p.map, beams, start, from, delta, extra_xy, extra_th);
     if (prop.score < min_score) {
       failed[i] = 1;
       p.pose = sampled;
       p.log_weight += (matcher_.logLikelihood(p.map, beams, sampled) +
-                       motion_.logDensity(from, delta, sampled)) /
+                       motion_.logDensity(from, delta, sampled, extra_xy, extra_th)) /
                       options_.ogain;
       return;
     }

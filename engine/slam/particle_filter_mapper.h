@@ -38,6 +38,7 @@ struct RbpfStats {
   uint64_t updates = 0;  // filter updates (match, weight, resample?, map update)
   uint64_t resamplings = 0;
   uint64_t failed_matches = 0;  // particle matches below minimumScore (motion sample kept)
+  uint64_t local_motion = 0;    // updates whose motion was the local odometry's (see process)
   double neff = 0.0;            // N_eff after the last update's weighting
   double last_update_ms = 0.0;  // wall time of the last filter update
 };
@@ -72,11 +73,15 @@ class ParticleFilterMapper {
 
   // Processes one scan with the laser's odometry pose at that scan (any fixed odometry frame).
   // Returns the best particle's laser pose in the map frame, whose origin is the first scan's
-  // odometry pose (so the map frame is the odometry frame where odometry has not drifted).
-  // `local`, where given (for every scan), is a smoother odometry of the same motion (laser
-  // odometry beside wheel odometry): between two updates the particles follow it instead of
-  // `odometry`, and the filter's matches may start from its prediction; the motion model, its
-  // noise and the matching prior stay `odometry`'s.
+  // local pose (its odometry pose without one), so that the map frame is that odometry's frame
+  // where it has not drifted. (Anchored on the MIT CSAIL log's wheel odometry, 576 m from its
+  // origin and turned by -129 degrees, the same filter and local odometry tore the map.)
+  // `local`, where given (for every scan), is a smoother odometry of the same motion (a scan
+  // tracker beside wheel odometry): between two updates the particles follow it instead of
+  // `odometry`, it measures the distance and turn that trigger an update, and the matches may
+  // start from its prediction. The motion model, its noise and the matching prior stay
+  // `odometry`'s, widened by the local odometry's disagreement with it, unless the two disagree by
+  // more than kMotionGate sigmas: then the local increment is the update's motion.
   Pose2D process(const LaserScan& scan, const Pose2D& odometry,
                  const std::optional<Pose2D>& local = std::nullopt);
 
@@ -98,8 +103,10 @@ class ParticleFilterMapper {
 
   // The improved proposal on `map` for the beams of a scan, matching from `start`, with the
   // motion prior of the increment `delta` applied at `from`. Exposed for tests.
+  // `extra_xy` / `extra_theta` widen the motion model (RbpfMotionModel::sigmas).
   RbpfProposal propose(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start,
-                       const Pose2D& from, const Pose2D& delta) const;
+                       const Pose2D& from, const Pose2D& delta, double extra_xy = 0.0,
+                       double extra_theta = 0.0) const;
   const RbpfScanMatcher& matcher() const { return matcher_; }
   const RbpfMotionModel& motionModel() const { return motion_; }
 
@@ -121,7 +128,7 @@ class ParticleFilterMapper {
   bool started_ = false;
   bool last_was_update_ = false;
   Pose2D last_update_odometry_;
-  Pose2D last_odometry_;
+  Pose2D last_local_;
   double last_update_stamp_ = 0.0;
   double travelled_ = 0.0, turned_ = 0.0;  // since the last update
   std::vector<Pose2D> odometry_log_;       // every processed scan's odometry pose

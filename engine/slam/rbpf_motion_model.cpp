@@ -5,24 +5,26 @@
 
 namespace lidarmap::slam {
 
-void RbpfMotionModel::sigmas(const Pose2D& delta, double& sigma_xy, double& sigma_theta) const {
+void RbpfMotionModel::sigmas(const Pose2D& delta, double& sigma_xy, double& sigma_theta,
+                             double extra_xy, double extra_theta) const {
   const double t = std::hypot(delta.x, delta.y), r = std::abs(delta.theta);
-  sigma_xy = srr_ * t + srt_ * r;
-  sigma_theta = stt_ * r + str_ * t;
+  sigma_xy = std::hypot(srr_ * t + srt_ * r, extra_xy);
+  sigma_theta = std::hypot(stt_ * r + str_ * t, extra_theta);
 }
 
-Pose2D RbpfMotionModel::sampleIncrement(const Pose2D& delta, std::mt19937_64& rng) const {
+Pose2D RbpfMotionModel::sampleIncrement(const Pose2D& delta, std::mt19937_64& rng,
+                                        double extra_xy, double extra_theta) const {
   double sxy, sth;
-  sigmas(delta, sxy, sth);
+  sigmas(delta, sxy, sth, extra_xy, extra_theta);
   std::normal_distribution<double> n01(0.0, 1.0);
   const double ex = n01(rng), ey = n01(rng), et = n01(rng);  // drawn in a fixed order
   return {delta.x + sxy * ex, delta.y + sxy * ey, normalizeAngle(delta.theta + sth * et)};
 }
 
-double RbpfMotionModel::logDensity(const Pose2D& from, const Pose2D& delta,
-                                   const Pose2D& to) const {
+double RbpfMotionModel::logDensity(const Pose2D& from, const Pose2D& delta, const Pose2D& to,
+                                   double extra_xy, double extra_theta) const {
   double sxy, sth;
-  sigmas(delta, sxy, sth);
+  sigmas(delta, sxy, sth, extra_xy, extra_theta);
   sxy = std::max(sxy, 1e-3);
   sth = std::max(sth, 1e-3);
   const Pose2D moved = from.inverse().compose(to);  // the increment that leads to `to`

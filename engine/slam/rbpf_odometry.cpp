@@ -1,7 +1,6 @@
 #include "slam/rbpf_odometry.h"
 
 #include <cmath>
-#include <cstdlib>
 
 namespace lidarmap::slam {
 
@@ -11,13 +10,41 @@ std::optional<RbpfOdometrySource> parseRbpfOdometrySource(const std::string& nam
   if (name == "laser") return RbpfOdometrySource::kLaser;
   if (name == "laser+wheel") return RbpfOdometrySource::kLaserOnWheel;
   if (name == "wheel+laser") return RbpfOdometrySource::kWheelLaser;
+  if (name == "wheel+hector") return RbpfOdometrySource::kWheelHector;
   return std::nullopt;
 }
 
 RbpfOdometry::RbpfOdometry(RbpfOdometrySource source, ScanMatcherOdometryOptions laser)
-    : source_(source) {
-  if (source_ != RbpfOdometrySource::kWheel)
-    laser_ = std::make_unique<ScanMatcherOdometry>(std::move(laser));
+    : source_(source), laser_options_(std::move(laser)) {
+  if (source_ == RbpfOdometrySource::kWheelHector) hector_ = std::make_unique<HectorMapper>();
+  if (source_ == RbpfOdometrySource::kLaser || source_ == RbpfOdometrySource::kLaserOnWheel ||
+      source_ == RbpfOdometrySource::kWheelLaser)
+    laser_ = std::make_unique<ScanMatcherOdometry>(laser_options_);
+}
+
+Pose2D RbpfOdometry::trackLocal(const LaserScan& scan, const std::optional<Pose2D>& wheel,
+                                const std::optional<Pose2D>& prior) {
+  const Pose2D tracked =
+      hector_ ? hector_->process(scan, wheel) : laser_->process(scan, prior);
+  if (!local_) {
+    last_tracker_ = tracked;
+    last_stamp_ = scan.stamp;
+    return tracked;
+  }
+  Pose2D step = last_tracker_.inverse().compose(tracked);
+  last_tracker_ = tracked;
+  const double dt = std::max(0.0, scan.stamp - last_stamp_);
+  last_stamp_ = scan.stamp;
+  if (prior) {
+    const double gate_t = std::max(kLocalGateMinTranslation, kLocalGateTranslation * dt);
+    const double gate_r = std::max(kLocalGateMinRotation, kLocalGateRotation * dt);
+    if (std::hypot(step.x - prior->x, step.y - prior->y) > gate_t ||
+        std::abs(normalizeAngle(step.theta - prior->theta)) > gate_r) {
+      step = *prior;
+      ++wheel_fallbacks_;
+    }
+  }
+  return local_->compose(step);
 }
 
 Pose2D RbpfOdometry::process(const LaserScan& scan, const std::optional<Pose2D>& wheel) {
@@ -27,19 +54,27 @@ Pose2D RbpfOdometry::process(const LaserScan& scan, const std::optional<Pose2D>&
     last_wheel_ = wheel;
     saw_wheel_ = true;
   }
-  static const bool kOld = std::getenv("PF_OLDAUTO") != nullptr;
-  local_.reset();
+  if (source_ == RbpfOdometrySource::kAuto && !started_) {
+    // Decided once, at the first scan, so that the frames do not change in the middle of a run.
+    source_ = saw_wheel_ ? RbpfOdometrySource::kWheelHector : RbpfOdometrySource::kLaser;
+    if (source_ == RbpfOdometrySource::kWheelHector) {
+      hector_ = std::make_unique<HectorMapper>();
+    } else {
+      laser_ = std::make_unique<ScanMatcherOdometry>(laser_options_);
+    }
+  }
   switch (source_) {
     case RbpfOdometrySource::kWheel:
       return last_wheel_.value_or(Pose2D{});
     case RbpfOdometrySource::kLaser:
+      started_ = true;
       return laser_->process(scan, std::nullopt);
-    case RbpfOdometrySource::kAuto:
-      if (!saw_wheel_ || kOld) break;
-      [[fallthrough]];
     case RbpfOdometrySource::kWheelLaser:
-      local_ = laser_->process(scan, prior);
+    case RbpfOdometrySource::kWheelHector:
+      started_ = true;
+      local_ = trackLocal(scan, wheel, prior);
       return last_wheel_.value_or(Pose2D{});
+    case RbpfOdometrySource::kAuto:
     case RbpfOdometrySource::kLaserOnWheel:
       break;
   }
@@ -74,10 +109,12 @@ std::string RbpfOdometry::describe() const {
       return "laser+wheel";
     case RbpfOdometrySource::kWheelLaser:
       return "wheel+laser";
+    case RbpfOdometrySource::kWheelHector:
+      return "wheel+hector";
     case RbpfOdometrySource::kAuto:
       break;
   }
-  return saw_wheel_ ? "wheel+laser" : "laser";
+  return "laser";  // kAuto before its first scan
 }
 
 }  // namespace lidarmap::slam

@@ -38,6 +38,8 @@ Status validate(const RbpfOptions& o) {
   if (!(o.angularUpdate >= 0)) return bad("angularUpdate", "must be >= 0");
   if (!(o.resampleThreshold >= 0 && o.resampleThreshold <= 1))
     return bad("resampleThreshold", "must be 0..1");
+  if (!(o.unobservable_ratio >= 0 && o.unobservable_ratio <= 1))
+    return bad("unobservable_ratio", "must be 0..1");
   if (!(o.llsamplerange >= 0)) return bad("llsamplerange", "must be >= 0");
   if (!(o.llsamplestep > 0)) return bad("llsamplestep", "must be > 0");
   if (!(o.lasamplerange >= 0)) return bad("lasamplerange", "must be >= 0");
@@ -81,6 +83,7 @@ Result<RbpfOptions> parseRbpfOptions(const std::string& text) {
       {"angularUpdate", d(o.angularUpdate)},
       {"temporalUpdate", d(o.temporalUpdate)},
       {"resampleThreshold", d(o.resampleThreshold)},
+      {"unobservable_ratio", d(o.unobservable_ratio)},
       {"llsamplerange", d(o.llsamplerange)},
       {"llsamplestep", d(o.llsamplestep)},
       {"lasamplerange", d(o.lasamplerange)},

@@ -43,10 +43,14 @@ struct RbpfOptions {
   // increment), rotation noise sigma = stt*|r| + str*t (rad). As gmapping's documentation
   // names them: srr translation/translation, srt translation/rotation, str rotation/translation,
   // stt rotation/rotation.
-  double srr = 0.1;
-  double srt = 0.2;
-  double str = 0.1;
-  double stt = 0.2;
+  // Half of gmapping's defaults (0.1, 0.2, 0.1, 0.2): with gmapping's, the samples of each 1-m
+  // update spread by 10 cm and 6 degrees, and the simulated office building's whole-run error
+  // was 33 mm against 29 mm (wheels slipping 2 cm per metre; 0.02/0.05/0.02/0.05 gave the same
+  // as 0.05).
+  double srr = 0.05;
+  double srt = 0.1;
+  double str = 0.05;
+  double stt = 0.1;
   // A filter update (matching, weighting, resampling, map update) happens only after the robot
   // moved linearUpdate m or turned angularUpdate rad since the last one, or temporalUpdate s
   // passed (temporalUpdate < 0: never by time). In between, particles follow the odometry.
@@ -62,6 +66,10 @@ struct RbpfOptions {
   double llsamplestep = 0.01;
   double lasamplerange = 0.005;
   double lasamplestep = 0.005;
+  // lambda_min / lambda_max of the translational information a scan gives on a particle's map
+  // below which a direction counts as one the scan leaves open: there the match keeps the motion
+  // model's prediction (as HectorMapper's unobservable_ratio). 0 = off.
+  double unobservable_ratio = 0.003;
   // Log-odds update rule of the particles' maps (as OccupancyGrid / hector_mapping).
   double update_factor_free = 0.4;
   double update_factor_occupied = 0.9;

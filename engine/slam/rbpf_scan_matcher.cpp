@@ -44,7 +44,7 @@ RbpfBeams RbpfScanMatcher::prepare(const LaserScan& scan, double max_urange) con
     b.fx.push_back(rf * c);
     b.fy.push_back(rf * s);
   }
-  estimateScanNormals(b.x, b.y, b.nx, b.ny);
+  estimateScanNormals(b.x, b.y, b.nx, b.ny, &b.sparse);
   return b;
 }
 
@@ -124,6 +124,40 @@ Pose2D RbpfScanMatcher::gaussNewton(const TiledGrid& map, const RbpfBeams& beams
     pose = gaussNewtonLevel(map, beams, pose, prior, w_xy, w_theta, l, iterations_coarse);
   }
   return gaussNewtonLevel(map, beams, pose, prior, w_xy, w_theta, 0, iterations_fine);
+}
+
+double RbpfScanMatcher::translationalConditioning(const TiledGrid& map, const RbpfBeams& beams,
+                                                  const Pose2D& pose, double* weak_x,
+                                                  double* weak_y) const {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  double a = 0, b = 0, d = 0;  // [[a, b], [b, d]]
+  for (std::size_t k = 0; k < beams.size(); ++k) {
+    if (k < beams.sparse.size() && beams.sparse[k]) continue;
+    double gx, gy;
+    map.interpolate(pose.x + c * beams.x[k] - s * beams.y[k],
+                    pose.y + s * beams.x[k] + c * beams.y[k], &gx, &gy, 0);
+    const double nx = k < beams.nx.size() ? beams.nx[k] : 0.0;
+    const double ny = k < beams.ny.size() ? beams.ny[k] : 0.0;
+    if (nx != 0.0 || ny != 0.0) {
+      const double wnx = c * nx - s * ny, wny = s * nx + c * ny;
+      const double along = gx * wnx + gy * wny;
+      gx = along * wnx;
+      gy = along * wny;
+    }
+    a += gx * gx;
+    b += gx * gy;
+    d += gy * gy;
+  }
+  const double tr = a + d, det = a * d - b * b;
+  const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
+  const double lmax = tr / 2 + disc, lmin = tr / 2 - disc;
+  double vx = b, vy = lmin - a;
+  if (std::hypot(vx, vy) < 1e-12) vx = lmin - d, vy = b;
+  if (std::hypot(vx, vy) < 1e-12) vx = a <= d ? 1.0 : 0.0, vy = a <= d ? 0.0 : 1.0;
+  const double n = std::hypot(vx, vy);
+  *weak_x = vx / n;
+  *weak_y = vy / n;
+  return lmax > 0 ? std::max(0.0, lmin) / lmax : 0.0;
 }
 
 double RbpfScanMatcher::smoothScore(const TiledGrid& map, const RbpfBeams& beams,

@@ -14,6 +14,7 @@ namespace lidarmap::slam {
 // endpoint's surface normal (estimateScanNormals; (0, 0) where none fits).
 struct RbpfBeams {
   std::vector<double> x, y, fx, fy, nx, ny;
+  std::vector<char> sparse;  // 1: no normal and no neighbour within 0.1 m (estimateScanNormals)
   std::size_t size() const { return x.size(); }
 };
 
@@ -51,6 +52,11 @@ class RbpfScanMatcher {
   Pose2D gaussNewton(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start,
                      const Pose2D& prior, double w_xy, double w_theta, int coarse_levels = 1,
                      int iterations_coarse = 3, int iterations_fine = 6) const;
+  // lambda_min / lambda_max of the translational information the beams' map gradients (projected
+  // on their normals, sparse beams left out) give at `pose`, finest level; `weak` receives the
+  // unit direction of lambda_min. As HectorMapper::translationalConditioning.
+  double translationalConditioning(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& pose,
+                                   double* weak_x, double* weak_y) const;
   // Mean of M over the beams at `pose` (0.5 where the map is unknown; the higher, the better).
   double smoothScore(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& pose,
                      int level = 0) const;

@@ -99,7 +99,7 @@ def simulate(cli, out, spec, quick):
     bag = os.path.join(out, name + (".quick" if quick else "") + ".bag")
     if not os.path.exists(bag):
         cmd = [cli, "simulate", "--world", world, "--freq", str(hz), "--res", str(res),
-               "--no-telegrams", "--out", bag + ".tmp.bag"]
+               "--no-telegrams", "--out", bag]
         if quick and duration is not None:
             duration = min(duration, QUICK_DURATION)
         if duration is not None:
@@ -108,10 +108,9 @@ def simulate(cli, out, spec, quick):
             cmd += ["--people", str(people)]
         if returns is not None:
             cmd += ["--returns", str(returns)]
-        run(cmd)
-        os.replace(bag + ".tmp.bag", bag)
+        run(cmd)  # the bag is written as BAG.active and renamed when complete
     stem = bag[:-4]
-    if not os.path.exists(stem + ".rel"):
+    if not os.path.exists(stem + ".rel") or not os.path.exists(stem + ".truth.txt"):
         run([cli, "truth", "--input", bag, "--trajectory", stem + ".truth.txt",
              "--relations", stem + ".rel"])
     return bag, stem
@@ -174,10 +173,19 @@ def main():
         sims = {r[0]: pool.submit(simulate, cli, a.out, r, a.quick) for r in runs}
         jobs = []
         for r in runs:
-            bag, stem = sims[r[0]].result()
+            try:
+                bag, stem = sims[r[0]].result()
+            except RuntimeError as e:
+                print("%s: %s" % (r[0], e), file=sys.stderr)
+                continue
             for m, args in mappers:
                 jobs.append(pool.submit(map_one, cli, bag, stem, m, args))
-        rows = [j.result() for j in jobs]
+        rows = []
+        for j in jobs:
+            try:
+                rows.append(j.result())
+            except RuntimeError as e:
+                print(e, file=sys.stderr)
     header = ("%-22s %-11s %8s %8s %8s %8s %8s %7s %7s %7s" %
               ("run", "mapper", "consec", "random", "revisit", "all", "worst", "len1s%", "lenraw%",
                "scans/s"))
