@@ -242,6 +242,39 @@ Pose2D HectorMapper::estimatedVelocity() const {
   return {c * lin.vx + s * lin.vy, -s * lin.vx + c * lin.vy, ang.w};
 }
 
+Pose2D HectorMapper::unobservableAnchor(const Pose2D& prior, const Pose2D& estimate,
+                                        const std::optional<Pose2D>& odometry_step,
+                                        const LaserScan& scan) const {
+  if (odometry_step && options_.unobservable_odometry) return pose_.compose(*odometry_step);
+  if (!cruise_valid_ || options_.cruise_velocity_window <= 0 || odometry_prior_) return prior;
+  const double dt = scan.stamp - stamp_;
+  const double interval = dt > 1e-6 ? dt : (scan.scan_time > 0 ? scan.scan_time : 0.02);
+  // A robot turning on the spot (the turn rate the walls show is a turn in place's) does not
+  // translate; one that drives resumes its cruise velocity.
+  const double rate = std::abs(normalizeAngle(estimate.theta - pose_.theta)) / interval;
+  if (rate > options_.cruise_turn_rate) return pose_;
+  return pose_.compose({cruise_vx_ * interval, cruise_vy_ * interval, 0.0});
+}
+
+void HectorMapper::updateCruiseVelocity() {
+  // The constrained poses of the current straight stretch within the window, newest first.
+  const StampedPose& last = history_.back();
+  std::vector<StampedPose> run;
+  for (auto it = history_.rbegin(); it != history_.rend(); ++it) {
+    if (last.stamp - it->stamp > options_.cruise_velocity_window + 1e-9) break;
+    if (std::abs(normalizeAngle(it->pose.theta - last.pose.theta)) > options_.cruise_segment_turn) break;
+    if (it->constrained) run.push_back(*it);
+  }
+  if (run.size() < 2 || run.front().stamp - run.back().stamp < options_.cruise_min_span) return;
+  std::reverse(run.begin(), run.end());
+  Slopes v;
+  if (!fitSlopes(run, 0, &v)) return;
+  const double c = std::cos(v.mid_heading), s = std::sin(v.mid_heading);
+  cruise_vx_ = c * v.vx + s * v.vy;
+  cruise_vy_ = -s * v.vx + c * v.vy;
+  cruise_valid_ = true;
+}
+
 Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>& odometry) {
   ++stats_.scans;
   std::vector<double> px, py;
@@ -278,9 +311,13 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
     if (ang > options_.max_velocity_angular) delta.theta *= options_.max_velocity_angular / ang;
     prior = pose_.compose(delta);
   }
+  // The odometry's increment since the last scan, for the directions the scan leaves open.
+  std::optional<Pose2D> odometry_step;
+  if (odometry && last_odometry_) odometry_step = last_odometry_->inverse().compose(*odometry);
   if (odometry) last_odometry_ = odometry;
 
   Pose2D estimate = prior;
+  bool constrained = true;
   if (have_map_ && px.size() >= 10) {
     // With normal projection the map's gradient at each point counts only along the point's
     // surface normal (and sparse points on no surface not at all), so that the cell texture along
@@ -295,11 +332,16 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
       // some structure is (the corner the robot just left), where it would look well conditioned.
       const double cond = translationalConditioning(px, py, prior, &wx, &wy);
       if (cond < options_.unobservable_ratio) {
-        const double along = (estimate.x - prior.x) * wx + (estimate.y - prior.y) * wy;
+        const Pose2D anchor = unobservableAnchor(prior, estimate, odometry_step, scan);
+        const double along = (estimate.x - anchor.x) * wx + (estimate.y - anchor.y) * wy;
         estimate.x -= along * wx;
         estimate.y -= along * wy;
         ++stats_.unobservable;
       }
+      // Only well-constrained poses measure the cruise velocity: where the scan barely pins a
+      // direction (the wall ahead at 15-20 m), the poses along it lag or lead by centimetres, and
+      // a velocity fitted to them carries that error through the next unobservable stretch.
+      constrained = cond >= options_.cruise_min_conditioning;
     }
     project_ = false;
     double s = score(px, py, estimate);
@@ -339,9 +381,11 @@ Pose2D HectorMapper::process(const LaserScan& scan, const std::optional<Pose2D>&
   }
   pose_ = estimate;
   stamp_ = scan.stamp;
-  history_.push_back({scan.stamp, pose_});
+  history_.push_back({scan.stamp, pose_, constrained});
+  if (options_.cruise_velocity_window > 0) updateCruiseVelocity();
   // Keep the poses of the velocity windows, and always the last two.
-  const double window = std::max(options_.velocity_window, options_.angular_velocity_window);
+  const double window = std::max({options_.velocity_window, options_.angular_velocity_window,
+                                  options_.cruise_velocity_window});
   while (history_.size() > 2 && history_.back().stamp - history_[1].stamp > window + 1e-9) {
     history_.pop_front();
   }

@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -19,6 +20,7 @@ namespace lidarmap::slam {
 struct RbpfTrajectoryNode {
   Pose2D pose;        // the particle's laser pose at the update, map frame
   Pose2D odometry;    // the odometry pose of that scan
+  Pose2D local;       // the local (laser odometry) pose of that scan, = odometry without one
   uint64_t scan = 0;  // index of that scan among the processed ones (0-based)
   std::shared_ptr<const RbpfTrajectoryNode> parent;  // the previous update, null at the first scan
 };
@@ -36,6 +38,7 @@ struct RbpfStats {
   uint64_t updates = 0;  // filter updates (match, weight, resample?, map update)
   uint64_t resamplings = 0;
   uint64_t failed_matches = 0;  // particle matches below minimumScore (motion sample kept)
+  uint64_t local_motion = 0;    // updates whose motion was the local odometry's (see process)
   double neff = 0.0;            // N_eff after the last update's weighting
   double last_update_ms = 0.0;  // wall time of the last filter update
 };
@@ -70,8 +73,17 @@ class ParticleFilterMapper {
 
   // Processes one scan with the laser's odometry pose at that scan (any fixed odometry frame).
   // Returns the best particle's laser pose in the map frame, whose origin is the first scan's
-  // odometry pose (so the map frame is the odometry frame where odometry has not drifted).
-  Pose2D process(const LaserScan& scan, const Pose2D& odometry);
+  // local pose (its odometry pose without one), so that the map frame is that odometry's frame
+  // where it has not drifted. (Anchored on the MIT CSAIL log's wheel odometry, 576 m from its
+  // origin and turned by -129 degrees, the same filter and local odometry tore the map.)
+  // `local`, where given (for every scan), is a smoother odometry of the same motion (a scan
+  // tracker beside wheel odometry): between two updates the particles follow it instead of
+  // `odometry`, it measures the distance and turn that trigger an update, and the matches may
+  // start from its prediction. The motion model, its noise and the matching prior stay
+  // `odometry`'s, widened by the local odometry's disagreement with it, unless the two disagree by
+  // more than kMotionGate sigmas: then the local increment is the update's motion.
+  Pose2D process(const LaserScan& scan, const Pose2D& odometry,
+                 const std::optional<Pose2D>& local = std::nullopt);
 
   // Whether the last process() call ran a filter update.
   bool lastWasUpdate() const { return last_was_update_; }
@@ -91,8 +103,10 @@ class ParticleFilterMapper {
 
   // The improved proposal on `map` for the beams of a scan, matching from `start`, with the
   // motion prior of the increment `delta` applied at `from`. Exposed for tests.
+  // `extra_xy` / `extra_theta` widen the motion model (RbpfMotionModel::sigmas).
   RbpfProposal propose(const TiledGrid& map, const RbpfBeams& beams, const Pose2D& start,
-                       const Pose2D& from, const Pose2D& delta) const;
+                       const Pose2D& from, const Pose2D& delta, double extra_xy = 0.0,
+                       double extra_theta = 0.0) const;
   const RbpfScanMatcher& matcher() const { return matcher_; }
   const RbpfMotionModel& motionModel() const { return motion_; }
 
@@ -100,7 +114,8 @@ class ParticleFilterMapper {
   static std::mt19937_64 makeRng(uint64_t seed, uint64_t a, uint64_t b);
 
  private:
-  void filterUpdate(const LaserScan& scan, const Pose2D& odometry, double max_urange);
+  void filterUpdate(const LaserScan& scan, const Pose2D& odometry, const Pose2D& local,
+                    double max_urange);
   // Runs fn(i) for every particle index, spread over the worker threads.
   template <typename Fn>
   void forEachParticle(const Fn& fn);
@@ -113,10 +128,12 @@ class ParticleFilterMapper {
   bool started_ = false;
   bool last_was_update_ = false;
   Pose2D last_update_odometry_;
-  Pose2D last_odometry_;
+  Pose2D last_local_;
   double last_update_stamp_ = 0.0;
   double travelled_ = 0.0, turned_ = 0.0;  // since the last update
   std::vector<Pose2D> odometry_log_;       // every processed scan's odometry pose
+  std::vector<Pose2D> local_log_;          // ... and local pose (= odometry without one)
+  Pose2D last_update_local_;
   RbpfStats stats_;
 };
 

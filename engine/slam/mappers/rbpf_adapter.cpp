@@ -3,7 +3,6 @@
 #include <cinttypes>
 #include <cstdio>
 #include <string>
-#include <type_traits>
 #include <utility>
 
 namespace lidarmap::slam {
@@ -12,7 +11,8 @@ namespace {
 
 // The texts parseRbpfOdometrySource() takes.
 const std::vector<std::string>& odometrySourceNames() {
-  static const std::vector<std::string> names = {"auto", "wheel", "laser", "laser+wheel"};
+  static const std::vector<std::string> names = {"auto",        "wheel", "wheel+hector",
+                                                 "wheel+laser", "laser", "laser+wheel"};
   return names;
 }
 
@@ -22,37 +22,17 @@ std::string odometrySourceName(RbpfOdometrySource source) {
   return "?";
 }
 
-// The filter's process(scan, odometry, local) takes the odometry chain's pose between filter
-// updates (RbpfOdometry::localPose()); it comes with the "wheel+laser" odometry source, on
-// another branch. Until it is there, the two-argument form runs and localPose() is always
-// nullopt, so this passes the local pose on as soon as the filter takes it.
-template <typename Filter, typename = void>
-struct TakesLocalPose : std::false_type {};
-template <typename Filter>
-struct TakesLocalPose<Filter, std::void_t<decltype(std::declval<Filter&>().process(
-                                  std::declval<const LaserScan&>(), std::declval<const Pose2D&>(),
-                                  std::optional<Pose2D>()))>> : std::true_type {};
-
-template <typename Filter>
-Pose2D runFilter(Filter& filter, const LaserScan& scan, const Pose2D& odometry,
-                 const std::optional<Pose2D>& local) {
-  if constexpr (TakesLocalPose<Filter>::value) {
-    return filter.process(scan, odometry, local);
-  } else {
-    (void)local;
-    return filter.process(scan, odometry);
-  }
-}
-
 std::shared_ptr<const StructOptions<RbpfMapperOptions>::Traits> rbpfTraits() {
   static const auto traits = [] {
     auto t = std::make_shared<StructOptions<RbpfMapperOptions>::Traits>();
     using F = RbpfMapperOptions;
     OptionField<F> source;
     source.spec = choiceSpec("odometry_source", odometrySourceNames(),
-                             "What the filter runs on: auto (laser odometry seeded with the "
-                             "recording's wheel odometry where it has some), wheel, laser, or "
-                             "laser+wheel");
+                             "What the filter runs on: auto (wheel+hector where the recording "
+                             "has wheel odometry, else laser), wheel, wheel+hector (the wheels "
+                             "for the motion, a Hector tracker between updates), wheel+laser "
+                             "(the same with the keyframe scan matcher), laser, or laser+wheel "
+                             "(the scan matcher seeded with the wheels)");
     source.get = [](const F& o) { return OptionValue(odometrySourceName(o.odometry_source)); };
     source.set = [](F& o, const OptionValue& v) {
       o.odometry_source = *parseRbpfOdometrySource(std::get<std::string>(v));
@@ -103,7 +83,9 @@ std::shared_ptr<const StructOptions<RbpfMapperOptions>::Traits> rbpfTraits() {
     t->set_resolution = [](F& o, double r) { o.filter.delta = r; };
     t->check_odometry = [](const F& o, bool has_odometry, std::string*) {
       const bool needs_wheels = o.odometry_source == RbpfOdometrySource::kWheel ||
-                                o.odometry_source == RbpfOdometrySource::kLaserOnWheel;
+                                o.odometry_source == RbpfOdometrySource::kLaserOnWheel ||
+                                o.odometry_source == RbpfOdometrySource::kWheelLaser ||
+                                o.odometry_source == RbpfOdometrySource::kWheelHector;
       if (needs_wheels && !has_odometry) {
         return Status::failure("the recording has no wheel odometry, which odometry_source " +
                                odometrySourceName(o.odometry_source) +
@@ -123,7 +105,7 @@ RbpfAdapter::RbpfAdapter(const RbpfMapperOptions& options)
 
 Pose2D RbpfAdapter::process(const LaserScan& scan, const std::optional<Pose2D>& odometry) {
   const Pose2D chained = odometry_.process(scan, odometry);
-  return runFilter(filter_, scan, chained, odometry_.localPose());
+  return filter_.process(scan, chained, odometry_.localPose());
 }
 
 const OccupancyGrid& RbpfAdapter::map() const {
@@ -150,7 +132,9 @@ MapperCounters RbpfAdapter::counters() const {
        "Filter updates (matching, weighting, map update after linearUpdate / angularUpdate)"},
       {"odometry", odometry_.describe(), "", "What the filter ran on"},
       {"wheel_fallbacks", std::to_string(odometry_.wheelFallbacks()), "",
-       "Scans for which the wheels' increment replaced the scan matcher's (a wrong basin)"},
+       "Scans for which the wheels' increment replaced the scan matcher's or tracker's"},
+      {"local_motion", std::to_string(s.local_motion), "",
+       "Updates whose motion was the tracker's, the wheels being too far off"},
       {"map_memory_mb", memory, "", "Memory the particles' maps hold, MB (shared tiles once)"},
   };
 }

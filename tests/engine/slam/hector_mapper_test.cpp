@@ -2,15 +2,14 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/simulated_scanner.h"
-#include "testing/temp_dir.h"
-
 #include <cstdio>
 #include <fstream>
 
+#include "sim/simulated_scanner.h"
+#include "testing/temp_dir.h"
+
 namespace lidarmap::slam {
 namespace {
-
 
 void toPoints(const LaserScan& s, std::vector<double>& px, std::vector<double>& py) {
   px.clear();
@@ -59,8 +58,8 @@ TEST(HectorMapper, TracksASimulatedRunAndIsDeterministic) {
 
 // Drives 12 m down a bare corridor 80 m long, past two cabinets 2-3 m from the start: once they
 // have left the field of view (after ~3.5 m) nothing in range says where along the corridor the
-// robot is. Plain Gauss-Newton on the grid lets the cells' texture along the walls pin the estimate,
-// so it stalls; with normal projection the pose along the corridor follows the
+// robot is. Plain Gauss-Newton on the grid lets the cells' texture along the walls pin the
+// estimate, so it stalls; with normal projection the pose along the corridor follows the
 // constant-velocity prior and keeps up with the robot.
 double corridorDriveError(bool normal_projection) {
   sim::World w;
@@ -86,16 +85,96 @@ double corridorDriveError(bool normal_projection) {
 TEST(HectorMapper, KeepsUpAlongAFeaturelessCorridor) {
   const double projected = corridorDriveError(true);
   const double plain = corridorDriveError(false);
-  std::printf("corridor drive: along-track error %.3f m projected, %.3f m plain\n", projected, plain);
-  EXPECT_LT(projected, 0.6) << "plain: " << plain;  // 5% of the 12 m
+  std::printf("corridor drive: along-track error %.3f m projected, %.3f m plain\n", projected,
+              plain);
+  EXPECT_LT(projected, 0.6) << "plain: " << plain;      // 5% of the 12 m
   EXPECT_GT(plain, 2.0) << "projected: " << projected;  // the stall the projection prevents
+}
+
+// The same 12 m with wheel odometry: where the scans say nothing along the corridor the pose
+// follows the odometry's increments (unobservable_odometry), and nowhere else. Odometry that
+// reports 10 % too much is followed along the bare stretch only (~8.5 m of the 12 m): the
+// estimate comes out about 0.85 m long, while the across-track and heading stay the scans'.
+double corridorOdometryError(double odometry_scale, bool unobservable_odometry) {
+  sim::World w;
+  w.addRectangle(-1.0, -1.0, 80.0, 2.0);
+  w.addRectangle(2.0, 0.7, 0.9, 0.3);
+  w.addRectangle(2.0, -1.0, 0.9, 0.3);
+  sim::SimulatedScanner sc(w, sim::RobotPath({{0.0, 0.0}, {12.0, 0.0}}, 0.4, 0.8, false, 0.0));
+  sim::BeamGeometry g;
+  HectorOptions o;
+  o.unobservable_odometry = unobservable_odometry;
+  HectorMapper m(o);
+  Pose2D p;
+  sim::SimulatedScan s;
+  for (uint64_t k = 0; k < 1500; ++k) {
+    s = sc.scan(k, g);
+    const Pose2D odometry{odometry_scale * s.truth.x, odometry_scale * s.truth.y, s.truth.theta};
+    p = m.process(s.scan, odometry);
+  }
+  EXPECT_NEAR(p.y, s.truth.y, 0.05);
+  EXPECT_NEAR(p.theta, s.truth.theta, degToRad(1.0));
+  EXPECT_GT(m.stats().unobservable, 800u);
+  return p.x - s.truth.x;
+}
+
+TEST(HectorMapper, FollowsTheOdometryAlongACorridorOnly) {
+  const double exact = corridorOdometryError(1.0, true);
+  const double long_odometry = corridorOdometryError(1.1, true);
+  const double ignored = corridorOdometryError(1.1, false);
+  std::printf(
+      "corridor with odometry: along-track error %.3f m (exact odometry), %.3f m (10 %% "
+      "long), %.3f m (10 %% long, not used)\n",
+      exact, long_odometry, ignored);
+  // (Exact odometry leaves the 0.1 m by which the match lagged while the cabinets left the view.)
+  EXPECT_LT(std::abs(exact), 0.15);
+  EXPECT_GT(long_odometry, 0.6);      // followed along the bare stretch ...
+  EXPECT_LT(long_odometry, 1.0);      // ... and not where the cabinets are in view
+  EXPECT_LT(std::abs(ignored), 0.6);  // the cruise velocity, as without odometry
+}
+
+// An L of corridors without odometry: 4 m along a short corridor whose end wall is in view, a
+// turn on the spot at the corner, then 10 m down a bare corridor 60 m long. After the turn the
+// last second's velocity is that of a standing robot; the cruise velocity is the one measured
+// before the turn, which the robot resumes.
+double turnIntoCorridorError(double cruise_window) {
+  sim::World w;
+  w.addPolyline({-1.0, -1.0, 5.0, -1.0, 5.0, 60.0, 3.0, 60.0, 3.0, 1.0, -1.0, 1.0}, true);
+  sim::SimulatedScanner sc(
+      w, sim::RobotPath({{0.0, 0.0}, {4.0, 0.0}, {4.0, 10.0}}, 0.4, 0.8, false, 0.0));
+  sim::BeamGeometry g;
+  HectorOptions o;
+  o.cruise_velocity_window = cruise_window;
+  HectorMapper m(o);
+  Pose2D p;
+  sim::SimulatedScan s;
+  const auto n = static_cast<uint64_t>(sc.path().duration() * 50.0);
+  for (uint64_t k = 0; k <= n; ++k) {
+    s = sc.scan(k, g);
+    p = m.process(s.scan);
+  }
+  std::printf("L corridor: across-track error %.3f m\n", p.x - s.truth.x);
+  EXPECT_NEAR(p.x, s.truth.x, 0.15);
+  return p.y - s.truth.y;
+}
+
+TEST(HectorMapper, CruisesThroughACorridorAfterATurnOnTheSpot) {
+  const double cruise = turnIntoCorridorError(10.0);
+  const double last_second = turnIntoCorridorError(0.0);
+  std::printf(
+      "after a turn on the spot: along-track error %.3f m (cruise), %.3f m (last second's "
+      "velocity)\n",
+      cruise, last_second);
+  EXPECT_LT(std::abs(cruise), 0.3);
+  EXPECT_GT(std::abs(last_second), 2.0 * std::abs(cruise));
 }
 
 TEST(HectorMapper, RecoversFromALargeTurnBetweenScans) {
   // Two scans 20 degrees and 0.3 m apart (a log recorded at a few hertz while turning): plain
   // Gauss-Newton from the previous pose falls into a wrong minimum; the recovery search does not.
   sim::SimulatedScanner sc(sim::World::builtin("lab"), sim::RobotPath::stationary({0, 0, 0}));
-  sim::SimulatedScanner turned(sim::World::builtin("lab"), sim::RobotPath::stationary({0.3, 0.1, degToRad(20)}));
+  sim::SimulatedScanner turned(sim::World::builtin("lab"),
+                               sim::RobotPath::stationary({0.3, 0.1, degToRad(20)}));
   sim::BeamGeometry g;
   HectorOptions o;
   o.constant_velocity_prior = false;
@@ -118,7 +197,8 @@ TEST(HectorMapper, MapUpdatesOnlyAfterEnoughMotion) {
 }
 
 TEST(HectorOptions, YamlLoadsKnownKeysAndRejectsUnknownOnes) {
-  auto o = parseHectorOptions("map_resolution: 0.025\nmap_multi_res_levels: 2\nmap_update_angle_thresh: 0.06\n");
+  auto o = parseHectorOptions(
+      "map_resolution: 0.025\nmap_multi_res_levels: 2\nmap_update_angle_thresh: 0.06\n");
   ASSERT_TRUE(o.ok()) << o.error();
   EXPECT_DOUBLE_EQ(o->map_resolution, 0.025);
   EXPECT_EQ(o->map_multi_res_levels, 2);

@@ -106,7 +106,9 @@ TEST(MapperOptions, SetByNameChecksTheKindAndValidateTheRange) {
   EXPECT_EQ(c.as<RbpfMapperOptions>()->odometry_source, RbpfOdometrySource::kWheel);
   const Status bad = o.set("odometry_source", std::string("gps"));
   ASSERT_FALSE(bad);
-  EXPECT_NE(bad.error().find("auto, wheel, laser, laser+wheel"), std::string::npos) << bad.error();
+  EXPECT_NE(bad.error().find("auto, wheel, wheel+hector, wheel+laser, laser, laser+wheel"),
+            std::string::npos)
+      << bad.error();
   EXPECT_FALSE(o.set("odometry_source", 1.0));
   // The range is validate()'s, with the option named.
   ASSERT_TRUE(o.set("particles", 0.0));
@@ -221,7 +223,8 @@ TEST(MapperAdapters, RbpfIsTheFilterOnItsOdometryChain) {
   EXPECT_EQ(m->hypotheses(&hypotheses), -1);  // no particles before the first scan
   EXPECT_EQ(m->map().width(), OccupancyGrid(o.filter.delta).width());
   for (const io::RecordedScan& s : lab().scans) {
-    const Pose2D a = filter.process(s.scan, chain.process(s.scan, s.odometry));
+    const Pose2D motion = chain.process(s.scan, s.odometry);
+    const Pose2D a = filter.process(s.scan, motion, chain.localPose());
     const Pose2D b = m->process(s.scan, s.odometry);
     ASSERT_EQ(a.x, b.x);
     ASSERT_EQ(a.y, b.y);
@@ -238,7 +241,7 @@ TEST(MapperAdapters, RbpfIsTheFilterOnItsOdometryChain) {
   EXPECT_EQ(hypotheses[static_cast<std::size_t>(filter.bestIndex())].x, filter.best().pose.x);
   const MapperCounters counters = m->counters();
   EXPECT_EQ(*counterValue(counters, "particles"), "6");
-  EXPECT_EQ(*counterValue(counters, "odometry"), "laser+wheel");
+  EXPECT_EQ(*counterValue(counters, "odometry"), "wheel+hector");
   EXPECT_EQ(*counterValue(counters, "resamplings"), std::to_string(filter.stats().resamplings));
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -183,11 +184,94 @@ TEST(ParticleFilterMapper, TrajectorySpreadsEachCorrectionWithoutJumps) {
     traj_max = std::max(traj_max, step_error(traj, k));
     odom_max = std::max(odom_max, step_error(odom, k));
   }
-  std::printf("largest scan-to-scan error: live %.4f m, trajectory %.4f m, odometry %.4f m (%llu updates)\n",
-              live_max, traj_max, odom_max, static_cast<unsigned long long>(pf.stats().updates));
+  std::printf(
+      "largest scan-to-scan error: live %.4f m, trajectory %.4f m, odometry %.4f m (%llu "
+      "updates)\n",
+      live_max, traj_max, odom_max, static_cast<unsigned long long>(pf.stats().updates));
   EXPECT_GT(pf.stats().updates, 5u);
   EXPECT_LT(traj_max, 0.5 * live_max);
   EXPECT_LT(traj_max, odom_max + 0.01);
+}
+
+TEST(ParticleFilterMapper, FollowsTheLocalPoseBetweenUpdatesInItsFrame) {
+  // A local pose (a scan tracker's) beside the odometry: the particles follow its increments
+  // between updates, and the map frame is anchored on it, not on the odometry's far-away origin.
+  sim::SimulatedScanner sc(sim::World::builtin("lab"), sim::RobotPath::builtinFor("lab"));
+  const sim::BeamGeometry g;
+  RbpfOptions o;
+  o.particles = 4;
+  ParticleFilterMapper pf(o);
+  const Pose2D far{576.5, 0.1, -2.25};  // as the MIT CSAIL log's wheel odometry starts
+  const auto s0 = sc.scan(0, g);
+  const Pose2D first = pf.process(s0.scan, far.compose(s0.odometry), s0.truth);
+  EXPECT_EQ(first.x, s0.truth.x);
+  EXPECT_EQ(first.theta, s0.truth.theta);
+  const auto s1 = sc.scan(10, g);  // below linearUpdate: just motion
+  const Pose2D local{s1.truth.x + 0.01, s1.truth.y, s1.truth.theta};  // 1 cm off the truth
+  const Pose2D p1 = pf.process(s1.scan, far.compose(s1.odometry), local);
+  EXPECT_FALSE(pf.lastWasUpdate());
+  EXPECT_NEAR(p1.x, local.x, 1e-9);
+  EXPECT_NEAR(p1.y, local.y, 1e-9);
+  EXPECT_NEAR(p1.theta, local.theta, 1e-12);
+}
+
+// Through a loop a particle filter must keep hypotheses that differ in how far the accumulated
+// error went, so that one of them matches the start when the robot comes back. The corridor
+// ring (30 m legs, bare walls) with wheels slipping 5 cm per metre, the first lap (92 m): at the
+// last update before the start comes back into view the particles are several distinct poses
+// (clusters more than 5 mm apart) spread over centimetres. Without motion noise and with the
+// proposal's sampling grid collapsed to its centre they are one.
+struct LoopDiversity {
+  int distinct = 0;
+  double spread = 0.0;  // m, largest distance between two particles
+};
+LoopDiversity diversityBeforeClosingTheLoop(const RbpfOptions& o) {
+  sim::SimOptions so;
+  so.odometry.translation_slip = 0.05;
+  so.odometry.rotation_slip = 0.05;
+  so.odometry.rotation_per_meter = 0.05;
+  sim::SimulatedScanner sc(sim::World::builtin("corridor"), sim::RobotPath::builtinFor("corridor"),
+                           so);
+  const sim::BeamGeometry g;
+  ParticleFilterMapper pf(o);
+  const double lap = 2.0 * (32.0 + 14.0) / 0.4 + 4.0 * (M_PI / 2.0) / 0.8;  // s
+  const auto end = static_cast<uint64_t>(lap * 50.0) - 400;  // 3.2 m before the start
+  LoopDiversity d;
+  for (uint64_t k = 0; k <= end; k += 5) {
+    const auto s = sc.scan(k, g);
+    pf.process(s.scan, s.odometry);
+    if (!pf.lastWasUpdate()) continue;
+    std::vector<Pose2D> centres;
+    d.spread = 0.0;
+    for (const RbpfParticle& p : pf.particles()) {
+      for (const RbpfParticle& q : pf.particles())
+        d.spread = std::max(d.spread, std::hypot(p.pose.x - q.pose.x, p.pose.y - q.pose.y));
+      bool known = false;
+      for (const Pose2D& c : centres)
+        known = known || std::hypot(c.x - p.pose.x, c.y - p.pose.y) < 0.005;
+      if (!known) centres.push_back(p.pose);
+    }
+    d.distinct = static_cast<int>(centres.size());
+  }
+  return d;
+}
+
+TEST(ParticleFilterMapper, KeepsSeveralHypothesesThroughALoop) {
+  RbpfOptions o;
+  o.particles = 20;
+  const LoopDiversity d = diversityBeforeClosingTheLoop(o);
+  RbpfOptions collapsed = o;
+  collapsed.srr = collapsed.srt = collapsed.str = collapsed.stt = 0.0;
+  collapsed.llsamplerange = collapsed.lasamplerange = 0.0;
+  const LoopDiversity c = diversityBeforeClosingTheLoop(collapsed);
+  std::printf(
+      "before closing the loop: %d distinct of %d particles, spread %.3f m (no noise: %d, "
+      "%.3f m)\n",
+      d.distinct, o.particles, d.spread, c.distinct, c.spread);
+  RecordProperty("hypotheses_before_loop", d.distinct);
+  EXPECT_GE(d.distinct, 3);
+  EXPECT_GT(d.spread, 0.01);
+  EXPECT_EQ(c.distinct, 1);
 }
 
 }  // namespace

@@ -29,7 +29,8 @@ Spread sampleSpread(const RbpfMotionModel& m, const Pose2D& delta, int n) {
 }
 
 TEST(RbpfMotionModel, SpreadMatchesTheNoiseTerms) {
-  RbpfOptions o;  // srr 0.1, srt 0.2, str 0.1, stt 0.2
+  RbpfOptions o;
+  o.srr = 0.1, o.srt = 0.2, o.str = 0.1, o.stt = 0.2;  // gmapping's defaults
   const RbpfMotionModel m(o);
   const int n = 40000;  // relative std error of a sample std ~ 1/sqrt(2n) = 0.35%
   struct Case {
@@ -70,7 +71,9 @@ TEST(RbpfMotionModel, SampleAppliesTheIncrementInTheParticlesFrameAndDensityPeak
   EXPECT_NEAR(to.x, 1.0, 1e-12);
   EXPECT_NEAR(to.y, 3.0, 1e-12);
   EXPECT_NEAR(to.theta, M_PI / 2 + 0.1, 1e-12);
-  const RbpfMotionModel m{RbpfOptions{}};
+  RbpfOptions gm;
+  gm.srr = 0.1, gm.srt = 0.2, gm.str = 0.1, gm.stt = 0.2;  // gmapping's defaults
+  const RbpfMotionModel m{gm};
   const Pose2D delta{1.0, 0.0, 0.0};
   const Pose2D at = from.compose(delta);
   const double peak = m.logDensity(from, delta, at);
@@ -78,6 +81,14 @@ TEST(RbpfMotionModel, SampleAppliesTheIncrementInTheParticlesFrameAndDensityPeak
   EXPECT_GT(peak, m.logDensity(from, delta, Pose2D{at.x, at.y, at.theta + 0.05}));
   // One sigma (0.1 m) off in x: half a unit less log density.
   EXPECT_NEAR(peak - m.logDensity(from, delta, Pose2D{at.x + 0.1, at.y, at.theta}), 0.5, 1e-9);
+  // A known disagreement widens the sigmas in quadrature: 0.1 and 0.1 m make 0.1414 m.
+  double sxy, sth;
+  m.sigmas(delta, sxy, sth, 0.1, 0.0);
+  EXPECT_NEAR(sxy, std::sqrt(0.02), 1e-12);
+  EXPECT_NEAR(sth, 0.1, 1e-12);
+  EXPECT_NEAR(m.logDensity(from, delta, at, 0.1, 0.0) -
+                  m.logDensity(from, delta, Pose2D{at.x + std::sqrt(0.02), at.y, at.theta}, 0.1, 0.0),
+              0.5, 1e-9);
 }
 
 }  // namespace

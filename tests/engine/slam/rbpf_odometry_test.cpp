@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "sim/simulated_scanner.h"
 
@@ -15,6 +16,8 @@ TEST(RbpfOdometry, ParsesTheSourceNames) {
   EXPECT_EQ(parseRbpfOdometrySource("wheel"), RbpfOdometrySource::kWheel);
   EXPECT_EQ(parseRbpfOdometrySource("laser"), RbpfOdometrySource::kLaser);
   EXPECT_EQ(parseRbpfOdometrySource("laser+wheel"), RbpfOdometrySource::kLaserOnWheel);
+  EXPECT_EQ(parseRbpfOdometrySource("wheel+laser"), RbpfOdometrySource::kWheelLaser);
+  EXPECT_EQ(parseRbpfOdometrySource("wheel+hector"), RbpfOdometrySource::kWheelHector);
   EXPECT_FALSE(parseRbpfOdometrySource("gps"));
   EXPECT_FALSE(parseRbpfOdometrySource(""));
 }
@@ -26,10 +29,13 @@ TEST(RbpfOdometry, EachSourceUsesWhatItSays) {
   sim::SimulatedScanner sc(sim::World::builtin("lab"), sim::RobotPath::builtinFor("lab"), so);
   const sim::BeamGeometry g;
   RbpfOdometry wheel(RbpfOdometrySource::kWheel), laser(RbpfOdometrySource::kLaser),
-      both(RbpfOdometrySource::kLaserOnWheel), automatic(RbpfOdometrySource::kAuto);
+      both(RbpfOdometrySource::kLaserOnWheel), automatic(RbpfOdometrySource::kAuto),
+      tracked(RbpfOdometrySource::kWheelHector), icp(RbpfOdometrySource::kWheelLaser);
   EXPECT_EQ(automatic.describe(), "laser");
   EXPECT_EQ(wheel.laser(), nullptr);
-  Pose2D half, last_truth, w, l, b, a;
+  EXPECT_EQ(tracked.laser(), nullptr);
+  Pose2D half, last_truth, w, l, b, a, t, i;
+  std::optional<Pose2D> a_local, t_local, i_local;
   sim::SimulatedScan first;
   for (uint64_t k = 0; k <= 500; ++k) {
     const sim::SimulatedScan s = sc.scan(k, g);
@@ -45,19 +51,40 @@ TEST(RbpfOdometry, EachSourceUsesWhatItSays) {
     l = laser.process(s.scan, half);
     b = both.process(s.scan, half);
     a = automatic.process(s.scan, half);
+    a_local = automatic.localPose();
+    t = tracked.process(s.scan, half);
+    t_local = tracked.localPose();
+    i = icp.process(s.scan, half);
+    i_local = icp.localPose();
+    EXPECT_FALSE(wheel.localPose() || laser.localPose() || both.localPose());
   }
   const Pose2D truth = first.truth.inverse().compose(last_truth);  // laser odometry's frame
   ASSERT_GT(std::hypot(truth.x, truth.y), 1.5);
   // kWheel is the wheel pose itself; the scan matchers follow the scans, not the half-length
-  // increments, and auto is laser+wheel once wheel odometry came.
+  // increments. wheel+hector (auto's choice on wheels) and wheel+laser give the wheel pose as the
+  // motion and the tracker's as the local pose; the tracker's increments are the scans' (the
+  // half-length wheels' differ from them by 0.4 m over the 10 s, scan by scan by 8 mm at most:
+  // within the local gate).
   EXPECT_EQ(w.x, half.x);
   EXPECT_EQ(w.y, half.y);
-  for (const Pose2D& p : {l, b, a}) {
+  for (const Pose2D& p : {l, b}) {
     EXPECT_LT(std::hypot(p.x - truth.x, p.y - truth.y), 0.05) << p.x << " " << p.y;
   }
-  EXPECT_EQ(a.x, b.x);
-  EXPECT_EQ(a.theta, b.theta);
-  EXPECT_EQ(automatic.describe(), "laser+wheel");
+  for (const Pose2D& p : {a, t, i}) {
+    EXPECT_EQ(p.x, half.x);
+    EXPECT_EQ(p.theta, half.theta);
+  }
+  for (const std::optional<Pose2D>& p : {a_local, t_local, i_local}) {
+    ASSERT_TRUE(p);
+    EXPECT_LT(std::hypot(p->x - truth.x, p->y - truth.y), 0.05) << p->x << " " << p->y;
+  }
+  EXPECT_EQ(a_local->x, t_local->x);
+  EXPECT_EQ(a_local->theta, t_local->theta);
+  EXPECT_NE(t_local->x, i_local->x);  // two different trackers
+  EXPECT_EQ(tracked.wheelFallbacks(), 0u);
+  EXPECT_EQ(automatic.describe(), "wheel+hector");
+  EXPECT_EQ(tracked.describe(), "wheel+hector");
+  EXPECT_EQ(icp.describe(), "wheel+laser");
   EXPECT_EQ(both.describe(), "laser+wheel");
   EXPECT_EQ(laser.describe(), "laser");
   EXPECT_EQ(wheel.describe(), "wheel");

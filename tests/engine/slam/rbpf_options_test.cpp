@@ -10,10 +10,12 @@ TEST(RbpfOptions, DefaultsAreGmappingsAndValid) {
   EXPECT_TRUE(validate(o).ok());
   EXPECT_EQ(o.particles, 30);
   EXPECT_DOUBLE_EQ(o.delta, 0.05);
-  EXPECT_DOUBLE_EQ(o.srr, 0.1);
-  EXPECT_DOUBLE_EQ(o.srt, 0.2);
-  EXPECT_DOUBLE_EQ(o.str, 0.1);
-  EXPECT_DOUBLE_EQ(o.stt, 0.2);
+  // The motion noise is half of gmapping's (0.1, 0.2, 0.1, 0.2): see rbpf_options.h.
+  EXPECT_DOUBLE_EQ(o.srr, 0.05);
+  EXPECT_DOUBLE_EQ(o.srt, 0.1);
+  EXPECT_DOUBLE_EQ(o.str, 0.05);
+  EXPECT_DOUBLE_EQ(o.stt, 0.1);
+  EXPECT_DOUBLE_EQ(o.unobservable_ratio, 0.003);
   EXPECT_DOUBLE_EQ(o.resampleThreshold, 0.5);
   EXPECT_DOUBLE_EQ(o.temporalUpdate, -1.0);
 }
@@ -72,7 +74,7 @@ xmin: -50.0
   EXPECT_DOUBLE_EQ(r2->maxUrange, 16.0);
   EXPECT_DOUBLE_EQ(r2->srr, 0.01);
   EXPECT_DOUBLE_EQ(r2->angularUpdate, 0.436);
-  EXPECT_DOUBLE_EQ(r2->srt, 0.2);  // not given: default
+  EXPECT_DOUBLE_EQ(r2->srt, RbpfOptions{}.srt);  // not given: default
 }
 
 TEST(RbpfOptions, RejectsUnknownKeysAndBadValuesNamingTheKey) {
