@@ -1,5 +1,6 @@
 // lidarmap-cli costmap: layered costmaps (static, obstacle, inflation, master) from a map and,
 // optionally, the scans of a recording.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -29,7 +30,11 @@ int runCostmap(const std::vector<std::string>& argv) {
         "footprint_padding, inflation_radius, cost_scaling_factor, obstacle_range, raytrace_range, ...;\n"
         "--section picks global_costmap/local_costmap when the file has both); --lab-robot uses the lab\n"
         "robot (0.62 m x 0.38 m footprint, inflation_radius 0.2). Scan poses: the recording's ground\n"
-        "truth when it has it (simulated recordings), else the Hector mapper's estimate.\n");
+        "truth when it has it (simulated recordings), else the Hector mapper's estimate.\n"
+        "Unknown map cells stay unknown (255) in the master: without --options the costmap tracks\n"
+        "unknown space (track_unknown_space: true, as Nav2's global costmap); with --options the\n"
+        "file decides, as in costmap_2d (track_unknown_space false: the obstacle layer's free cells\n"
+        "overwrite the static layer's unknown ones, and a warning says so).\n");
     if (!a.help()) throw UsageError(!a.has("map") ? "--map is required" : "--out is required");
     return 0;
   }
@@ -42,8 +47,20 @@ int runCostmap(const std::vector<std::string>& argv) {
     }
     for (const auto& w : p->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     params = p->params;
-  } else if (a.has("lab-robot")) {
-    params = costmap::labRobotCostmapParams();
+  } else {
+    if (a.has("lab-robot")) params = costmap::labRobotCostmapParams();
+    // A whole-map costmap of a map keeps its unknown space, as the static layer's default
+    // (track_unknown_space true) means and Nav2's global costmap is configured.
+    params.costmap.track_unknown_space = params.static_layer.track_unknown_space;
+  }
+  if (params.static_layer.track_unknown_space &&
+      !params.obstacle_layer.track_unknown_space.value_or(params.costmap.track_unknown_space) &&
+      std::find(params.plugins.begin(), params.plugins.end(), costmap::LayerKind::kObstacle) !=
+          params.plugins.end()) {
+    std::fprintf(stderr,
+                 "warning: track_unknown_space is false for the obstacle layer: as in costmap_2d, "
+                 "its free cells overwrite the map's unknown cells in the master (set "
+                 "track_unknown_space: true to keep them)\n");
   }
   params.costmap.rolling_window = false;  // a whole-map costmap
   if (auto v = costmap::validate(params); !v) throw UsageError(v.error());

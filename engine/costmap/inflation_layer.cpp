@@ -71,20 +71,14 @@ void InflationLayer::reset() {
 void InflationLayer::computeCaches() {
   resolution_ = parent_ ? parent_->costmap().resolution() : costs_.resolution();
   if (!(resolution_ > 0.0)) return;
-  // The largest integer d2 = dx^2 + dy^2 whose distance sqrt(d2) * resolution is within the
-  // radius; a relative 1e-9 lets 0.3 m at 0.1 m/cell be 3 cells although 3 * 0.1 > 0.3 in doubles.
-  const double radius = options_.inflation_radius * (1.0 + 1e-9);
-  const double r_cells = std::min(radius / resolution_, double{kMaxCellRadius});
-  int64_t k = static_cast<int64_t>(std::floor(r_cells * r_cells));
-  while (std::sqrt(static_cast<double>(k + 1)) * resolution_ <= radius) ++k;
-  while (k > 0 && std::sqrt(static_cast<double>(k)) * resolution_ > radius) --k;
-  max_d2_ = k;
-  // The search bound: the smallest whole number of cells whose square reaches max_d2.
-  cell_radius_ = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(k))));
-  while (static_cast<int64_t>(cell_radius_) * cell_radius_ < k) ++cell_radius_;
-  while (cell_radius_ > 0 && static_cast<int64_t>(cell_radius_ - 1) * (cell_radius_ - 1) >= k) {
-    --cell_radius_;
-  }
+  // costmap_2d's cell_inflation_radius_ = cellDistance(inflation_radius): ceil(radius /
+  // resolution) in doubles, as Costmap2D::cellDistance computes it; a cell is inflated when its
+  // distance in cells to the nearest lethal cell is at most that (InflationLayer::enqueue:
+  // `distance > cell_inflation_radius_` returns). So 0.55 m at 0.1 m/cell reaches 6 cells
+  // (0.60 m), 0.57 m at 0.05 m/cell 12 cells.
+  const double cells = std::max(0.0, std::ceil(options_.inflation_radius / resolution_));
+  cell_radius_ = static_cast<int>(std::min(cells, double{kMaxCellRadius}));
+  max_d2_ = static_cast<int64_t>(cell_radius_) * cell_radius_;
   cost_by_d2_.resize(static_cast<std::size_t>(max_d2_ + 1));
   for (int64_t d2 = 0; d2 <= max_d2_; ++d2) {
     // costmap_2d: distance in cells times the resolution.
@@ -109,7 +103,9 @@ void InflationLayer::updateBounds(double, double, double, double* min_x, double*
     need_reinflation_ = false;
     return;
   }
-  const double r = options_.inflation_radius;
+  // The cells the inflation reaches (ceil(radius / resolution) cells, >= inflation_radius), so
+  // that the costs around a removed obstacle are all cleared.
+  const double r = std::max(options_.inflation_radius, cell_radius_ * resolution_);
   const double px0 = last_min_x_, py0 = last_min_y_, px1 = last_max_x_, py1 = last_max_y_;
   last_min_x_ = *min_x;
   last_min_y_ = *min_y;

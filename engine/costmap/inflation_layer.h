@@ -15,7 +15,7 @@ namespace lidarmap::costmap {
 // inflate_around_unknown). Defaults here only.
 struct InflationOptions {
   bool enabled = true;
-  double inflation_radius = 0.55;  // m; cells farther from every lethal cell stay as they are
+  double inflation_radius = 0.55;  // m; reaches ceil(inflation_radius / resolution) cells
   double cost_scaling_factor =
       10.0;  // 1/m, the decay rate of the cost outside the inscribed radius
   // Unknown cells take any inflated cost > 0 (false: only 253 and 254; else they stay unknown).
@@ -33,20 +33,21 @@ Status validate(const InflationOptions& options);
 // truncated as a cast truncates. The inflation radius cut-off is not applied here.
 uint8_t inflationCost(double distance, double inscribed_radius, double cost_scaling_factor);
 
-// Inflates the lethal cells of the master grid: every cell within inflation_radius of a lethal
-// cell gets max(its cost, inflationCost(d)), with d the exact Euclidean distance (cell centres)
-// to the nearest lethal cell (BoundedDistance), not the approximate distance of costmap_2d's
-// wavefront. An unknown master cell takes the inflated cost only as inflate_unknown says.
+// Inflates the lethal cells of the master grid as costmap_2d's InflationLayer: every cell whose
+// distance to the nearest lethal cell is at most cell_inflation_radius = ceil(inflation_radius /
+// resolution) cells (Costmap2D::cellDistance) gets max(its cost, inflationCost(d)). So the
+// inflation reaches up to one cell beyond inflation_radius when the radius is not a whole number
+// of cells (0.55 m at 0.1 m/cell: 6 cells = 0.60 m), as costmap_2d's does. d is the exact
+// Euclidean distance (cell centres) to the nearest lethal cell (BoundedDistance); costmap_2d's
+// wavefront takes the distance to the lethal cell its wave came from, which is not always the
+// nearest one (README, "costmap_2d exactness"). An unknown master cell takes the
+// inflated cost only as inflate_unknown says.
 //
-// The inscribed radius is the parent's footprint's. updateBounds grows the box by the inflation
-// radius, joined with the previous cycle's box (so that the inflation around a removed obstacle
-// is cleared); updateCosts reads lethal cells up to the radius beyond the window and writes only
-// inside it. The first update after a change of options or footprint reinflates the whole map.
-//
-// One difference from costmap_2d: there the cut-off is ceil(inflation_radius / resolution)
-// cells, which reaches up to one cell beyond inflation_radius when the radius is not a whole
-// number of cells (0.57 m at 0.05 m/cell inflates out to 12 cells = 0.60 m); here a cell is
-// inflated only when its distance is <= inflation_radius.
+// The inscribed radius is the parent's footprint's. updateBounds grows the box by the cells the
+// inflation reaches, joined with the previous cycle's box (so that the inflation around a removed
+// obstacle is cleared); updateCosts reads lethal cells up to that radius beyond the window and
+// writes only inside it. The first update after a change of options or footprint reinflates the
+// whole map.
 class InflationLayer : public Layer {
  public:
   explicit InflationLayer(InflationOptions options = {}, std::string name = "inflation");
@@ -77,8 +78,8 @@ class InflationLayer : public Layer {
   InflationOptions options_;
   double inscribed_radius_ = 0.0;  // m
   double resolution_ = 0.0;        // m/cell the caches were built for
-  int cell_radius_ = 0;            // cells searched around the window: ceil(sqrt(max_d2_))
-  int64_t max_d2_ = -1;            // the largest d2 (cells^2) within inflation_radius
+  int cell_radius_ = 0;            // costmap_2d's cell_inflation_radius_: ceil(radius / resolution)
+  int64_t max_d2_ = -1;            // cell_radius_^2: the largest d2 (cells^2) inflated
   std::vector<uint8_t> cost_by_d2_;
   bool need_reinflation_ = true;
   double last_min_x_ = 0.0, last_min_y_ = 0.0, last_max_x_ = 0.0, last_max_y_ = 0.0;

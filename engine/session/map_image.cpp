@@ -13,6 +13,27 @@ MapImage MapImage::fromGrid(const slam::OccupancyGrid& grid, uint64_t revision) 
   m.origin_y = grid.originY();
   m.revision = revision;
   m.cells = grid.toPercent();
+  m.summarize();
+  return m;
+}
+
+MapImage MapImage::fromOccupancyMap(const io::OccupancyMap& map, uint64_t revision) {
+  MapImage m;
+  m.width = map.width;
+  m.height = map.height;
+  m.resolution = map.resolution;
+  m.origin_x = map.origin_x;
+  m.origin_y = map.origin_y;
+  m.revision = revision;
+  m.cells = map.data;
+  m.summarize();
+  return m;
+}
+
+void MapImage::summarize() {
+  MapImage& m = *this;
+  m.known_cells = 0;
+  m.occupied_cells = 0;
   m.known = CellBox{m.width, m.height, -1, -1};
   for (int y = 0; y < m.height; ++y) {
     const int8_t* row = m.cells.data() + static_cast<std::size_t>(y) * m.width;
@@ -32,7 +53,6 @@ MapImage MapImage::fromGrid(const slam::OccupancyGrid& grid, uint64_t revision) 
     m.known.max_y = y;
   }
   if (m.known_cells == 0) m.known = CellBox{};
-  return m;
 }
 
 io::OccupancyMap toOccupancyMap(const MapImage& image) {

@@ -46,6 +46,11 @@ struct MapImage {
 
   // Copies the grid's occupancy (one pass over it; the grid is not kept).
   static MapImage fromGrid(const slam::OccupancyGrid& grid, uint64_t revision);
+  // The cells of a map file's grid (yaw ignored).
+  static MapImage fromOccupancyMap(const io::OccupancyMap& map, uint64_t revision);
+
+ private:
+  void summarize();  // known_cells, occupied_cells and known from the cells
 };
 
 // The whole of `image` as a map file's grid (the same cells, -1 unknown, 0..100).

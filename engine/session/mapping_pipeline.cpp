@@ -18,6 +18,7 @@ MappingPipeline::MappingPipeline(PipelineOptions options) : options_(std::move(o
   makeMapper();
   inflation_ = options_.costmap_params.inflation_layer;
   static_map_ = options_.static_map;
+  edits_pending_ = options_.edits && !options_.edits->empty();
   if (options_.mapping && options_.detect_objects &&
       detect::ObjectDetector::validate(options_.detector).ok() &&
       detect::ObjectTracker::validate(options_.tracker).ok()) {
@@ -101,7 +102,7 @@ void MappingPipeline::publishInto(Snapshot& next, Clock::time_point now, bool fo
   if (!mapper_) return;
   next.mapper = options_.mappers.mapper;
   next.has_pose = last_pose_.has_value();
-  if (last_pose_) next.pose = *last_pose_;
+  if (last_pose_) next.pose = frame_.compose(*last_pose_);
   std::vector<Pose2D> hypotheses;
   const int best = mapper_->hypotheses(&hypotheses);
   if (best >= 0) {
@@ -121,7 +122,7 @@ void MappingPipeline::publishInto(Snapshot& next, Clock::time_point now, bool fo
           detect::minDetectableSizeAtRange(kMinDetectableRanges[k], angle_increment_);
     }
   }
-  refreshMapping(next, now, force);
+  refreshMapping(next, now, force || edits_pending_);
   refreshCostmap(next, now, force);
 }
 
@@ -131,7 +132,7 @@ bool MappingPipeline::due(Clock::time_point now) const {
       mapper_->mapRevision() != imaged_revision_ && now - last_map_image_ >= map_interval_;
   const bool path_due =
       mapper_->scans() != published_poses_ && now - last_trajectory_ >= options_.publish_interval;
-  return map_due || path_due || costmapDue(now);
+  return map_due || path_due || edits_pending_ || costmapDue(now);
 }
 
 void MappingPipeline::refreshMapping(Snapshot& next, Clock::time_point now, bool force) {
@@ -156,12 +157,18 @@ void MappingPipeline::refreshMapping(Snapshot& next, Clock::time_point now, bool
     map_rebuilt = true;
     if (!static_map_) static_map_pending_ = true;  // the static layer follows the same throttle
   }
+  const bool edits_changed = edits_pending_;
+  if ((map_rebuilt || edits_pending_) && map_image_) applyEdits(next);
   const std::size_t scans = mapper_->scans();
-  if (scans != published_poses_ && (force || map_rebuilt || published_poses_ == 0 ||
-                                    now - last_trajectory_ >= options_.publish_interval)) {
+  if ((scans != published_poses_ || edits_changed) &&
+      (force || map_rebuilt || published_poses_ == 0 ||
+       now - last_trajectory_ >= options_.publish_interval)) {
     // The mapper's trajectory as it is now, not the poses it returned scan by scan: the particle
     // filter's best history, corrected by later updates, or a pose graph's after a loop closure.
-    next.trajectory = std::make_shared<const std::vector<Pose2D>>(mapper_->trajectory());
+    std::vector<Pose2D> path = mapper_->trajectory();
+    if (edited_)
+      for (Pose2D& p : path) p = frame_.compose(p);
+    next.trajectory = std::make_shared<const std::vector<Pose2D>>(std::move(path));
     next.mapper_counters = std::make_shared<const slam::MapperCounters>(mapper_->counters());
     published_poses_ = scans;
     last_trajectory_ = now;
@@ -170,9 +177,57 @@ void MappingPipeline::refreshMapping(Snapshot& next, Clock::time_point now, bool
   }
 }
 
+void MappingPipeline::applyEdits(Snapshot& next) {
+  edits_pending_ = false;
+  const Pose2D old_frame = frame_;
+  if (!options_.edits || options_.edits->empty()) {
+    edited_.reset();
+    edited_image_.reset();
+    frame_ = Pose2D{};
+    next.map = map_image_;
+    next.raw_map = nullptr;
+    next.edits = nullptr;
+  } else {
+    auto e = edit::applyEdits(toOccupancyMap(*map_image_), *options_.edits);
+    if (!e) return;  // the live map is never empty or rotated
+    edited_ = std::make_shared<const edit::EditedMap>(std::move(e).value());
+    frame_ = edited_->frame;
+    edited_image_ = std::make_shared<const MapImage>(
+        MapImage::fromOccupancyMap(edited_->map, map_image_->revision));
+    next.map = edited_image_;
+    next.raw_map = map_image_;
+    next.edits = edited_;
+  }
+  if (!static_map_) static_map_pending_ = true;
+  costmap_force_ = true;
+  const bool frame_changed =
+      old_frame.x != frame_.x || old_frame.y != frame_.y || old_frame.theta != frame_.theta;
+  if (frame_changed && costmap_) {
+    // The obstacle layer's cells and the tracks are in the old frame: start them again.
+    makeCostmap();
+    if (!static_map_) static_map_pending_ = true;
+    costmap_dirty_ = true;
+    costmap_force_ = true;
+    next.costmap = nullptr;
+    if (tracker_) tracker_->reset();
+  }
+}
+
+void MappingPipeline::setEdits(std::shared_ptr<const edit::MapEdits> edits) {
+  options_.edits = std::move(edits);
+  edits_pending_ = true;
+  costmap_dirty_ = true;
+}
+
 void MappingPipeline::reset(Snapshot& next) {
   if (!options_.mapping) return;
   makeMapper();
+  edited_.reset();
+  edited_image_.reset();
+  frame_ = Pose2D{};
+  edits_pending_ = options_.edits && !options_.edits->empty();
+  next.raw_map = nullptr;
+  next.edits = nullptr;
   if (cloud_builder_) cloud_builder_->clear();
   imaged_revision_ = 0;
   published_poses_ = 0;
@@ -282,9 +337,10 @@ Status MappingPipeline::setInflation(double inflation_radius, double cost_scalin
   return Status::success();
 }
 
-void MappingPipeline::perceive(const LaserScan& scan, const Pose2D& pose) {
+void MappingPipeline::perceive(const LaserScan& scan, const Pose2D& raw_pose) {
   // The laser's pose stands for the robot's: the mapper tracks the laser, and the lab robot's
-  // scanner sits on its centre line.
+  // scanner sits on its centre line. In the edited map's frame when there are edits.
+  const Pose2D pose = frame_.compose(raw_pose);
   perceived_ = true;
   angle_increment_ = scan.angle_increment;
   if (obstacle_layer_) {
@@ -324,9 +380,11 @@ void MappingPipeline::refreshCostmap(Snapshot& next, Clock::time_point now, bool
   if (!costmap_ || !last_pose_) return;
   if (static_map_pending_ && static_layer_ && map_image_) {
     // The live map as the viewers see it, with a map file's trinary thresholds, so that the
-    // costmap of the live map equals the costmap of the map saved from it.
-    if (static_layer_->setMap(costmap::trinaryMap(toOccupancyMap(*map_image_))).ok())
-      ++static_revision_;
+    // costmap of the live map equals the costmap of the map saved from it; edited, with the
+    // keepout zones occupied.
+    const io::OccupancyMap live =
+        edited_ ? edit::withKeepoutOccupied(*edited_) : toOccupancyMap(*map_image_);
+    if (static_layer_->setMap(costmap::trinaryMap(live)).ok()) ++static_revision_;
     costmap_dirty_ = true;
   }
   static_map_pending_ = false;
@@ -336,7 +394,7 @@ void MappingPipeline::refreshCostmap(Snapshot& next, Clock::time_point now, bool
   if (!force && !costmap_force_ && costmap_revision_ > 0 &&
       now - last_costmap_ < options_.costmap_interval)
     return;
-  const Pose2D& pose = *last_pose_;
+  const Pose2D pose = frame_.compose(*last_pose_);
   const Clock::time_point t0 = Clock::now();
   costmap_->updateMap(pose.x, pose.y, pose.theta);
   const double took_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -373,6 +431,11 @@ Result<io::OccupancyMap> MappingPipeline::currentMap() const {
   if (!mapper_) return Result<io::OccupancyMap>::failure("mapping is off in this session");
   if (mapper_->mapRevision() == 0)
     return Result<io::OccupancyMap>::failure("nothing has been mapped yet");
+  if (options_.edits && !options_.edits->empty()) {
+    auto e = edit::applyEdits(toOccupancyMap(MapImage::fromGrid(mapper_->map(), 0)), *options_.edits);
+    if (!e) return Result<io::OccupancyMap>::failure(e.error());
+    return e->map;
+  }
   return cropToKnown(MapImage::fromGrid(mapper_->map(), 0), kSavedMapMargin);
 }
 

@@ -12,6 +12,8 @@
 #include "costmap/layered_costmap.h"
 #include "detect/object_detector.h"
 #include "detect/object_tracker.h"
+#include "edit/apply_edits.h"
+#include "edit/map_edits.h"
 #include "geometry/pose2d.h"
 #include "io/map_file.h"
 #include "scan/laser_scan.h"
@@ -56,6 +58,11 @@ struct PipelineOptions {
   // null: the static layer follows the live map.
   std::shared_ptr<const io::OccupancyMap> static_map;
   std::chrono::milliseconds costmap_interval{200};
+  // Map edits (edit/map_edits.h) applied to the live map whenever its image is rebuilt: the
+  // snapshot shows the edited map (and keeps the raw one), the static layer takes the edited map
+  // with the keepout zones occupied, and everything in the map frame (poses, footprint, objects,
+  // the obstacle layer) moves into the edited frame. Null or empty: none.
+  std::shared_ptr<const edit::MapEdits> edits;
   // Object detection and tracking on every scan (detect/); tracks go to the map frame with the
   // mapper's pose, so it needs `mapping`.
   bool detect_objects = true;
@@ -138,6 +145,13 @@ class MappingPipeline {
   // after reset().
   Status setStaticMap(std::shared_ptr<const io::OccupancyMap> map);
   const std::shared_ptr<const io::OccupancyMap>& staticMap() const { return static_map_; }
+  // New map edits (null: none), applied at the next publishInto (which is then due at once) and
+  // again to every map after a reset or restart. When the frame they make changes, the costmap
+  // starts again in the new frame.
+  void setEdits(std::shared_ptr<const edit::MapEdits> edits);
+  const std::shared_ptr<const edit::MapEdits>& edits() const { return options_.edits; }
+  // The latest edited map (null without edits or before a map).
+  const std::shared_ptr<const edit::EditedMap>& editedMap() const { return edited_; }
 
   // The mapper (null when it does not map).
   const slam::Mapper* mapper() const { return mapper_.get(); }
@@ -148,7 +162,8 @@ class MappingPipeline {
   std::vector<StampedPose> trajectory() const;
   // The pose the mapper gave the latest scan (nullopt before one).
   const std::optional<Pose2D>& lastPose() const { return last_pose_; }
-  // The map so far for saving: the known cells of the mapper's finest grid plus a margin of
+  // The map so far for saving: with edits, the edited map as it is (so that masks made from its
+  // zones line up with it); else the known cells of the mapper's finest grid plus a margin of
   // kSavedMapMargin cells. Fails when it does not map or nothing has been mapped yet. Copies the
   // grid: call it on request, not per scan.
   Result<io::OccupancyMap> currentMap() const;
@@ -187,6 +202,12 @@ class MappingPipeline {
   Clock::duration map_interval_{};  // publish_interval, stretched by slow image builds
   // The latest map image (the static layer follows it).
   std::shared_ptr<const MapImage> map_image_;
+  // Edits.
+  void applyEdits(Snapshot& next);  // edited_ from map_image_ and options_.edits
+  std::shared_ptr<const edit::EditedMap> edited_;
+  std::shared_ptr<const MapImage> edited_image_;
+  Pose2D frame_;               // raw map frame -> edited frame (edited_->frame, or identity)
+  bool edits_pending_ = false;  // setEdits: apply at the next publishInto
 
   // Costmap and detection.
   costmap::InflationOptions inflation_;                 // in force (setInflation changes it)

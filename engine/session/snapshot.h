@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "costmap/point2d.h"
+#include "edit/apply_edits.h"
 #include "geometry/point_cloud.h"
 #include "geometry/pose2d.h"
 #include "scan/laser_scan.h"
@@ -92,6 +93,12 @@ struct Snapshot {
   // pose is the origin.
   bool mapping = false;
   std::shared_ptr<const MapImage> map;  // nullptr until the first map update
+  // With map edits (PipelineOptions::edits, not empty): `map` is the edited map, `raw_map` the
+  // mapper's map as it is, and `edits` the edited map with the edited-cells layer, the zones and
+  // the frame transform (raw -> edited) that `pose`, `trajectory`, `footprint`, `objects` and
+  // `costmap` are already in. Null without edits.
+  std::shared_ptr<const MapImage> raw_map;
+  std::shared_ptr<const edit::EditedMap> edits;
   bool has_pose = false;                // a scan has been mapped
   Pose2D pose;                          // the laser's pose at the latest scan
   // The laser's pose at every scan mapped so far, oldest first (never null).
