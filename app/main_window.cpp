@@ -32,6 +32,8 @@
 #include <QScrollArea>
 #include <QStatusBar>
 #include <QToolBar>
+
+#include "edit_overlay.h"
 #include <QUndoStack>
 #include <algorithm>
 #include <cmath>
@@ -162,6 +164,7 @@ MainWindow::MainWindow(MainWindowOptions options, QWidget* parent)
   createCostmapDock();
   createSensorQualityDock();
   createMeasureDock();
+  createEditToolbar();
   createSensorDock();
   createControlsDock();
   createPointCloudDock();
@@ -1350,6 +1353,7 @@ void MainWindow::onSnapshot(std::shared_ptr<const session::Snapshot> snapshot) {
     shown_map_ = s.map;
     map_view_->setMap(s.map);
   }
+  map_view_->editOverlay()->setEdited(s.edits);
   if (s.trajectory != shown_trajectory_) {
     shown_trajectory_ = s.trajectory;
     map_view_->setTrajectory(s.trajectory);

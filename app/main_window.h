@@ -11,6 +11,7 @@
 #include "io/map_file.h"
 #include "mapping_worker.h"
 #include "message_hints.h"
+#include "edit/map_edits.h"
 #include "session/mapping_session.h"
 #include "session/snapshot.h"
 #include "session/source_spec.h"
@@ -177,6 +178,19 @@ class MainWindow : public QMainWindow {
   // Loads a map_server map as the costmap's static layer; answers with staticMapImported.
   void importStaticMap(const QString& yaml_path);
 
+  // Map editing (main_window_edit.cpp). The edit list in force (over the raw map, kept through
+  // Reset Map and Restart mapping); every change is a command on the Edit menu's undo stack.
+  const edit::MapEdits& mapEdits() const { return edits_; }
+  // Replaces the edit list (undoable).
+  void setMapEdits(const edit::MapEdits& edits);
+  // Sends `edits` to the session (what the undo commands do).
+  void applyMapEdits(const edit::MapEdits& edits);
+  bool saveEditsTo(const QString& path);
+  bool openEditsFrom(const QString& path);
+  // The navigation set (edit/nav_masks.h) of the edited map beside `yaml_path`, and the edits as
+  // NAME.yaml.edits.yaml; answers with exportFinished ("navigation set").
+  void exportNavigationSetTo(const QString& yaml_path);
+
  signals:
   // The worker's answer to saveMapTo.
   void mapSaved(const QString& yaml_path, bool ok, const QString& message);
@@ -224,6 +238,8 @@ class MainWindow : public QMainWindow {
   void createMeasureDock();  // the Measurements dock, the Measure toolbar and the Edit menu
   void createPointCloudDock();  // the 3D View dock and File > Export > Point Cloud (PCD)
   void createExportMenu(QMenu* file);  // File > Export, File > Import (main_window_export.cpp)
+  void createEditToolbar();            // the Edit Map toolbar (main_window_edit.cpp)
+  void createEditFileActions(QMenu* file, QMenu* exp);
   void exportMapDialog(io::MapMode mode);
   void exportCostmapDialog();
   void exportViewDialog();
@@ -334,6 +350,7 @@ class MainWindow : public QMainWindow {
   QAction* about_qt_action_ = nullptr;
 
   std::shared_ptr<const session::Snapshot> snapshot_;
+  edit::MapEdits edits_;
   std::shared_ptr<const LaserScan> shown_scan_;  // the scan the view shows (compared by identity)
   std::shared_ptr<const LaserScan> shown_mapped_scan_;  // ... and the mapper's (filtered) one
   std::shared_ptr<const session::MapImage> shown_map_;

@@ -66,6 +66,7 @@ void MainWindow::createExportMenu(QMenu* file) {
   import->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_I));
   import->setToolTip(tr("Load a map_server map (YAML) and use it as the costmap's static layer"));
   connect(import, &QAction::triggered, this, &MainWindow::importStaticMapDialog);
+  createEditFileActions(file, exp);
 }
 
 QString MainWindow::exportDirectory() const {

@@ -485,6 +485,14 @@ void MappingWorker::publish(bool force) {
   emit snapshotReady(std::move(snap));
 }
 
+void MappingWorker::setEdits(std::shared_ptr<const edit::MapEdits> edits) {
+  session_options_.edits = edits;
+  if (session_) {
+    session_->setEdits(std::move(edits));
+    publish(true);
+  }
+}
+
 void MappingWorker::importStaticMap(const QString& yaml_path) {
   const auto loaded = io::loadMap(yaml_path.toStdString());
   if (!loaded) {

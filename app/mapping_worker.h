@@ -112,6 +112,8 @@ class MappingWorker : public QObject {
   // costmap of the map alone is published, so it can be inspected without a sensor. Answers
   // with staticMapImported.
   void importStaticMap(const QString& yaml_path);
+  // New map edits for the session (and every session after it); null: none.
+  void setEdits(std::shared_ptr<const lidarmap::edit::MapEdits> edits);
   // Sends new device settings to the LMS100 source (live or emulated) without waiting: the
   // client applies them on its streaming thread and the answer comes as sensorApplied. Refused
   // (with sensorApplied false) without such a source, while another change is being applied,

@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 
+#include "edit_overlay.h"
 #include "measure_overlay.h"
 #include "scale_bar.h"
 
@@ -191,6 +192,11 @@ MapView::MapView(QWidget* parent) : QWidget(parent), view_(kMinScale, kMaxScale)
   setCursor(Qt::CrossCursor);
   placeholder_ = tr("No map yet \u2014 connect a source or open a recording");
   measure_ = new MeasureOverlay(this);
+  edit_ = new EditOverlay(this);
+  // One tool at a time: a measuring tool ends the edit tool.
+  connect(measure_, &MeasureOverlay::toolChanged, this, [this](MeasureTool t) {
+    if (t != MeasureTool::kNone) edit_->setTool(EditTool::kNone);
+  });
   conversion_clock_.start();
   conversion_timer_ = new QTimer(this);
   conversion_timer_->setSingleShot(true);
@@ -507,7 +513,7 @@ void MapView::mousePressEvent(QMouseEvent* event) {
     press_pos_ = event->localPos();
     press_moved_ = false;
   }
-  if (event->button() == Qt::RightButton && measure_->finish()) {
+  if (event->button() == Qt::RightButton && (edit_->finish() || measure_->finish())) {
     event->accept();
     return;
   }
@@ -524,6 +530,7 @@ void MapView::mouseMoveEvent(QMouseEvent* event) {
   hovering_ = true;
   hover_pos_ = event->localPos();
   measure_->hover(hover_pos_, true);
+  edit_->hover(hover_pos_, true);
   const QPointF from_press = event->localPos() - press_pos_;
   if (std::abs(from_press.x()) + std::abs(from_press.y()) > 4.0) press_moved_ = true;
   if (view_.dragTo(event->localPos())) emit viewChanged();
@@ -535,7 +542,8 @@ void MapView::mouseReleaseEvent(QMouseEvent* event) {
   if (view_.dragging() && ViewTransform::isPanButton(event->button())) {
     view_.endDrag();
     setCursor(Qt::CrossCursor);
-    if (event->button() == Qt::LeftButton && !press_moved_) measure_->click(event->localPos());
+    if (event->button() == Qt::LeftButton && !press_moved_ && !edit_->click(event->localPos()))
+      measure_->click(event->localPos());
     event->accept();
     return;
   }
@@ -543,6 +551,12 @@ void MapView::mouseReleaseEvent(QMouseEvent* event) {
 }
 
 void MapView::mouseDoubleClickEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton && edit_->active()) {
+    edit_->click(event->localPos());
+    edit_->finish();
+    event->accept();
+    return;
+  }
   if (event->button() == Qt::LeftButton && measure_->active()) {
     // The second press of a double click: a point like any click (the same spot adds none),
     // and a polyline ends with it.
@@ -560,11 +574,12 @@ void MapView::mouseDoubleClickEvent(QMouseEvent* event) {
 }
 
 void MapView::keyPressEvent(QKeyEvent* event) {
-  if (event->key() == Qt::Key_Escape && measure_->cancel()) {
+  if (event->key() == Qt::Key_Escape && (edit_->cancel() || measure_->cancel())) {
     event->accept();
     return;
   }
-  if ((event->key() == Qt::Key_Return || event->key() == Qt::Key_Enter) && measure_->finish()) {
+  if ((event->key() == Qt::Key_Return || event->key() == Qt::Key_Enter) &&
+      (edit_->finish() || measure_->finish())) {
     event->accept();
     return;
   }
@@ -574,6 +589,7 @@ void MapView::keyPressEvent(QKeyEvent* event) {
 void MapView::leaveEvent(QEvent* event) {
   hovering_ = false;
   measure_->hover(hover_pos_, false);
+  edit_->hover(hover_pos_, false);
   update();
   QWidget::leaveEvent(event);
 }
@@ -620,6 +636,7 @@ void MapView::paintEvent(QPaintEvent*) {
   if (show_footprint_) paintFootprint(p);
   if (has_pose_) paintRobot(p);
   paintParticles(p);  // over the robot, which they surround
+  edit_->paint(p);
   measure_->paint(p);
   paintOverlay(p);
 }

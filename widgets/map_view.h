@@ -23,6 +23,7 @@ class QTimer;
 
 namespace lidarmap::widgets {
 
+class EditOverlay;
 class MeasureOverlay;
 
 // Draws an occupancy map the way map_server's images and RViz show one: free cells light,
@@ -124,6 +125,9 @@ class MapView : public QWidget {
   // The measuring tool (never null, owned by the view): in its tool modes a click (a press and
   // release without dragging) adds a point instead of only panning; see measure_overlay.h.
   MeasureOverlay* measureOverlay() const { return measure_; }
+  // The map editing tools (never null, owned by the view); see edit_overlay.h. Its tools take
+  // clicks before the measuring tool (only one of them is active at a time).
+  EditOverlay* editOverlay() const { return edit_; }
 
   QSize sizeHint() const override { return {900, 700}; }
   QSize minimumSizeHint() const override { return {240, 200}; }
@@ -232,6 +236,7 @@ class MapView : public QWidget {
   QPointF hover_pos_;
 
   MeasureOverlay* measure_ = nullptr;  // child QObject
+  EditOverlay* edit_ = nullptr;        // child QObject
   QPointF press_pos_;                  // where the left button went down
   bool press_moved_ = false;           // it moved more than a click's slack since
 };

@@ -185,6 +185,14 @@ Status MappingSession::setStaticMap(std::shared_ptr<const io::OccupancyMap> map)
   return pipeline_.setStaticMap(std::move(map));
 }
 
+void MappingSession::setEdits(std::shared_ptr<const edit::MapEdits> edits) {
+  pipeline_.setEdits(std::move(edits));
+  options_.edits = pipeline_.edits();
+  auto next = std::make_shared<Snapshot>(*snapshot());
+  pipeline_.publishInto(*next, Clock::now(), true);
+  publish(std::move(next));
+}
+
 ReplayStatus MappingSession::replayStatus() const {
   ReplayStatus r;
   if (!player_) return r;

@@ -113,6 +113,9 @@ class MappingSession {
   // Stays in force after resetMap().
   Status setStaticMap(std::shared_ptr<const io::OccupancyMap> map);
   const std::shared_ptr<const io::OccupancyMap>& staticMap() const { return pipeline_.staticMap(); }
+  // New map edits (null: none; MappingPipeline::setEdits), published at once with the edited
+  // map, path and costmap. Stay in force after resetMap() and restartMapping().
+  void setEdits(std::shared_ptr<const edit::MapEdits> edits);
   // The costmap (nullptr when off).
   const costmap::LayeredCostmap* costmap() const { return pipeline_.costmap(); }
   // The point cloud so far (nullptr when off).
