@@ -12,6 +12,7 @@
 
 #include "io/map_file.h"
 #include "session/costmap_export.h"
+#include "session/edited_snapshot.h"
 #include "session/recording_player.h"
 #include "session/recording_source.h"
 #include "session/sensor_control.h"
@@ -141,7 +142,8 @@ void MappingWorker::startSession(std::unique_ptr<session::ScanSource> source) {
     emit sourceFailed(QString::fromStdString(s.error()));
     return;
   }
-  retained_map_.reset();  // the new source makes a new map
+  retained_map_.reset();
+  retained_snapshot_.reset();  // the new source makes a new map
   emit sourceStarted(QString::fromStdString(session_->snapshot()->source));
   reportRecordingIssues();
   serveSensor(true);
@@ -195,7 +197,8 @@ void MappingWorker::closeSession() {
   if (!session_) return;
   session_->stop();
   publish(true);  // the final counts and map, with the source's "disconnected" state
-  retained_map_ = session_->snapshot()->map;
+  retained_snapshot_ = session_->snapshot();
+  retained_map_ = retained_snapshot_->map;
   session_.reset();
 }
 
@@ -397,6 +400,7 @@ void MappingWorker::saveMap(const QString& yaml_path) {
 
 void MappingWorker::resetMap() {
   retained_map_.reset();
+  retained_snapshot_.reset();
   if (session_) {
     session_->resetMap();
     publish(true);
@@ -450,6 +454,7 @@ void MappingWorker::restartMapping(const session::MapperSettings& settings) {
   if (!acceptOptions("Mapper options", session::validate(settings))) return;
   session_options_.mappers = session::normalized(settings);
   retained_map_.reset();
+  retained_snapshot_.reset();
   if (session_) {
     session_->restartMapping(session_options_.mappers);
     publish(true);
@@ -467,7 +472,8 @@ void MappingWorker::pump() {
     publish(true);
     timer_->stop();
     session_->stop();
-    retained_map_ = session_->snapshot()->map;
+    retained_snapshot_ = session_->snapshot();
+    retained_map_ = retained_snapshot_->map;
     session_.reset();
     emit sourceStopped();
     return;
@@ -490,6 +496,14 @@ void MappingWorker::setEdits(std::shared_ptr<const edit::MapEdits> edits) {
   if (session_) {
     session_->setEdits(std::move(edits));
     publish(true);
+  } else if (retained_snapshot_) {
+    // The source has finished: edit what it left (the costmap then is the edited map's alone).
+    auto next = session::reeditSnapshot(*retained_snapshot_, std::move(edits),
+                                        session_options_.costmap_params);
+    if (!next) return;
+    retained_snapshot_ = std::move(next).value();
+    retained_map_ = retained_snapshot_->map;
+    emit snapshotReady(retained_snapshot_);
   }
 }
 

@@ -185,6 +185,8 @@ class MappingWorker : public QObject {
   std::unique_ptr<session::MappingSession> session_;
   // The map of the session closed last (saved on request until a new source opens).
   std::shared_ptr<const session::MapImage> retained_map_;
+  // The finished session's last snapshot (what map edits apply to until a new source starts).
+  std::shared_ptr<const session::Snapshot> retained_snapshot_;
   QTimer* timer_ = nullptr;  // child: moves to the worker's thread with it
   QElapsedTimer since_publish_;
   // Held so that its address cannot be reused by a newer snapshot: compared by identity.

@@ -187,7 +187,7 @@ void EditOverlay::paint(QPainter& p) {
       const QPolygonF poly = polygonOf(*view_, z.polygon);
       QColor fill = c;
       fill.setAlpha(60);
-      p.setPen(QPen(c, 2.0));
+      p.setPen(QPen(c.lighter(120), 2.5));
       p.setBrush(QBrush(fill, keepout ? Qt::BDiagPattern : Qt::SolidPattern));
       p.drawPolygon(poly);
       p.setBrush(fill);
@@ -197,8 +197,18 @@ void EditOverlay::paint(QPainter& p) {
                   : edited_->speed_type == edit::SpeedLimitType::kPercent
                         ? tr("%1 %").arg(z.speed, 0, 'f', 0)
                         : tr("%1 m/s").arg(z.speed, 0, 'f', 2);
-      p.setPen(c.lighter(130));
-      p.drawText(poly.boundingRect(), Qt::AlignCenter, label);
+      // The label on a dark plate: the costmap under a keepout zone is lethal magenta.
+      const QRectF box = poly.boundingRect();
+      QRectF plate = p.fontMetrics().boundingRect(label);
+      plate.adjust(-4, -2, 4, 2);
+      plate.moveCenter(box.center());
+      if (plate.width() < box.width() + 40) {
+        p.setPen(Qt::NoPen);
+        p.setBrush(QColor(20, 20, 24, 190));
+        p.drawRoundedRect(plate, 3, 3);
+        p.setPen(c.lighter(150));
+        p.drawText(plate, Qt::AlignCenter, label);
+      }
     }
   }
   if (active()) {
