@@ -18,6 +18,7 @@ int runMap(const std::vector<std::string>& args);
 int runTruth(const std::vector<std::string>& args);
 int runCompare(const std::vector<std::string>& args);
 int runCostmap(const std::vector<std::string>& args);
+int runEdit(const std::vector<std::string>& args);
 
 // Shared by the commands: Ctrl-C / SIGTERM set this flag.
 void installSignalHandlers();

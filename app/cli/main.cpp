@@ -25,6 +25,7 @@ const char* kUsage =
     "  truth     write a simulated recording's ground truth (trajectory, relations for slam_score)\n"
     "  compare   map a recording with two mappers / option sets; their difference and errors\n"
     "  costmap   layered costmap (static, obstacle, inflation, master) from a map and scans\n"
+    "  edit      a map edit file applied to a map: the navigation set (map, keepout and speed masks)\n"
     "\n"
     "'lidarmap-cli <command> --help' describes each command.\n";
 
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
     if (cmd == "truth") return lidarmap::cli::runTruth(args);
     if (cmd == "compare") return lidarmap::cli::runCompare(args);
     if (cmd == "costmap") return lidarmap::cli::runCostmap(args);
+    if (cmd == "edit") return lidarmap::cli::runEdit(args);
     std::fprintf(stderr, "lidarmap-cli: unknown command '%s'\n\n%s", cmd.c_str(), kUsage);
     return 2;
   } catch (const lidarmap::cli::UsageError& e) {

@@ -208,5 +208,59 @@ TEST(CliCostmapUnknown, KeepsUnknownCellsByDefault) {
   }
 }
 
+// lidarmap-cli edit: an edit file applied to the real floor plan; the navigation set lines up with
+// the map cell for cell and reloads the same under ROS 1 and Nav2 rules, and the costmap of the
+// edited map has the keepout zone lethal.
+TEST(CliEdit, WritesTheNavigationSetAndTheCostmapOfTheEditedMap) {
+  testing::TempDir dir;
+  const std::string edits = dir.file("edits.yaml");
+  std::ofstream(edits) << "speed_limit_type: percent\n"
+                       << "edits:\n"
+                       << "  - {kind: paint_polygon, value: 0, points: [[-1, -1], [-0.5, -1], [-0.5, -0.5], [-1, -0.5]]}\n"
+                       << "  - {kind: keepout_zone, points: [[0.5, 0.5], [1.5, 0.5], [1.5, 1.5], [0.5, 1.5]]}\n"
+                       << "  - {kind: speed_zone, speed: 40, points: [[-2, 1], [-1, 1], [-1, 2], [-2, 2]]}\n";
+  ::testing::internal::CaptureStdout();
+  const int rc = runEdit({"--map", kMap, "--edits", edits, "--out", dir.file("site.yaml"), "--costmap",
+                          dir.file("costmap")});
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("1 keepout and 1 speed zones"), std::string::npos) << out;
+  auto original = io::loadMap(kMap);
+  ASSERT_TRUE(original.ok());
+  for (auto rules : {io::MapLoadOptions::Rules::kRos1, io::MapLoadOptions::Rules::kNav2}) {
+    io::MapLoadOptions o;
+    o.rules = rules;
+    auto map = io::loadMap(dir.file("site.yaml"), o);
+    auto keepout = io::loadMap(dir.file("site_keepout_mask.yaml"), o);
+    auto speed = io::loadMap(dir.file("site_speed_mask.yaml"), o);
+    ASSERT_TRUE(map.ok() && keepout.ok() && speed.ok());
+    for (const io::OccupancyMap* m : {&keepout->map, &speed->map}) {
+      EXPECT_EQ(m->width, map->map.width);
+      EXPECT_EQ(m->height, map->map.height);
+      EXPECT_EQ(m->resolution, map->map.resolution);
+      EXPECT_EQ(m->origin_x, map->map.origin_x);
+      EXPECT_EQ(m->origin_y, map->map.origin_y);
+    }
+    // Outside the erased square the map is the original, cell for cell.
+    std::size_t changed = 0;
+    for (std::size_t k = 0; k < map->map.data.size(); ++k) changed += map->map.data[k] != original->map.data[k];
+    EXPECT_LE(changed, 12u * 12u);
+    const auto at = [](const io::OccupancyMap& m, double x, double y) {
+      const auto c = m.worldToCell(x, y);
+      return c ? static_cast<int>(m.at(c->x, c->y)) : -2;
+    };
+    EXPECT_EQ(at(map->map, -0.75, -0.75), 0);
+    EXPECT_EQ(at(keepout->map, 1.0, 1.0), 100);
+    EXPECT_EQ(at(keepout->map, 0.0, 0.0), 0);
+    EXPECT_EQ(at(speed->map, -1.5, 1.5), 40);
+    EXPECT_EQ(at(speed->map, 1.0, 1.0), 0);
+  }
+  int w = 0, h = 0;
+  const std::vector<uint8_t> master = writtenMaster(dir.file("costmap"), &w, &h);
+  ASSERT_EQ(w, original->map.width);
+  const auto c = original->map.worldToCell(1.0, 1.0);
+  EXPECT_EQ(master[original->map.index(c->x, c->y)], 254);
+}
+
 }  // namespace
 }  // namespace lidarmap::cli
