@@ -33,6 +33,7 @@
 #include <QStatusBar>
 #include <QToolBar>
 
+#include "edit/edit_file.h"
 #include "edit_overlay.h"
 #include <QUndoStack>
 #include <algorithm>
@@ -1264,6 +1265,14 @@ void MainWindow::saveMapDialog() {
 void MainWindow::onMapSaved(const QString& yaml_path, bool ok, const QString& message, QSize,
                             double) {
   last_save_message_ = message;
+  if (ok && !edits_.empty()) {
+    // The map saved is the edited one: its edits beside it, to open again over a new map.
+    const std::string edits_path = edit::editsPathFor(yaml_path.toStdString());
+    if (const Status s = edit::saveEdits(edits_, edits_path); !s) {
+      postMessage(MessageSeverity::kError, tr("Map edits"), QString::fromStdString(s.error()),
+                  hintFor(QStringLiteral("Export"), QString::fromStdString(s.error())));
+    }
+  }
   if (ok) {
     statusBar()->showMessage(message, 10000);
   } else {

@@ -188,7 +188,8 @@ class MainWindow : public QMainWindow {
   bool saveEditsTo(const QString& path);
   bool openEditsFrom(const QString& path);
   // The navigation set (edit/nav_masks.h) of the edited map beside `yaml_path`, and the edits as
-  // NAME.yaml.edits.yaml; answers with exportFinished ("navigation set").
+  // NAME.edits.yaml; answers with exportFinished ("navigation set"). Save Map writes the edits
+  // beside the map the same way.
   void exportNavigationSetTo(const QString& yaml_path);
 
  signals:

@@ -198,7 +198,7 @@ void MainWindow::exportNavigationSetTo(const QString& yaml_path) {
         auto r = edit::exportNavigationSet(*edited, path, {}, progress);
         if (!r) return Status::failure(r.error());
         // The edits beside the set, so that they can be opened again and re-applied.
-        return edit::saveEdits(edits, edit::navigationSetPaths(path).map + ".edits.yaml");
+        return edit::saveEdits(edits, edit::editsPathFor(path));
       },
       [this, what, yaml_path](const QString& error, bool) { finishExport(what, yaml_path, error); });
 }

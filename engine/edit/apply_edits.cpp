@@ -64,10 +64,26 @@ void transformPoints(const Pose2D& t, std::vector<MapPoint>& pts) {
 void rotateMap(EditedMap& e, double angle) {
   const OccupancyMap& src = e.map;
   const double c = std::cos(angle), s = std::sin(angle);
-  const double w = src.width * src.resolution, h = src.height * src.resolution;
+  // The new grid covers the known cells (and edited ones) turned, with a margin of unknown
+  // cells, so that turning a map padded with unknown space does not grow it each time.
+  int kx0 = src.width, ky0 = src.height, kx1 = -1, ky1 = -1;
+  for (int y = 0; y < src.height; ++y) {
+    for (int x = 0; x < src.width; ++x) {
+      const std::size_t k = src.index(x, y);
+      if (src.data[k] < 0 && !e.edited[k]) continue;
+      kx0 = std::min(kx0, x), kx1 = std::max(kx1, x);
+      ky0 = std::min(ky0, y), ky1 = std::max(ky1, y);
+    }
+  }
+  if (kx1 < 0) kx0 = ky0 = 0, kx1 = src.width - 1, ky1 = src.height - 1;  // nothing known
+  constexpr int kMargin = 5;
+  kx0 = std::max(0, kx0 - kMargin), ky0 = std::max(0, ky0 - kMargin);
+  kx1 = std::min(src.width - 1, kx1 + kMargin), ky1 = std::min(src.height - 1, ky1 + kMargin);
+  const double bx0 = src.origin_x + kx0 * src.resolution, by0 = src.origin_y + ky0 * src.resolution;
+  const double bx1 = src.origin_x + (kx1 + 1) * src.resolution;
+  const double by1 = src.origin_y + (ky1 + 1) * src.resolution;
   double min_x = 1e300, min_y = 1e300, max_x = -1e300, max_y = -1e300;
-  for (const auto& [cx, cy] : {std::pair{0.0, 0.0}, {w, 0.0}, {0.0, h}, {w, h}}) {
-    const double x = src.origin_x + cx, y = src.origin_y + cy;
+  for (const auto& [x, y] : {std::pair{bx0, by0}, {bx1, by0}, {bx0, by1}, {bx1, by1}}) {
     const double rx = c * x - s * y, ry = s * x + c * y;
     min_x = std::min(min_x, rx), max_x = std::max(max_x, rx);
     min_y = std::min(min_y, ry), max_y = std::max(max_y, ry);

@@ -42,7 +42,8 @@ struct EditedMap {
 //     class (unknown -1; free 0..24; occupied >= 65; the rest each its own value);
 //   crop: keeps the cells whose centres lie in the rectangle;
 //   rotate: resamples the map turned by the angle about the frame origin onto a new grid of the
-//     same resolution covering the turned map (nearest cell; a cell takes the highest occupancy
+//     same resolution covering its turned known (or edited) cells and 5 cells around them
+//     (nearest cell; a cell takes the highest occupancy
 //     of the raw cells under its centre and four points a quarter cell around it, so that thin
 //     walls stay closed); unknown outside the raw map;
 //   set origin: shifts the frame so that the point is (0, 0); the cells do not move.

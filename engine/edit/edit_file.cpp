@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <set>
 #include <sstream>
 
@@ -108,6 +109,11 @@ Result<MapEdits> parseEdits(const std::string& text) {
     return R::failure(std::string("map edits: ") + ex.what());
   }
   return R(std::move(out));
+}
+
+std::string editsPathFor(const std::string& map_yaml) {
+  const std::filesystem::path p(map_yaml);
+  return (p.parent_path() / p.stem()).string() + ".edits.yaml";
 }
 
 Status saveEdits(const MapEdits& edits, const std::string& path) {

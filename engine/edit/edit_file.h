@@ -22,6 +22,9 @@ namespace lidarmap::edit {
 std::string formatEdits(const MapEdits& edits);
 Result<MapEdits> parseEdits(const std::string& yaml_text);
 
+// Where the edits of map DIR/NAME.yaml go: DIR/NAME.edits.yaml.
+std::string editsPathFor(const std::string& map_yaml);
+
 // Written under a temporary name and renamed into place.
 Status saveEdits(const MapEdits& edits, const std::string& path);
 Result<MapEdits> loadEdits(const std::string& path);

@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "costmap/costmap_file.h"
+#include "edit/edit_file.h"
 #include "edit/nav_masks.h"
 #include "edit_overlay.h"
 #include "io/map_file.h"
@@ -226,7 +227,10 @@ class GuiEditTest : public QObject {
     QCOMPARE(static_cast<int>(cellAt(speed_mask->map, slow_map.x, slow_map.y)), 30);
     QCOMPARE(static_cast<int>(cellAt(speed_mask->map, zone.x, zone.y)), 0);
     QVERIFY(QFileInfo::exists(QString::fromStdString(paths.keepout_params)));
-    QVERIFY(QFileInfo::exists(QString::fromStdString(paths.map + ".edits.yaml")));
+    QVERIFY(QFileInfo::exists(dir_.filePath(QStringLiteral("nav/room.edits.yaml"))));
+    const auto saved_edits = lidarmap::edit::loadEdits(dir_.filePath(QStringLiteral("nav/room.edits.yaml")).toStdString());
+    QVERIFY2(saved_edits.ok(), saved_edits.error().c_str());
+    QVERIFY(*saved_edits == w.mapEdits());
 
     // Undo takes the zones back, then the erase; redo brings them again.
     QUndoStack* undo = w.measurePanel()->undoStack();
@@ -252,6 +256,66 @@ class GuiEditTest : public QObject {
         30000);
     QTRY_COMPARE(maxAround(*w.mapView()->map(), ghost.x, ghost.y, 0.3), 0);
     QTRY_VERIFY_WITH_TIMEOUT(masterAt(w, zone.x, zone.y) == 254, 5000);
+  }
+
+  // Straighten: the map turned by 10 degrees first (an edit list set in code), the Straighten tool
+  // clicked along the turned top wall turns it level again: the frame comes back to within a
+  // degree of the raw one, and the path turns with the map.
+  void straightensTheMapAlongAWall() {
+    MainWindowOptions o;
+    o.connect_at_start = false;
+    MainWindow w(o);
+    w.resize(1400, 840);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.setReplaySpeed(0.0);
+    QVERIFY(w.openRecording(bag_));
+    QTRY_VERIFY_WITH_TIMEOUT(
+        !w.sourceOpen() && w.lastSnapshot() && w.lastSnapshot()->source_status.finished, 30000);
+    QTRY_VERIFY(w.mapView()->map() && w.lastSnapshot()->costmap);
+    const std::vector<Pose2D> raw_path = *w.lastSnapshot()->trajectory;
+    const double tilt = 10.0 * M_PI / 180.0;
+    lidarmap::edit::MapEdits tilted;
+    lidarmap::edit::MapEdit rot;
+    rot.kind = lidarmap::edit::EditKind::kRotate;
+    rot.angle = tilt;
+    QVERIFY(tilted.push(rot).ok());
+    w.setMapEdits(tilted);
+    QTRY_VERIFY(w.lastSnapshot()->edits && std::abs(w.lastSnapshot()->edits->frame.theta - tilt) < 1e-12);
+    w.mapView()->fit();
+    QTest::qWait(100);
+    QVERIFY(lidarmap::testing::saveScreenshot(w, QStringLiteral("edit_tilted.png")));
+    // The top wall (world y = 3) in the tilted frame, 20 cm inside: the clicks snap onto it.
+    const Pose2D t{0, 0, tilt};
+    const Pose2D a = t.compose(toMap(-2.5, 2.85)), b = t.compose(toMap(2.5, 2.85));
+    QAction* straighten = w.findChild<QAction*>(QStringLiteral("editStraighten"));
+    QVERIFY(straighten);
+    straighten->trigger();
+    clickMap(w, a.x, a.y);
+    clickMap(w, b.x, b.y);
+    QTRY_COMPARE(w.mapEdits().size(), std::size_t{2});
+    QTRY_VERIFY(w.lastSnapshot()->edits && std::abs(w.lastSnapshot()->edits->frame.theta - tilt) > 0.1);
+    const auto s = w.lastSnapshot();
+    const double turned = s->edits->frame.theta;
+    // Level again relative to the first pose's frame, up to the first pose's own heading in the
+    // room (the map frame is the first scan's) and the snapping.
+    const double room_heading = std::remainder(first_.theta, M_PI / 2);
+    qInfo("straightened: frame %.3f deg, room heading in the map %.3f deg",
+          turned * 180 / M_PI, room_heading * 180 / M_PI);
+    QVERIFY2(std::abs(std::remainder(turned - room_heading, M_PI / 2)) < 1.5 * M_PI / 180,
+             qPrintable(QString::number(turned * 180 / M_PI)));
+    // The path turned with the map.
+    QCOMPARE(s->trajectory->size(), raw_path.size());
+    const Pose2D frame = s->edits->frame;
+    for (std::size_t k = 0; k < raw_path.size(); k += 50) {
+      const Pose2D want = frame.compose(raw_path[k]);
+      QVERIFY(std::abs((*s->trajectory)[k].x - want.x) < 1e-9);
+      QVERIFY(std::abs((*s->trajectory)[k].y - want.y) < 1e-9);
+    }
+    straighten->trigger();
+    w.mapView()->fit();
+    QTest::qWait(100);
+    QVERIFY(lidarmap::testing::saveScreenshot(w, QStringLiteral("edit_straightened.png")));
   }
 
  private:

@@ -47,10 +47,13 @@ TEST(EditedMapSession, MapPathAndCostmapFollowTheEdits) {
   for (int i = 0; i < 100000 && !session.finished(); ++i) session.step(milliseconds(50));
   const auto snap = session.snapshot();
   ASSERT_TRUE(snap->map && snap->raw_map && snap->edits && snap->costmap);
-  // A quarter turn: the edited grid is the raw one turned (width and height swap).
-  EXPECT_EQ(snap->map->width, snap->raw_map->height);
-  EXPECT_EQ(snap->map->height, snap->raw_map->width);
+  // A quarter turn: the edited grid holds the raw one's known cells turned (width and height of
+  // their box swap), with 5 unknown cells around them.
   EXPECT_EQ(snap->raw_map->known_cells, snap->map->known_cells);
+  EXPECT_EQ(snap->map->known.width(), snap->raw_map->known.height());
+  EXPECT_EQ(snap->map->known.height(), snap->raw_map->known.width());
+  EXPECT_NEAR(snap->map->width, snap->raw_map->known.height() + 10, 1);
+  EXPECT_NEAR(snap->map->height, snap->raw_map->known.width() + 10, 1);
   // The path turns with the map: every pose is the raw pose turned by the angle.
   const std::vector<StampedPose> raw = session.trajectory();
   ASSERT_EQ(raw.size(), snap->trajectory->size());
