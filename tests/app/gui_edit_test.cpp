@@ -105,16 +105,8 @@ class GuiEditTest : public QObject {
     MainWindowOptions o;
     o.connect_at_start = false;
     MainWindow w(o);
-    w.resize(1400, 840);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    w.activateWindow();
-    QVERIFY(QTest::qWaitForWindowActive(&w));
-    w.setReplaySpeed(0.0);
-    QVERIFY(w.openRecording(bag_));
-    QTRY_VERIFY_WITH_TIMEOUT(
-        !w.sourceOpen() && w.lastSnapshot() && w.lastSnapshot()->source_status.finished, 30000);
-    QTRY_VERIFY(w.mapView()->map() && w.lastSnapshot()->costmap);
+    mapRecording(w);
+    if (QTest::currentTestFailed()) return;
     w.mapView()->fit();
     QTest::qWait(100);
     const Pose2D ghost = toMap(kGhostX, kGhostY), zone = toMap(kZoneX, kZoneY);
@@ -265,14 +257,8 @@ class GuiEditTest : public QObject {
     MainWindowOptions o;
     o.connect_at_start = false;
     MainWindow w(o);
-    w.resize(1400, 840);
-    w.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&w));
-    w.setReplaySpeed(0.0);
-    QVERIFY(w.openRecording(bag_));
-    QTRY_VERIFY_WITH_TIMEOUT(
-        !w.sourceOpen() && w.lastSnapshot() && w.lastSnapshot()->source_status.finished, 30000);
-    QTRY_VERIFY(w.mapView()->map() && w.lastSnapshot()->costmap);
+    mapRecording(w);
+    if (QTest::currentTestFailed()) return;
     const std::vector<Pose2D> raw_path = *w.lastSnapshot()->trajectory;
     const double tilt = 10.0 * M_PI / 180.0;
     lidarmap::edit::MapEdits tilted;
@@ -319,6 +305,20 @@ class GuiEditTest : public QObject {
   }
 
  private:
+  // Shows the window and maps the recording to its end.
+  void mapRecording(MainWindow& w) {
+    w.resize(1400, 840);
+    w.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&w));
+    w.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&w));  // the map view's keys need it
+    w.setReplaySpeed(0.0);
+    QVERIFY(w.openRecording(bag_));
+    QTRY_VERIFY_WITH_TIMEOUT(
+        !w.sourceOpen() && w.lastSnapshot() && w.lastSnapshot()->source_status.finished, 30000);
+    QTRY_VERIFY(w.mapView()->map() && w.lastSnapshot()->costmap);
+  }
+
   Pose2D toMap(double x, double y) const { return first_.inverse().compose({x, y, 0.0}); }
 
   void clickMap(MainWindow& w, double x, double y) {
