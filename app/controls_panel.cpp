@@ -89,19 +89,39 @@ ControlsPanel::ControlsPanel(QWidget* parent) : QWidget(parent) {
   fg->addWidget(mean_box_, 1, 0);
   fg->addWidget(mean_n_, 1, 1, 1, 2);
   fg->addWidget(mean_mode_, 1, 3, 1, 2);
+  offset_auto_ = new QCheckBox(tr("Range offset from walls"), filters);
+  offset_auto_->setObjectName(QStringLiteral("rangeOffsetAuto"));
+  offset_auto_->setToolTip(
+      tr("Estimates the scanner's systematic range error (the LMS100 datasheet allows \u00b130 mm "
+         "per device) from the bend it gives straight walls, and subtracts it from every "
+         "reading. Until the estimate is ready, and when this is off, the fixed offset is "
+         "subtracted (e.g. the mean error of the wall RMSE test at a known distance)."));
+  offset_mm_ = new QDoubleSpinBox(filters);
+  offset_mm_->setObjectName(QStringLiteral("rangeOffsetFixed"));
+  offset_mm_->setRange(-500.0, 500.0);
+  offset_mm_->setDecimals(1);
+  offset_mm_->setSingleStep(1.0);
+  offset_mm_->setSuffix(tr(" mm"));
+  offset_mm_->setKeyboardTracking(false);
+  fg->addWidget(offset_auto_, 2, 0, 1, 2);
+  fg->addWidget(new QLabel(tr("fixed"), filters), 2, 3, Qt::AlignRight);
+  fg->addWidget(offset_mm_, 2, 4);
   filter_error_ = new QLabel(filters);
   filter_error_->setObjectName(QStringLiteral("filterError"));
   filter_error_->setStyleSheet(QString::fromLatin1(kErrorStyle));
   filter_error_->setWordWrap(true);
   filter_error_->hide();
-  fg->addWidget(filter_error_, 2, 0, 1, 5);
+  fg->addWidget(filter_error_, 3, 0, 1, 5);
   filter_status_ = new QLabel(filters);
   filter_status_->setObjectName(QStringLiteral("filterStatus"));
   filter_status_->setWordWrap(true);
-  fg->addWidget(filter_status_, 3, 0, 1, 5);
+  fg->addWidget(filter_status_, 4, 0, 1, 5);
   layout->addWidget(filters);
   connect(gate_box_, &QCheckBox::toggled, this, [this] { filterEdited(); });
   connect(mean_box_, &QCheckBox::toggled, this, [this] { filterEdited(); });
+  connect(offset_auto_, &QCheckBox::toggled, this, [this] { filterEdited(); });
+  connect(offset_mm_, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
+          [this] { filterEdited(); });
   for (QDoubleSpinBox* s : {gate_min_, gate_max_})
     connect(s, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
             [this] { filterEdited(); });
@@ -278,7 +298,8 @@ ControlsPanel::ControlsPanel(QWidget* parent) : QWidget(parent) {
 void ControlsPanel::setOptions(const session::SessionOptions& o) {
   std::vector<QObject*> blocked = {gate_box_,    gate_min_,     gate_max_,        mean_box_,
                                    mean_n_,      mean_mode_,    resolution_spin_, footprint_kind_,
-                                   radius_spin_, polygon_edit_, padding_spin_,    mapper_box_};
+                                   radius_spin_, polygon_edit_, padding_spin_,    mapper_box_,
+                                   offset_auto_, offset_mm_};
   for (const MapperRows& rows : mapper_rows_)
     for (const OptionRow& row : rows.options) blocked.push_back(row.field);
   std::vector<std::unique_ptr<QSignalBlocker>> blockers;
@@ -290,6 +311,8 @@ void ControlsPanel::setOptions(const session::SessionOptions& o) {
   mean_box_->setChecked(f.mean_filter);
   mean_n_->setValue(f.mean_filter_options.scans);
   mean_mode_->setCurrentIndex(mean_mode_->findData(static_cast<int>(f.mean_filter_options.mode)));
+  offset_auto_->setChecked(f.estimate_range_offset);
+  offset_mm_->setValue(f.range_offset * 1000.0);
   active_ = session::normalized(o.mappers);
   mapper_box_->setCurrentIndex(mapper_box_->findData(QString::fromStdString(active_.mapper)));
   resolution_spin_->setValue(active_.resolution());
@@ -324,6 +347,8 @@ session::ScanFilterOptions ControlsPanel::scanFilter() const {
   f.mean_filter_options.scans = mean_n_->value();
   f.mean_filter_options.mode =
       static_cast<filter::MeanFilterOptions::Mode>(mean_mode_->currentData().toInt());
+  f.estimate_range_offset = offset_auto_->isChecked();
+  f.range_offset = offset_mm_->value() / 1000.0;
   return f;
 }
 
@@ -534,6 +559,16 @@ void ControlsPanel::showSnapshot(const session::Snapshot& s) {
       text += tr(" (%1 averaged into others, %2 in the window)").arg(f.averaged).arg(f.window);
     if (gate_box_->isChecked())
       text += tr("; the gate cleared %1 readings of the last scan").arg(f.last_gated);
+    if (f.range_offset_std > 0.0)
+      text += tr("; range offset %1 \u00b1 %2 mm (from %3 wall stretches)")
+                  .arg(f.range_offset * 1000.0, 0, 'f', 1)
+                  .arg(f.range_offset_std * 1000.0, 0, 'f', 1)
+                  .arg(f.offset_stretches);
+    else if (f.offset_implausible)
+      text += tr("; range offset from walls %1 mm: beyond \u00b135 mm, not applied")
+                  .arg(f.offset_estimate * 1000.0, 0, 'f', 1);
+    if (f.range_offset_std <= 0.0 && f.range_offset != 0.0)
+      text += tr("; range offset %1 mm").arg(f.range_offset * 1000.0, 0, 'f', 1);
     if (s.map) text += tr("; map cells %1 m").arg(s.map->resolution, 0, 'g', 3);
   }
   setTextIfChanged(filter_status_, text);

@@ -96,6 +96,8 @@ class ControlsPanel : public QWidget {
   QCheckBox* mean_box_ = nullptr;
   QSpinBox* mean_n_ = nullptr;
   QComboBox* mean_mode_ = nullptr;
+  QCheckBox* offset_auto_ = nullptr;
+  QDoubleSpinBox* offset_mm_ = nullptr;
   QLabel* filter_error_ = nullptr;
   QLabel* filter_status_ = nullptr;
   QComboBox* mapper_box_ = nullptr;

@@ -55,15 +55,15 @@ void progress(std::size_t done, std::size_t total) {
 }  // namespace
 
 int runMap(const std::vector<std::string>& argv) {
-  Args a(argv, {"input", "mapper", "options", "resolution", "map", "trajectory", "topic", "mode", "image-format",
-                "costmap", "costmap-options", "particles", "odometry-source", "pcd", "pcd-z-per-second",
+  Args a(argv, {"input", "mapper", "options", "range-offset", "resolution", "map", "trajectory",
+                "topic", "mode", "image-format", "costmap", "costmap-options", "particles", "odometry-source", "pcd", "pcd-z-per-second",
                 "pcd-voxel"},
          {"use-odometry"});
   const slam::MapperRegistry& registry = slam::MapperRegistry::global();
   if (a.help() || !a.has("input")) {
     std::printf(
         "usage: lidarmap-cli map --input REC [--mapper NAME] [--options FILE.yaml]\n"
-        "                        [--resolution R] [--particles N]\n"
+        "                        [--resolution R] [--particles N] [--range-offset auto|M]\n"
         "                        [--odometry-source auto|wheel|wheel+hector|wheel+laser|laser|laser+wheel]\n"
         "                        [--map OUT.yaml] [--trajectory OUT.txt] [--use-odometry]\n"
         "                        [--topic T] [--mode trinary|scale|raw] [--image-format pgm|png]\n"
@@ -85,6 +85,10 @@ int runMap(const std::vector<std::string>& argv) {
         "Hector tracker gives the poses between its updates (wheel+hector; wheel+laser: the\n"
         "keyframe scan matcher instead); without wheel odometry laser odometry alone (laser);\n"
         "laser+wheel: the scan matcher seeded with the wheels as the motion.\n"
+        "--range-offset: the scanner's systematic range error, subtracted from every reading\n"
+        "before the mapper: auto (the default) estimates it from the bend it gives straight\n"
+        "walls (0 until the estimate is ready); M (m, e.g. the mean error of `rmse` against a\n"
+        "wall at a known distance, 0 = none) subtracts M. RESULT prints range_offset_mm=.\n"
         "--costmap DIR also writes the layered costmap of the final map (static layer), the\n"
         "last scan (obstacle layer) and the inflation, as raw-cost PGM + YAML and PNG (lab\n"
         "robot by default).\n"
@@ -160,6 +164,11 @@ int runMap(const std::vector<std::string>& argv) {
   po.costmap = false;
   po.detect_objects = false;
   po.point_cloud = false;
+  if (a.has("range-offset")) {
+    po.scan_filter.estimate_range_offset = a.get("range-offset") == "auto";
+    if (!po.scan_filter.estimate_range_offset)
+      po.scan_filter.range_offset = a.getDouble("range-offset", 0.0, -0.5, 0.5);
+  }
   session::MappingPipeline pipeline(po);
   if (Status v = pipeline.validate(); !v) throw UsageError(v.error());
   const auto t0 = std::chrono::steady_clock::now();
@@ -248,6 +257,14 @@ int runMap(const std::vector<std::string>& argv) {
       map.resolution, peakRssMb());
   const slam::MapperCounters counters = pipeline.mapper()->counters();
   if (!counters.empty()) std::printf(" %s", slam::formatCounters(counters).c_str());
+  const session::ScanFilterStats& fs = pipeline.scanFilterStats();
+  std::printf(" range_offset_mm=%.2f range_offset_std_mm=%.2f", fs.range_offset * 1000.0,
+              fs.range_offset_std * 1000.0);
+  if (fs.offset_implausible)
+    std::fprintf(stderr,
+                 "lidarmap-cli map: warning: the range offset estimated from the walls, %.1f mm, "
+                 "is beyond the datasheet's bound (+-35 mm): not applied\n",
+                 fs.offset_estimate * 1000.0);
   std::printf("\n");
   return interrupted() ? 130 : 0;
 }

@@ -7,13 +7,22 @@
 #include "common/result.h"
 #include "filter/mean_filter.h"
 #include "filter/range_gate.h"
+#include "filter/range_offset_estimator.h"
 #include "scan/laser_scan.h"
 
 namespace lidarmap::session {
 
-// The software filters between the source and the mapper. Both are off by default, so that a
-// session maps exactly what the source delivers.
+// The software filters between the source and the mapper: the range offset (estimated from the
+// scans by default: the systematic error of the device), then range gate and mean filter (both
+// off by default).
 struct ScanFilterOptions {
+  // The device's systematic range error (m), subtracted from every reading before the other
+  // filters: e.g. the mean error `lidarmap-cli rmse` measures against a wall at a known distance.
+  double range_offset = 0.0;
+  // Estimate the offset from the scans instead (filter/range_offset_estimator.h): from the
+  // bend that an offset gives straight walls. Until the estimate is ready, range_offset holds.
+  bool estimate_range_offset = true;
+  filter::RangeOffsetEstimatorOptions range_offset_options;
   bool range_gate = false;  // clear readings outside range_gate_options' band
   filter::RangeGateOptions range_gate_options;
   bool mean_filter = false;  // average scans per beam (filter/mean_filter.h)
@@ -36,13 +45,18 @@ struct ScanFilterStats {
   int window = 0;               // scans waiting in the mean filter's window
   uint64_t gated_readings = 0;  // readings the range gate cleared, in all
   std::size_t last_gated = 0;   // ... in the latest scan
+  double range_offset = 0.0;    // m, subtracted from the latest scan's readings
+  double range_offset_std = 0.0;  // m, the estimate's standard deviation (0: a fixed offset)
+  uint64_t offset_stretches = 0;  // straight stretches the estimate is made of
+  double offset_estimate = 0.0;   // m, the estimator's latest value, applied or not
+  bool offset_implausible = false;  // ... beyond max_offset, so not applied
 };
 
 // Range gate, then mean filter (so that the means are over readings the gate accepted).
 // One thread (the mapping session's).
 class ScanFilterStage {
  public:
-  ScanFilterStage() = default;
+  ScanFilterStage() : ScanFilterStage(ScanFilterOptions{}) {}
   // Throws std::invalid_argument on options validate() rejects.
   explicit ScanFilterStage(const ScanFilterOptions& options);
 
@@ -57,6 +71,7 @@ class ScanFilterStage {
 
  private:
   ScanFilterOptions options_;
+  std::optional<filter::RangeOffsetEstimator> offset_estimator_;
   std::optional<filter::RangeGate> gate_;
   std::optional<filter::MeanFilter> mean_;
   ScanFilterStats stats_;

@@ -29,7 +29,9 @@ void expectAccounted(const ScanFilterStats& st) {
 }
 
 TEST(ScanFilterStage, PassesEveryScanUnchangedWhenOff) {
-  ScanFilterStage stage;
+  ScanFilterOptions off;
+  off.estimate_range_offset = false;
+  ScanFilterStage stage(off);
   for (int k = 0; k < 5; ++k) {
     const auto out = stage.process(ramp(10, 1.0f, 1.0f));
     ASSERT_TRUE(out);
