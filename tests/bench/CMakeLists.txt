@@ -23,6 +23,10 @@ target_link_libraries(bench_odometry PRIVATE lidarmap_engine benchmark::benchmar
 add_executable(bench_costmap bench_costmap.cpp)
 target_link_libraries(bench_costmap PRIVATE lidarmap_engine benchmark::benchmark)
 
+# Per-scan costs before the mapper: simulator ray casting, range offset estimator.
+add_executable(bench_scan bench_scan.cpp)
+target_link_libraries(bench_scan PRIVATE lidarmap_engine benchmark::benchmark)
+
 add_executable(bench_rbpf bench_rbpf.cpp)
 target_link_libraries(bench_rbpf PRIVATE lidarmap_engine benchmark::benchmark)
 

@@ -152,8 +152,8 @@ MapperType rbpfMapperType() {
   t.name = "rbpf";
   t.title = "Particle filter";
   t.description =
-      "gmapping-style Rao-Blackwellized particle filter on laser odometry seeded with the "
-      "wheels";
+      "gmapping-style Rao-Blackwellized particle filter on the wheel odometry, a Hector "
+      "tracker between its updates (laser odometry without wheels)";
   t.options_file = "gmapping";
   t.defaults = [] {
     return std::make_unique<StructOptions<RbpfMapperOptions>>(rbpfTraits(), RbpfMapperOptions{});

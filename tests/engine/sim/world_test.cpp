@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -278,28 +277,22 @@ TEST(WorldTest, LoopIsARingCorridorWithLongPlainLegs) {
   EXPECT_DOUBLE_EQ(w.raycast(32.0, 0.0, 0.0, 1.0, 20.0), 17.0);
 }
 
-// 541 beams against the lab: the per-scan budget is well under a millisecond in a release build.
-TEST(WorldTest, LabScanIsFast) {
+// 541 beams along a line through the lab (its speed: tests/bench/bench_scan, BM_LabRaycastScan):
+// the lab is closed, so every beam hits a wall within its bounds' diagonal.
+TEST(WorldTest, LabScanHitsAWallWithEveryBeam) {
   const World w = World::builtin("lab");
-  constexpr int kScans = 200;
-  double sum = 0.0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int s = 0; s < kScans; ++s) {
-    const double x = -1.0 + 0.04 * s, y = -1.9;
+  const Bounds b = w.bounds();
+  const double diagonal = std::hypot(b.max_x - b.min_x, b.max_y - b.min_y);
+  for (int s = 0; s < 50; ++s) {
+    const double x = -1.0 + 0.16 * s, y = -1.9;
     for (int i = 0; i < 541; ++i) {
       const double a = -3.0 * M_PI / 4.0 + i * M_PI / 360.0;
       const double r = w.raycast(x, y, std::cos(a), std::sin(a), 20.0);
-      sum += std::isfinite(r) ? r : 0.0;
+      ASSERT_TRUE(std::isfinite(r)) << s << " " << i;
+      EXPECT_GT(r, 0.0);
+      EXPECT_LT(r, diagonal);
     }
   }
-  const double per_scan_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() /
-      kScans;
-  RecordProperty("lab_scan_us", static_cast<int>(per_scan_ms * 1000.0));
-  EXPECT_GT(sum, 0.0);
-#ifdef NDEBUG
-  EXPECT_LT(per_scan_ms, 1.0);
-#endif
 }
 
 }  // namespace
