@@ -16,6 +16,12 @@ find_package(BZip2 REQUIRED)
 target_include_directories(lidarmap_engine PRIVATE ${rosbag_storage_INCLUDE_DIRS})
 target_link_libraries(lidarmap_engine PRIVATE ${rosbag_storage_LIBRARIES} rostime
   roscpp_serialization cpp_common roslz4 BZip2::BZip2)
+
+# ROS 2 bags: MCAP (our own reader and writer; chunks with Debian's libzstd and liblz4) and
+# rosbag2's SQLite storage (Debian's libsqlite3); CRC-32 from zlib.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIDARMAP_ROS2_STORAGE REQUIRED IMPORTED_TARGET libzstd liblz4 sqlite3 zlib)
+target_link_libraries(lidarmap_engine PRIVATE PkgConfig::LIDARMAP_ROS2_STORAGE)
 set_target_properties(lidarmap_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # PCD files through PCL: io/pcd_file.cpp is the only file that includes PCL headers. PCL's include

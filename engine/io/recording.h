@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "geometry/pose2d.h"
+#include "io/scan_list.h"
 #include "scan/laser_scan.h"
 
 namespace lidarmap::io {
@@ -16,27 +17,19 @@ struct PoseSample {
   Pose2D pose;
 };
 
-// One scan of a recording with what was known at its time.
-struct RecordedScan {
-  LaserScan scan;                   // scan.stamp: the device clock mapped to host time
-  double host_stamp = 0.0;          // host time the telegram arrived (bag record time); 0 = stamp
-  std::string raw_telegram;         // the CoLa-A payload exactly as received, when recorded live
-  std::optional<Pose2D> odometry;   // the robot's odometry pose at the scan (CARMEN logs give it)
-  std::optional<Pose2D> truth;      // ground truth (simulator recordings)
-};
-
 // What a reader could not use, reported, never silently dropped.
 struct ReadIssue {
   uint64_t line_or_record = 0;  // 1-based line (text formats) or record index (bags); 0 = file
   std::string message;          // "malformed FLASER: 180 ranges declared, 179 present"
 };
 
-// A whole recording in memory, whatever format it came from.
+// A recording, whatever format it came from: its scans in memory or streamed from the file
+// (ScanList), its pose streams and what the reader reported.
 struct Recording {
-  std::string format;       // "carmen", "rosbag"
+  std::string format;       // "carmen", "rosbag", "mcap", "sqlite3"
   std::string path;
   std::string scan_topic;   // the topic the scans came from (bags), "FLASER"/"ROBOTLASER1" (CARMEN)
-  std::vector<RecordedScan> scans;
+  ScanList scans;
   std::vector<PoseSample> odometry;      // the odometry stream (ODOM lines, nav_msgs/Odometry)
   std::vector<PoseSample> ground_truth;  // simulator ground truth
   std::string device_config;  // free text of the device configuration when recorded live
@@ -44,6 +37,7 @@ struct Recording {
   uint64_t skipped = 0;           // how many lines/records were skipped in all
   bool truncated = false;         // the file ended in the middle of a record
 
+  // Seconds from the first to the last scan (decodes those two when streamed).
   double duration() const {
     return scans.size() < 2 ? 0.0 : scans.back().scan.stamp - scans.front().scan.stamp;
   }

@@ -7,15 +7,10 @@
 
 #include "common/result.h"
 #include "io/recording.h"
+#include "io/recording_writer.h"  // the topic names
 
 namespace lidarmap::io {
 
-// Topic names LidarMap records (ros_bag_writer.h writes them; the reader recognises them).
-inline constexpr const char* kScanTopic = "/scan";
-inline constexpr const char* kTelegramTopic = "/lms100/telegram";   // std_msgs/String, raw CoLa-A
-inline constexpr const char* kDeviceConfigTopic = "/lms100/config"; // std_msgs/String
-inline constexpr const char* kOdometryTopic = "/odom";              // nav_msgs/Odometry
-inline constexpr const char* kGroundTruthTopic = "/ground_truth";   // nav_msgs/Odometry
 
 struct BagTopic {
   std::string topic;
@@ -31,11 +26,12 @@ struct BagReadOptions {
   std::function<bool(double)> progress;
 };
 
-// Reads a ROS 1 bag (format 2.0) by walking its records, so that an unindexed bag (a recorder
-// that was killed) or one cut short opens with everything before the damage. Chunks may be
-// uncompressed, bz2 or lz4. sensor_msgs/LaserScan, nav_msgs/Odometry and std_msgs/String are
-// decoded; other message types are counted per topic and skipped (reported as issues).
-// Fails only when the file is not a bag or holds no LaserScan at all.
+// Reads a ROS 1 bag (format 2.0) by walking its records once, so that an unindexed bag (a
+// recorder that was killed) or one cut short opens with everything before the damage. Chunks may
+// be uncompressed, bz2 or lz4. The walk keeps where each LaserScan and telegram is (offsets only)
+// and decodes the odometry; the scans are decoded when the recording's ScanList is read, so the
+// memory stays bounded whatever the bag's length. Other message types are counted per topic and
+// reported as issues. Fails only when the file is not a bag or holds no LaserScan at all.
 Result<Recording> readRosBag(const std::string& path, const BagReadOptions& options = {});
 // The same on a bag already in memory (`name` appears in messages; tests and fuzzing).
 Result<Recording> parseRosBag(const std::string& bytes, const std::string& name, const BagReadOptions& options = {});

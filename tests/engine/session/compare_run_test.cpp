@@ -216,7 +216,7 @@ TEST(CompareRun, BackgroundRunOnABagMatchesTheBlockingOne) {
   testing::TempDir dir;
   const std::string bag = dir.file("lab.bag");
   io::Recording rec = lab();
-  for (auto& s : rec.scans) s.scan.stamp += 1.7e9;  // a host clock, as recorded
+  for (auto& s : rec.scans.memory()) s.scan.stamp += 1.7e9;  // a host clock, as recorded
   ASSERT_TRUE(io::writeRosBag(rec, bag));
   CompareOptions o = twoConfigs("hector", "odometry");
   std::atomic<int> finished{0};
