@@ -226,6 +226,7 @@ Result<Recording> BagContents::finish(const Finish& f, std::shared_ptr<const Pay
                                         " do not decode as sensor_msgs/LaserScan (wrong schema or damaged)");
     }
   }
+  rec.device_config = device_config_;
   rec.odometry = odometry_;
   rec.ground_truth = ground_truth_;
   rec.scans = ScanList(std::make_shared<StreamedScans>(std::move(entries), std::move(payloads), dialect_,

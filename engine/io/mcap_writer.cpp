@@ -95,7 +95,15 @@ Status McapWriter::write(uint16_t channel, uint64_t log_time, uint64_t publish_t
   last_ = std::max(last_, log_time);
   ++messages_;
   ++channel_counts_[channel];
-  if (g.records.size() >= options_.chunk_bytes) return flush(g);
+  return Status::success();
+}
+
+Status McapWriter::commit() {
+  for (auto& [id, g] : groups_) {
+    if (g.records.size() >= options_.chunk_bytes) {
+      if (auto st = flush(g); !st) return st;
+    }
+  }
   return Status::success();
 }
 

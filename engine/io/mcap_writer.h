@@ -36,6 +36,9 @@ class McapWriter {
                       int group = 0);
   // Times in ns since the epoch: log_time = record (arrival) time, publish_time = header stamp.
   Status write(uint16_t channel, uint64_t log_time, uint64_t publish_time, const std::string& data);
+  // Closes the chunks that are full. Called between messages that belong together (a scan and
+  // its telegram), so that a chunk lost in a crash takes both or neither.
+  Status commit();
   // Flushes the open chunks, writes the summary and footer and closes the file.
   Status close();
 

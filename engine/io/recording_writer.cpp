@@ -23,6 +23,10 @@ class Ros2Sink : public RecordingSink {
   explicit Ros2Sink(std::string frame) : frame_(std::move(frame)) {}
 
   Status scan(const RecordedScan& rs, double record_time) override {
+    Status st = scanMessages(rs, record_time);
+    return st ? commit() : st;
+  }
+  Status scanMessages(const RecordedScan& rs, double record_time) {
     const uint64_t t = record_time > 0 ? toNs(record_time) : toNs(rs.scan.stamp);
     const uint64_t stamp = toNs(rs.scan.stamp);
     Status st = put(kScan, t, stamp, encodeLaserScanCdr(rs.scan, frame_));
@@ -32,13 +36,16 @@ class Ros2Sink : public RecordingSink {
     return st;
   }
   Status odometry(const PoseSample& p) override {
-    return put(kOdom, toNs(p.stamp), toNs(p.stamp), encodeOdometryCdr(p, frame_));
+    Status st = put(kOdom, toNs(p.stamp), toNs(p.stamp), encodeOdometryCdr(p, frame_));
+    return st ? commit() : st;
   }
   Status groundTruth(const PoseSample& p) override {
-    return put(kTruth, toNs(p.stamp), toNs(p.stamp), encodeOdometryCdr(p, frame_));
+    Status st = put(kTruth, toNs(p.stamp), toNs(p.stamp), encodeOdometryCdr(p, frame_));
+    return st ? commit() : st;
   }
   Status deviceConfig(double stamp, const std::string& text) override {
-    return put(kConfig, toNs(stamp), toNs(stamp), encodeStringCdr(text));
+    Status st = put(kConfig, toNs(stamp), toNs(stamp), encodeStringCdr(text));
+    return st ? commit() : st;
   }
 
   static const char* topicName(int t) {
@@ -55,6 +62,8 @@ class Ros2Sink : public RecordingSink {
 
  protected:
   virtual Status put(Topic topic, uint64_t log_time, uint64_t stamp, const std::string& cdr) = 0;
+  // After each whole scan (with its telegram and poses) or pose.
+  virtual Status commit() { return Status::success(); }
   std::string frame_;
 };
 
@@ -76,6 +85,7 @@ class McapSink : public Ros2Sink {
   Status put(Topic topic, uint64_t log_time, uint64_t stamp, const std::string& cdr) override {
     return w_->write(channel_[topic], log_time, stamp, cdr);
   }
+  Status commit() override { return w_->commit(); }
 
  private:
   std::unique_ptr<McapWriter> w_;
@@ -93,6 +103,7 @@ class SqliteSink : public Ros2Sink {
   Status put(Topic topic, uint64_t log_time, uint64_t, const std::string& cdr) override {
     return w_->write(topic_[topic], log_time, cdr);
   }
+  Status commit() override { return w_->commit(); }
 
  private:
   std::unique_ptr<SqliteBagWriter> w_;

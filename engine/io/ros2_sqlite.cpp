@@ -211,11 +211,14 @@ Status SqliteBagWriter::write(int64_t topic, uint64_t time_ns, const std::string
     error_ = "writing " + path_ + " failed: " + sqliteError(db_);
     return Status::failure(error_);
   }
-  if (++in_batch_ >= batch_) {
-    in_batch_ = 0;
-    return exec("COMMIT");
-  }
+  ++in_batch_;
   return Status::success();
+}
+
+Status SqliteBagWriter::commit() {
+  if (in_batch_ < batch_) return Status::success();
+  in_batch_ = 0;
+  return exec("COMMIT");
 }
 
 Status SqliteBagWriter::close() {

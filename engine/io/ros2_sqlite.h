@@ -33,6 +33,9 @@ class SqliteBagWriter {
   // Returns the topic id.
   int64_t addTopic(const std::string& name, const std::string& type);
   Status write(int64_t topic, uint64_t time_ns, const std::string& data);
+  // Commits the open transaction once it holds `batch` messages (between messages that belong
+  // together, as McapWriter::commit).
+  Status commit();
   Status close();
 
  private:

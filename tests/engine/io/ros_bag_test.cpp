@@ -15,6 +15,7 @@
 #include "io/ros_bag_writer.h"
 #include "sensor/lms100_client.h"
 #include "sensor/lms100_emulator.h"
+#include "testing/emulator_stream.h"
 #include "testing/temp_dir.h"
 #include "testing/test_data.h"
 
@@ -23,25 +24,7 @@ namespace {
 
 using std::chrono::milliseconds;
 
-// Streams n scans from the emulator (as fast as it can) through the real client.
-std::vector<sensor::ReceivedScan> streamFromEmulator(std::size_t n, const std::string& world = "lab") {
-  sensor::EmulatorOptions eo;
-  eo.port = 0;
-  eo.speed = 0;
-  eo.world = world;
-  sensor::Lms100Emulator emu(eo);
-  EXPECT_TRUE(emu.start());
-  sensor::ClientOptions co;
-  co.port = emu.port();
-  sensor::Lms100Client c(co);
-  c.start();
-  std::vector<sensor::ReceivedScan> out;
-  for (int i = 0; i < 2000 && out.size() < n; ++i) {
-    if (auto s = c.nextScan(milliseconds(50))) out.push_back(std::move(*s));
-  }
-  c.stop();
-  return out;
-}
+using testing::streamFromEmulator;
 
 bool haveRosbagPython() { return std::system("/usr/bin/python3 -c 'import rosbag' >/dev/null 2>&1") == 0; }
 
