@@ -396,7 +396,7 @@ void CompareWindow::browseRecording() {
       recordingPath().isEmpty() ? QDir::homePath() : QFileInfo(recordingPath()).absolutePath();
   const QString path = QFileDialog::getOpenFileName(
       this, tr("Recording to Compare"), start,
-      tr("Recordings (*.bag *.bag.active *.log *.clf *.txt *.gfs);;All files (*)"));
+      tr("Recordings (*.mcap *.db3 metadata.yaml *.bag *.bag.active *.log *.clf *.txt *.gfs);;All files (*)"));
   if (!path.isEmpty()) setRecordingPath(path);
 }
 

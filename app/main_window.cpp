@@ -640,7 +640,8 @@ void MainWindow::rebuildRecentMenu() {
 
 bool MainWindow::looksLikeRecording(const QString& path) {
   const QString name = QFileInfo(path).fileName().toLower();
-  for (const char* suffix : {".bag", ".bag.active", ".log", ".clf", ".txt", ".gfs"}) {
+  for (const char* suffix : {".bag", ".bag.active", ".mcap", ".mcap.active", ".db3", ".db3.active",
+                             "metadata.yaml", ".log", ".clf", ".txt", ".gfs"}) {
     if (name.endsWith(QLatin1String(suffix))) return true;
   }
   return false;
@@ -677,14 +678,22 @@ void MainWindow::dropEvent(QDropEvent* event) {
 }
 
 void MainWindow::recordDialog() {
-  const QString suggested = QDir::home().filePath(
-      QStringLiteral("lidarmap-%1.bag")
-          .arg(QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"))));
+  // MCAP (a ROS 2 bag in one file) is the default for new recordings; a ROS 1 bag stays a choice.
+  const QString mcap = tr("ROS 2 bag, MCAP (*.mcap)");
+  const QString ros1 = tr("ROS 1 bag (*.bag)");
+  const QString stamp = QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"));
+  const QString suggested = QDir::home().filePath(QStringLiteral("lidarmap-%1.mcap").arg(stamp));
+  QString filter = mcap;
   QString path = QFileDialog::getSaveFileName(this, tr("Record"), suggested,
-                                              tr("ROS bags (*.bag)"));
+                                              mcap + QStringLiteral(";;") + ros1, &filter);
   if (path.isEmpty()) return;
-  if (QFileInfo(path).suffix().toLower() != QLatin1String("bag")) path += QStringLiteral(".bag");
-  startRecording(path);
+  startRecording(withRecordingSuffix(path, filter == ros1));
+}
+
+QString MainWindow::withRecordingSuffix(const QString& path, bool ros1) {
+  const QString suffix = QFileInfo(path).suffix().toLower();
+  if (ros1) return suffix == QLatin1String("bag") ? path : path + QStringLiteral(".bag");
+  return suffix == QLatin1String("mcap") ? path : path + QStringLiteral(".mcap");
 }
 
 void MainWindow::startRecording(const QString& path) {
@@ -1228,7 +1237,8 @@ void MainWindow::openRecordingDialog() {
                             : QFileInfo(options_.open_recording).absolutePath();
   const QString path = QFileDialog::getOpenFileName(
       this, tr("Open Recording"), start,
-      tr("Recordings (*.bag *.bag.active *.log *.clf *.txt *.gfs);;ROS bags (*.bag *.bag.active);;"
+      tr("Recordings (*.mcap *.mcap.active *.db3 metadata.yaml *.bag *.bag.active *.log *.clf *.txt *.gfs);;"
+         "ROS 2 bags (*.mcap *.mcap.active *.db3 metadata.yaml);;ROS 1 bags (*.bag *.bag.active);;"
          "CARMEN logs (*.log *.clf *.txt *.gfs);;All files (*)"));
   if (path.isEmpty()) return;
   options_.open_recording = path;

@@ -126,9 +126,12 @@ class MainWindow : public QMainWindow {
   // Writes geometry, dock state, recent files and the last connection to the settings file
   // (also done when the window closes). No-op without a settings file.
   void saveSettings() const;
-  // Whether a dropped file would be opened as a recording (by its name: .bag, .bag.active,
-  // .log, .clf, .txt, .gfs).
+  // Whether a dropped file would be opened as a recording (by its name: .mcap, .db3,
+  // metadata.yaml, .bag, their .active, .log, .clf, .txt, .gfs).
   static bool looksLikeRecording(const QString& path);
+  // The name File > Record writes: `path` with .mcap (MCAP, the default) or .bag (ROS 1) added
+  // unless it has it.
+  static QString withRecordingSuffix(const QString& path, bool ros1);
 
  public slots:
   // Parses `source` ("built-in emulator", "HOST:PORT" or "file:PATH") and asks the worker to
@@ -159,8 +162,9 @@ class MainWindow : public QMainWindow {
   void setReplayPaused(bool paused);
   void stepReplay();
   void seekReplay(quint64 index);
-  // Records the scans of the open source as a ROS 1 bag at `path` (PATH.active while it is
-  // written); what File > Record does after its dialog. Stop with stopRecording.
+  // Records the scans of the open source at `path` (PATH.active while it is written), as MCAP
+  // for a name ending in .mcap, a ROS 1 bag for .bag; what File > Record does after its dialog.
+  // Stop with stopRecording.
   void startRecording(const QString& path);
   void stopRecording();
 

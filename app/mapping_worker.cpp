@@ -247,7 +247,8 @@ void MappingWorker::startRecording(const QString& path) {
                           tr("The source is a recording already; record a live source."));
     return;
   }
-  auto writer = io::RosBagWriter::open(path.toStdString());
+  // The format by the name: .mcap (File > Record's default) or .bag.
+  auto writer = io::RecordingWriter::open(path.toStdString());
   if (!writer) {
     emit recordingStopped(path, false, QString::fromStdString(writer.error()));
     return;
@@ -264,7 +265,7 @@ void MappingWorker::startRecording(const QString& path) {
     (void)recorder_->writeDeviceConfig(
         static_cast<double>(QDateTime::currentMSecsSinceEpoch()) / 1000.0, text);
   }
-  io::RosBagWriter* rec = recorder_.get();
+  io::RecordingWriter* rec = recorder_.get();
   session_->setScanTap([rec](const io::RecordedScan& r) {
     (void)rec->write(r);  // queued for the writer's thread; a full queue is counted, never waited for
   });

@@ -194,7 +194,7 @@ class MappingWorker : public QObject {
   bool sensor_apply_saves_ = false;
   QElapsedTimer since_sensor_status_;
   bool sensor_published_ = false;  // the last sensorStatusReady was non-null
-  std::unique_ptr<io::RosBagWriter> recorder_;  // while recording
+  std::unique_ptr<io::RecordingWriter> recorder_;  // while recording
   QString recording_path_;
   QElapsedTimer since_recording_progress_;
 };

@@ -14,10 +14,14 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libopencv-dev
   libgtest-dev libbenchmark-dev
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libstd-msgs-dev libgeometry-msgs-dev
+  libzstd-dev liblz4-dev libsqlite3-dev zlib1g-dev
   dpkg-dev fakeroot file desktop-file-utils
 )
 if [ "$mode" = test ]; then
   packages+=(xvfb xauth libgl1-mesa-dri x11-apps imagemagick clang libclang-rt-14-dev python3-rosbag python3-sensor-msgs)
+  # Node.js and npm for the MCAP interop tests (Foxglove's libraries), unless a Node.js is
+  # already there (NodeSource's nodejs brings its own npm and conflicts with Debian's package).
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi
 fi
 
 missing=()

@@ -6,5 +6,7 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 build=${LIDARMAP_BUILD_DIR:-$here/build}
 "$here/installer/deps.sh" test
 "$here/installer/build.sh"
+# npm packages for the MCAP interop tests (Foxglove's libraries), into the build tree.
+"$here/installer/npm_deps.sh" "$build/npm"
 cd "$build"
 ctest --output-on-failure -j "${LIDARMAP_TEST_JOBS:-2}" --timeout 900

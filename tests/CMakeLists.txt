@@ -9,6 +9,7 @@ set(LIDARMAP_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 file(GLOB_RECURSE ENGINE_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/engine/*_test.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/testing/*.cpp)
+list(REMOVE_ITEM ENGINE_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/engine/io/mcap_interop_test.cpp)
 add_executable(engine_tests ${ENGINE_TEST_SOURCES})
 target_include_directories(engine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(engine_tests PRIVATE
@@ -16,6 +17,22 @@ target_compile_definitions(engine_tests PRIVATE
   LIDARMAP_TEST_DATA_DIR="${LIDARMAP_TEST_DATA_DIR}")
 target_link_libraries(engine_tests PRIVATE lidarmap_engine GTest::gtest GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# MCAP against Foxglove's own libraries (Node.js + npm packages, installed into the build tree by
+# installer/npm_deps.sh: by installer/test.sh, and by the npm_packages fixture for a bare ctest;
+# without npm or the registry the tests skip and say why).
+set(LIDARMAP_NPM_DIR ${CMAKE_BINARY_DIR}/npm)
+add_test(NAME npm_packages COMMAND bash ${CMAKE_SOURCE_DIR}/installer/npm_deps.sh ${LIDARMAP_NPM_DIR})
+set_tests_properties(npm_packages PROPERTIES FIXTURES_SETUP npm TIMEOUT 400)
+add_executable(mcap_interop_tests engine/io/mcap_interop_test.cpp)
+target_include_directories(mcap_interop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(mcap_interop_tests PRIVATE
+  LIDARMAP_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  LIDARMAP_NPM_DIR="${LIDARMAP_NPM_DIR}"
+  LIDARMAP_SHARED_DIR="${LIDARMAP_SHARED_DIR}"
+  LIDARMAP_TEST_DATA_DIR="${LIDARMAP_TEST_DATA_DIR}")
+target_link_libraries(mcap_interop_tests PRIVATE lidarmap_engine GTest::gtest GTest::gtest_main)
+gtest_discover_tests(mcap_interop_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED npm)
 
 if(LIDARMAP_BUILD_GUI)
   add_subdirectory(app)

@@ -7,6 +7,7 @@
 #include "cli_args.h"
 #include "commands.h"
 #include "io/recording_io.h"
+#include "io/recording_writer.h"
 #include "io/ros_bag_writer.h"
 #include "sensor/cola_framer.h"
 #include "sensor/lms100_client.h"
@@ -14,17 +15,52 @@
 #include "sim/simulated_scanner.h"
 
 namespace lidarmap::cli {
+namespace {
+
+// --format and --compression; without --format, the output's extension (.mcap, .db3, .bag), and
+// for a name with none of them MCAP when `default_mcap` (new recordings), else a ROS 1 bag.
+io::RecordingWriterOptions writerOptions(const Args& a, bool default_mcap) {
+  io::RecordingWriterOptions o;
+  if (a.has("format")) {
+    auto f = io::parseRecordingFormat(a.get("format"));
+    if (!f) throw UsageError("--format is mcap, ros1 or sqlite, not '" + a.get("format") + "'");
+    o.format = *f;
+  } else {
+    const std::string out = a.has("out") ? a.get("out") : a.positional().back();
+    const bool bag = out.size() >= 4 && out.compare(out.size() - 4, 4, ".bag") == 0;
+    o.format = io::formatForPath(out);
+    if (o.format == io::RecordingFormat::kRos1 && !bag && default_mcap) o.format = io::RecordingFormat::kMcap;
+  }
+  const std::string c = a.get("compression", "zstd");
+  if (c == "zstd") {
+    o.compression = io::ChunkCompression::kZstd;
+  } else if (c == "lz4") {
+    o.compression = io::ChunkCompression::kLz4Frame;
+  } else if (c == "none") {
+    o.compression = io::ChunkCompression::kNone;
+  } else {
+    throw UsageError("--compression is zstd, lz4 or none, not '" + c + "'");
+  }
+  if (a.has("compression") && o.format != io::RecordingFormat::kMcap) {
+    throw UsageError("--compression is for MCAP output");
+  }
+  return o;
+}
+
+}  // namespace
 
 int runRecord(const std::vector<std::string>& argv) {
-  Args a(argv, {"host", "port", "out", "duration", "count"}, {});
+  Args a(argv, {"host", "port", "out", "duration", "count", "format", "compression"}, {});
   if (a.help() || !a.has("host") || !a.has("out")) {
     std::printf(
-        "usage: lidarmap-cli record --host H [--port 2111] --out FILE.bag [--duration S] [--count N]\n"
-        "Records the scanner's stream as a ROS 1 bag: sensor_msgs/LaserScan on /scan, the raw CoLa-A\n"
-        "telegrams on /lms100/telegram (for a byte-exact replay), the device configuration on\n"
-        "/lms100/config. The bag is written as FILE.bag.active and renamed when recording ends, so a\n"
-        "crash leaves a readable FILE.bag.active. Stops after --duration seconds, --count scans, or\n"
-        "on Ctrl-C.\n");
+        "usage: lidarmap-cli record --host H [--port 2111] --out FILE.mcap|FILE.bag [--duration S] [--count N]\n"
+        "                           [--format mcap|ros1|sqlite] [--compression zstd|lz4|none]\n"
+        "Records the scanner's stream as a ROS 2 bag in one MCAP file (the default; zstd chunks) or\n"
+        "a ROS 1 bag (--format ros1, or a name ending in .bag) or rosbag2 SQLite (.db3):\n"
+        "sensor_msgs/LaserScan on /scan, the raw CoLa-A telegrams on /lms100/telegram (for a\n"
+        "byte-exact replay), the device configuration on /lms100/config. The file is written as\n"
+        "FILE.active and renamed when recording ends, so a crash leaves a readable FILE.active (all\n"
+        "but its last chunk). Stops after --duration seconds, --count scans, or on Ctrl-C.\n");
     if (!a.help()) throw UsageError(!a.has("host") ? "--host is required" : "--out is required");
     return 0;
   }
@@ -40,12 +76,12 @@ int runRecord(const std::vector<std::string>& argv) {
       return 1;
     }
   }
-  auto w = io::RosBagWriter::open(a.get("out"));
+  auto w = io::RecordingWriter::open(a.get("out"), writerOptions(a, /*default_mcap=*/true));
   if (!w) {
     std::fprintf(stderr, "lidarmap-cli record: %s\n", w.error().c_str());
     return 1;
   }
-  io::RosBagWriter& writer = *w.value();
+  io::RecordingWriter& writer = *w.value();
   sensor::Lms100Client client(o);
   installSignalHandlers();
   client.start();
@@ -106,7 +142,7 @@ int runSimulate(const std::vector<std::string>& argv) {
          {"no-telegrams"});
   if (a.help() || !a.has("out")) {
     std::printf(
-        "usage: lidarmap-cli simulate --out FILE.bag [--world NAME|MAP.yaml] [--duration S]\n"
+        "usage: lidarmap-cli simulate --out FILE.bag|FILE.mcap|FILE.db3 [--world NAME|MAP.yaml] [--duration S]\n"
         "                             [--returns N] [--world-seed N]\n"
         "                             [--freq 50|25] [--res 0.5|0.25] [--seed N] [--people N]\n"
         "                             [--systematic MM] [--sigma MM] [--odom-slip X]\n"
@@ -176,14 +212,15 @@ int runSimulate(const std::vector<std::string>& argv) {
   g.count = cfg.beamCount();
   g.scan_period = 1.0 / freq;
   const auto n = static_cast<uint64_t>(std::floor(duration * freq)) + 1;
-  io::BagWriterOptions wo;
-  wo.queue_capacity = 1u << 20;
-  auto w = io::RosBagWriter::open(a.get("out"), wo);
+  io::RecordingWriterOptions wo;  // the format by the name: .mcap, .db3, else a ROS 1 bag
+  wo.queue_capacity = 256;
+  wo.block_when_full = true;  // offline: the simulator waits for the disk
+  auto w = io::RecordingWriter::open(a.get("out"), wo);
   if (!w) {
     std::fprintf(stderr, "lidarmap-cli simulate: %s\n", w.error().c_str());
     return 1;
   }
-  io::RosBagWriter& writer = *w.value();
+  io::RecordingWriter& writer = *w.value();
   const double t0 = 1.7e9;  // stamps as from a host clock (s since the epoch)
   const std::string world_text =
       office ? world_spec + " " + std::to_string(world_seed) : world_spec;
@@ -230,7 +267,8 @@ int runInfo(const std::vector<std::string>& argv) {
   Args a(argv, {"topic"}, {});
   if (a.help() || a.positional().size() != 1) {
     std::printf("usage: lidarmap-cli info FILE [--topic T]\n"
-                "Describes a recording (ROS 1 bag or CARMEN log): format, topics, scans, duration, beams,\n"
+                "Describes a recording (ROS 1 bag, ROS 2 bag: MCAP, SQLite .db3 or a bag folder, or a\n"
+                "CARMEN log): format, topics, scans, duration, beams,\n"
                 "field of view, angular step, range limits, odometry, and what was skipped and why.\n");
     if (!a.help()) throw UsageError("expected one FILE");
     return 0;
@@ -248,11 +286,14 @@ int runInfo(const std::vector<std::string>& argv) {
 }
 
 int runConvert(const std::vector<std::string>& argv) {
-  Args a(argv, {"topic"}, {});
+  Args a(argv, {"topic", "format", "compression"}, {});
   if (a.help() || a.positional().size() != 2) {
-    std::printf("usage: lidarmap-cli convert IN OUT.bag [--topic T]\n"
-                "Converts a recording (CARMEN log or any ROS 1 bag with laser scans) to a LidarMap ROS 1 bag\n"
-                "(scans on /scan, odometry on /odom, ground truth on /ground_truth).\n");
+    std::printf("usage: lidarmap-cli convert IN OUT.mcap|OUT.bag|OUT.db3 [--topic T] [--format mcap|ros1|sqlite]\n"
+                "                            [--compression zstd|lz4|none]\n"
+                "Converts a recording (CARMEN log, any ROS 1 bag, any ROS 2 bag: MCAP, SQLite or a bag folder)\n"
+                "to a LidarMap recording (scans on /scan, telegrams on /lms100/telegram, odometry on /odom,\n"
+                "ground truth on /ground_truth): MCAP for OUT.mcap, rosbag2 SQLite for OUT.db3, else a ROS 1\n"
+                "bag (or as --format says). Streams: recordings of hours convert in bounded memory.\n");
     if (!a.help()) throw UsageError("expected IN and OUT");
     return 0;
   }
@@ -263,7 +304,7 @@ int runConvert(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "lidarmap-cli convert: %s\n", rec.error().c_str());
     return 1;
   }
-  if (auto s = io::writeRosBag(*rec, a.positional()[1]); !s) {
+  if (auto s = io::writeRecording(*rec, a.positional()[1], writerOptions(a, /*default_mcap=*/false)); !s) {
     std::fprintf(stderr, "lidarmap-cli convert: %s\n", s.error().c_str());
     return 1;
   }

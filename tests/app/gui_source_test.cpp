@@ -170,8 +170,24 @@ class GuiSourceTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(shownScanIndex(w) > 150, 10000);
   }
 
+  void recordDialogNamesMcapByDefaultAndRos1OnRequest() {
+    QCOMPARE(MainWindow::withRecordingSuffix(QStringLiteral("/d/run"), false), QStringLiteral("/d/run.mcap"));
+    QCOMPARE(MainWindow::withRecordingSuffix(QStringLiteral("/d/run.mcap"), false), QStringLiteral("/d/run.mcap"));
+    QCOMPARE(MainWindow::withRecordingSuffix(QStringLiteral("/d/run"), true), QStringLiteral("/d/run.bag"));
+    QVERIFY(MainWindow::looksLikeRecording(QStringLiteral("/d/run.mcap")));
+    QVERIFY(MainWindow::looksLikeRecording(QStringLiteral("/d/run.db3")));
+    QVERIFY(MainWindow::looksLikeRecording(QStringLiteral("/d/run.mcap.active")));
+  }
+
+  // File > Record writes MCAP by default and ROS 1 bags on request: both open byte-exact.
+  void recordingTheEmulatorGivesABagThatOpens_data() {
+    QTest::addColumn<QString>("name");
+    QTest::newRow("mcap") << QStringLiteral("recorded.mcap");
+    QTest::newRow("ros1") << QStringLiteral("recorded.bag");
+  }
   void recordingTheEmulatorGivesABagThatOpens() {
-    const QString path = dir_.filePath(QStringLiteral("recorded.bag"));
+    QFETCH(QString, name);
+    const QString path = dir_.filePath(name);
     MainWindowOptions o;
     MainWindow w(o);  // the built-in emulator
     w.show();
@@ -197,6 +213,8 @@ class GuiSourceTest : public QObject {
 
     auto rec = lidarmap::io::openRecording(path.toStdString());
     QVERIFY2(rec.ok(), rec.ok() ? "" : rec.error().c_str());
+    QCOMPARE(QString::fromStdString(rec->format),
+             name.endsWith(QStringLiteral(".mcap")) ? QStringLiteral("mcap") : QStringLiteral("rosbag"));
     QVERIFY2(rec->scans.size() >= 50, qPrintable(QString::number(rec->scans.size())));
     QCOMPARE(rec->scans.front().scan.ranges.size(), std::size_t{541});
     // Byte-exact: each scan with its CoLa-A telegram and host receive time, and the device's

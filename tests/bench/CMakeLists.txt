@@ -36,3 +36,8 @@ endif()
 # The 3D view's point cloud: scans into the cloud, snapshot copies, PCD writes.
 add_executable(bench_point_cloud bench_point_cloud.cpp)
 target_link_libraries(bench_point_cloud PRIVATE lidarmap_engine benchmark::benchmark)
+
+# Long recordings (two hours at 50 Hz with telegrams) as MCAP and ROS 1: open time, scans/s, peak
+# memory of the reader (prints figures; README "Recordings of hours").
+add_executable(bench_long_recording bench_long_recording.cpp)
+target_link_libraries(bench_long_recording PRIVATE lidarmap_engine)

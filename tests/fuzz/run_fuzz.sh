@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the CoLa-A fuzz target with clang's libFuzzer (+ASan/UBSan) and runs it for a bounded
 # time on a copy of the seed corpus. Usage: run_fuzz.sh SOURCE_DIR WORK_DIR SECONDS [TARGET]
-# TARGET: cola (framer + CoLa-A decoders, corpus tests/data/fuzz) or recordings (bag walker and
-# CARMEN parser, corpus tests/data/fuzz_recordings).
+# TARGET: cola (framer + CoLa-A decoders, corpus tests/data/fuzz) or recordings (ROS 1 bag
+# walker, MCAP reader, CDR decoders, CARMEN parser; corpus tests/data/fuzz_recordings).
 set -euo pipefail
 src=$1
 work=$2
@@ -17,10 +17,11 @@ fi
 launcher=$(command -v ccache || true)
 if [ "$target" = recordings ]; then
   bin="$work/recording_fuzz"
-  sources=(io/ros_bag_reader.cpp io/carmen_log_reader.cpp)
+  sources=(io/ros_bag_reader.cpp io/carmen_log_reader.cpp io/mcap_reader.cpp io/bag_contents.cpp
+           io/byte_source.cpp io/chunk_codec.cpp io/cdr.cpp io/ros_messages.cpp)
   harness="$src/tests/fuzz/recording_fuzz.cpp"
   corpus_src="$src/tests/data/fuzz_recordings"
-  libs=(-lbz2 -lroslz4)
+  libs=(-lbz2 -lroslz4 -lzstd -llz4 -lz)
 else
   bin="$work/cola_fuzz"
   sources=(sensor/cola_framer.cpp sensor/cola_tokenizer.cpp sensor/cola_commands.cpp
