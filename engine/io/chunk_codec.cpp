@@ -9,7 +9,7 @@
 namespace lidarmap::io {
 namespace {
 // Larger than any chunk a sane writer makes; larger sizes are corruption, not an allocation.
-constexpr uint64_t kMaxChunk = 1ull << 30;
+constexpr uint64_t kMaxChunk = 256ull << 20;
 }  // namespace
 
 ChunkCompression mcapCompression(std::string_view name) {
@@ -36,6 +36,14 @@ bool decompressChunk(ChunkCompression c, std::string_view in, uint64_t size, std
   if (size > kMaxChunk) {
     error = "chunk of " + std::to_string(size) + " bytes is too large";
     return false;
+  }
+  if (c == ChunkCompression::kZstd) {
+    // The frame says its size: a chunk that declares another is damaged (and not allocated).
+    const unsigned long long framed = ZSTD_getFrameContentSize(in.data(), in.size());
+    if (framed == ZSTD_CONTENTSIZE_ERROR || (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != size)) {
+      error = "zstd chunk does not decompress: not a zstd frame of the declared size";
+      return false;
+    }
   }
   out.resize(size);
   switch (c) {
