@@ -1,6 +1,7 @@
-// Reading recordings from disk: scans per second for a ten-minute 50 Hz LMS100 recording (ROS bag
-// with raw telegrams, 30,000 scans) and for the MIT CSAIL CARMEN log. The file is written once,
-// before timing; the page cache is warm (what a user re-opening a recording sees).
+// Reading recordings from disk: scans per second for a ten-minute 50 Hz LMS100 recording (ROS 1
+// bag and MCAP with raw telegrams, 30,000 scans: open, then decode every scan as a replay does)
+// and for the MIT CSAIL CARMEN log. The files are written once, before timing; the page cache is
+// warm (what a user re-opening a recording sees). Hours-long recordings: bench_long_recording.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -44,18 +45,38 @@ const std::string& tenMinuteBag() {
   return path;
 }
 
-void BM_ReadTenMinuteBag(benchmark::State& state) {
-  const std::string& path = tenMinuteBag();
+const std::string& tenMinuteMcap() {
+  static const std::string path = [] {
+    const std::string p = (std::filesystem::temp_directory_path() / "lidarmap-bench-10min.mcap").string();
+    if (std::filesystem::exists(p)) return p;
+    auto bag = io::openRecording(tenMinuteBag());
+    io::writeRecording(*bag, p);
+    return p;
+  }();
+  return path;
+}
+
+// Opens the file and decodes every scan (ranges, telegram, poses).
+void readEveryScan(benchmark::State& state, const std::string& path) {
   std::size_t scans = 0;
   for (auto _ : state) {
-    auto r = io::readRosBag(path);
-    if (!r) state.SkipWithError(r.error().c_str());
+    auto r = io::openRecording(path);
+    if (!r) {
+      state.SkipWithError(r.error().c_str());
+      break;
+    }
     scans = r->scans.size();
+    std::size_t beams = 0;
+    for (std::size_t i = 0; i < scans; ++i) beams += r->scans[i].scan.ranges.size();
+    benchmark::DoNotOptimize(beams);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(scans));
   state.SetBytesProcessed(state.iterations() * static_cast<int64_t>(std::filesystem::file_size(path)));
   state.counters["scans"] = static_cast<double>(scans);
 }
+
+void BM_ReadTenMinuteBag(benchmark::State& state) { readEveryScan(state, tenMinuteBag()); }
+void BM_ReadTenMinuteMcap(benchmark::State& state) { readEveryScan(state, tenMinuteMcap()); }
 
 void BM_ReadMitCarmenLog(benchmark::State& state) {
   const std::string path = std::string(LIDARMAP_SHARED_DIR) + "/data/mit-csail/mit-csail.clf";
@@ -72,5 +93,6 @@ void BM_ReadMitCarmenLog(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_ReadTenMinuteBag)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_ReadTenMinuteMcap)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_ReadMitCarmenLog)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

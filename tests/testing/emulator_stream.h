@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "io/recording.h"
 #include "sensor/lms100_client.h"
 #include "sensor/lms100_emulator.h"
 
@@ -27,6 +28,19 @@ inline std::vector<sensor::ReceivedScan> streamFromEmulator(std::size_t n, const
   }
   c.stop();
   return out;
+}
+
+// A recording in memory of those scans with their telegrams (and arrival times, when asked).
+inline io::Recording recordingOf(const std::vector<sensor::ReceivedScan>& scans, bool host_stamps) {
+  io::Recording rec;
+  for (const auto& s : scans) {
+    io::RecordedScan r;
+    r.scan = s.scan;
+    r.raw_telegram = s.raw;
+    if (host_stamps) r.host_stamp = s.host_receive;
+    rec.scans.push_back(std::move(r));
+  }
+  return rec;
 }
 
 }  // namespace lidarmap::testing

@@ -16,87 +16,32 @@ const { parse } = require("@foxglove/rosmsg");
 const zstd = require("@foxglove/wasm-zstd");
 const lz4 = require("lz4js");
 
-const HEADER = `
-================================================================================
-MSG: std_msgs/Header
-builtin_interfaces/Time stamp
-string frame_id
-================================================================================
-MSG: builtin_interfaces/Time
-int32 sec
-uint32 nanosec
-`;
-const LASER_SCAN = `std_msgs/Header header
-float32 angle_min
-float32 angle_max
-float32 angle_increment
-float32 time_increment
-float32 scan_time
-float32 range_min
-float32 range_max
-float32[] ranges
-float32[] intensities
-${HEADER}`;
-const ODOMETRY = `std_msgs/Header header
-string child_frame_id
-geometry_msgs/PoseWithCovariance pose
-geometry_msgs/TwistWithCovariance twist
-${HEADER}
-================================================================================
-MSG: geometry_msgs/PoseWithCovariance
-geometry_msgs/Pose pose
-float64[36] covariance
-================================================================================
-MSG: geometry_msgs/Pose
-geometry_msgs/Point position
-geometry_msgs/Quaternion orientation
-================================================================================
-MSG: geometry_msgs/Point
-float64 x
-float64 y
-float64 z
-================================================================================
-MSG: geometry_msgs/Quaternion
-float64 x
-float64 y
-float64 z
-float64 w
-================================================================================
-MSG: geometry_msgs/TwistWithCovariance
-geometry_msgs/Twist twist
-float64[36] covariance
-================================================================================
-MSG: geometry_msgs/Twist
-geometry_msgs/Vector3 linear
-geometry_msgs/Vector3 angular
-================================================================================
-MSG: geometry_msgs/Vector3
-float64 x
-float64 y
-float64 z
-`;
-const TF = `geometry_msgs/TransformStamped[] transforms
-================================================================================
-MSG: geometry_msgs/TransformStamped
-std_msgs/Header header
-string child_frame_id
-geometry_msgs/Transform transform
-================================================================================
-MSG: geometry_msgs/Transform
-geometry_msgs/Vector3 translation
-geometry_msgs/Quaternion rotation
-================================================================================
-MSG: geometry_msgs/Vector3
-float64 x
-float64 y
-float64 z
-================================================================================
-MSG: geometry_msgs/Quaternion
-float64 x
-float64 y
-float64 z
-float64 w
-${HEADER}`;
+// ros2msg definitions: the message, then each dependency after a separator line and "MSG: name".
+const SEP = "\n================================================================================\n";
+const dep = (name, body) => `${SEP}MSG: ${name}\n${body}`;
+const HEADER =
+  dep("std_msgs/Header", "builtin_interfaces/Time stamp\nstring frame_id\n") +
+  dep("builtin_interfaces/Time", "int32 sec\nuint32 nanosec\n");
+const VECTOR3 = dep("geometry_msgs/Vector3", "float64 x\nfloat64 y\nfloat64 z\n");
+const QUATERNION = dep("geometry_msgs/Quaternion", "float64 x\nfloat64 y\nfloat64 z\nfloat64 w\n");
+const LASER_SCAN =
+  "std_msgs/Header header\nfloat32 angle_min\nfloat32 angle_max\nfloat32 angle_increment\n" +
+  "float32 time_increment\nfloat32 scan_time\nfloat32 range_min\nfloat32 range_max\n" +
+  "float32[] ranges\nfloat32[] intensities\n" + HEADER;
+const ODOMETRY =
+  "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/PoseWithCovariance pose\n" +
+  "geometry_msgs/TwistWithCovariance twist\n" + HEADER +
+  dep("geometry_msgs/PoseWithCovariance", "geometry_msgs/Pose pose\nfloat64[36] covariance\n") +
+  dep("geometry_msgs/Pose", "geometry_msgs/Point position\ngeometry_msgs/Quaternion orientation\n") +
+  dep("geometry_msgs/Point", "float64 x\nfloat64 y\nfloat64 z\n") + QUATERNION +
+  dep("geometry_msgs/TwistWithCovariance", "geometry_msgs/Twist twist\nfloat64[36] covariance\n") +
+  dep("geometry_msgs/Twist", "geometry_msgs/Vector3 linear\ngeometry_msgs/Vector3 angular\n") + VECTOR3;
+const TF =
+  "geometry_msgs/TransformStamped[] transforms\n" +
+  dep("geometry_msgs/TransformStamped",
+      "std_msgs/Header header\nstring child_frame_id\ngeometry_msgs/Transform transform\n") +
+  dep("geometry_msgs/Transform", "geometry_msgs/Vector3 translation\ngeometry_msgs/Quaternion rotation\n") +
+  VECTOR3 + QUATERNION + HEADER;
 const STRING = "string data\n";
 
 const SCANS = 120;

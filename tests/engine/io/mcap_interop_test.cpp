@@ -84,15 +84,8 @@ TEST(McapInterop, OurMcapFilesReadByFoxgloveGiveOurRangesStampsAndTelegrams) {
   testing::TempDir dir;
   const auto scans = testing::streamFromEmulator(80);
   ASSERT_EQ(scans.size(), 80u);
-  Recording rec;
-  for (std::size_t i = 0; i < scans.size(); ++i) {
-    RecordedScan r;
-    r.scan = scans[i].scan;
-    r.host_stamp = scans[i].host_receive;
-    r.raw_telegram = scans[i].raw;
-    r.odometry = Pose2D{0.02 * i, 0.01 * i, 0.003 * i};
-    rec.scans.push_back(r);
-  }
+  Recording rec = testing::recordingOf(scans, true);
+  for (std::size_t i = 0; i < scans.size(); ++i) rec.scans.mutableAt(i).odometry = Pose2D{0.02 * i, 0.01 * i, 0.003 * i};
   for (const auto& [name, c] : {std::pair{"zstd", ChunkCompression::kZstd}, {"lz4", ChunkCompression::kLz4Frame},
                                 {"none", ChunkCompression::kNone}}) {
     SCOPED_TRACE(name);

@@ -20,6 +20,7 @@
 #include "io/ros2_sqlite.h"
 #include "io/ros_messages.h"
 #include "testing/emulator_stream.h"
+#include "testing/killed_recording.h"
 #include "testing/temp_dir.h"
 #include "testing/test_data.h"
 
@@ -130,14 +131,10 @@ TEST(Ros2Bag, SimulatedRecordingKeepsGroundTruthAndTelegramsThroughMcap) {
   testing::TempDir dir;
   const auto scans = testing::streamFromEmulator(60);
   ASSERT_EQ(scans.size(), 60u);
-  Recording rec;
+  Recording rec = testing::recordingOf(scans, false);
   for (std::size_t i = 0; i < scans.size(); ++i) {
-    RecordedScan r;
-    r.scan = scans[i].scan;
-    r.raw_telegram = scans[i].raw;
-    r.odometry = Pose2D{0.1 * i, -0.02 * i, 0.01 * i};
-    r.truth = Pose2D{0.1 * i, 0.0, 0.0};
-    rec.scans.push_back(r);
+    rec.scans.mutableAt(i).odometry = Pose2D{0.1 * i, -0.02 * i, 0.01 * i};
+    rec.scans.mutableAt(i).truth = Pose2D{0.1 * i, 0.0, 0.0};
   }
   ASSERT_TRUE(writeRecording(rec, dir.file("sim.mcap")));
   auto back = openRecording(dir.file("sim.mcap"));
@@ -152,36 +149,8 @@ TEST(Ros2Bag, McapKilledWithSigkillOpensWithAllButItsLastChunk) {
   const std::string path = dir.file("killed.mcap");
   const auto scans = testing::streamFromEmulator(50);
   ASSERT_EQ(scans.size(), 50u);
-  int fds[2];
-  ASSERT_EQ(pipe(fds), 0);
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    // The child records at 200 scans/s for ever, reporting each scan queued.
-    close(fds[0]);
-    auto w = RecordingWriter::open(path);
-    if (!w) _exit(3);
-    for (uint32_t i = 0;; ++i) {
-      RecordedScan r;
-      r.scan = scans[i % scans.size()].scan;
-      r.scan.stamp = 1000.0 + i * 0.005;
-      r.raw_telegram = scans[i % scans.size()].raw;
-      r.odometry = Pose2D{0.001 * i, 0.0, 0.0};
-      w.value()->write(r);
-      if (write(fds[1], &i, sizeof i) != sizeof i) _exit(4);
-      std::this_thread::sleep_for(milliseconds(5));
-    }
-  }
-  close(fds[1]);
-  uint32_t last = 0;
-  while (last < 400) {
-    ASSERT_EQ(read(fds[0], &last, sizeof last), static_cast<ssize_t>(sizeof last));
-  }
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  close(fds[0]);
-  ASSERT_TRUE(WIFSIGNALED(status));
+  const long last = testing::recordUntilKilled(path, scans);
+  ASSERT_GE(last, 400);
   ASSERT_FALSE(std::filesystem::exists(path));  // never renamed: it was killed
   auto rec = openRecording(path + ".active");
   ASSERT_TRUE(rec.ok()) << rec.error();
@@ -200,15 +169,8 @@ TEST(Ros2Bag, McapKilledWithSigkillOpensWithAllButItsLastChunk) {
 
 // A small MCAP of ours, for damaging.
 std::string smallMcap(const testing::TempDir& dir, ChunkCompression c = ChunkCompression::kZstd) {
-  const auto scans = testing::streamFromEmulator(20);
-  Recording rec;
-  for (const auto& s : scans) {
-    RecordedScan r;
-    r.scan = s.scan;
-    r.raw_telegram = s.raw;
-    r.odometry = Pose2D{1, 2, 0.5};
-    rec.scans.push_back(r);
-  }
+  Recording rec = testing::recordingOf(testing::streamFromEmulator(20), false);
+  for (std::size_t i = 0; i < rec.scans.size(); ++i) rec.scans.mutableAt(i).odometry = Pose2D{1, 2, 0.5};
   RecordingWriterOptions o;
   o.compression = c;
   o.chunk_bytes = 16 * 1024;

@@ -16,6 +16,7 @@
 #include "sensor/lms100_client.h"
 #include "sensor/lms100_emulator.h"
 #include "testing/emulator_stream.h"
+#include "testing/killed_recording.h"
 #include "testing/temp_dir.h"
 #include "testing/test_data.h"
 
@@ -205,36 +206,8 @@ TEST(RosBag, RecordingKilledWithSigkillOpensWithAllButItsLastSecond) {
   const std::string path = dir.file("killed.bag");
   const auto scans = streamFromEmulator(50);
   ASSERT_EQ(scans.size(), 50u);
-  int fds[2];
-  ASSERT_EQ(pipe(fds), 0);
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    // The child records at 200 scans/s for ever, reporting each scan queued.
-    close(fds[0]);
-    auto w = RosBagWriter::open(path);
-    if (!w) _exit(3);
-    for (uint32_t i = 0;; ++i) {
-      RecordedScan r;
-      r.scan = scans[i % scans.size()].scan;
-      r.scan.scan_counter = i;
-      r.scan.stamp = 1000.0 + i * 0.005;
-      r.raw_telegram = scans[i % scans.size()].raw;
-      w.value()->write(r);
-      if (write(fds[1], &i, sizeof i) != sizeof i) _exit(4);
-      std::this_thread::sleep_for(milliseconds(5));
-    }
-  }
-  close(fds[1]);
-  uint32_t last = 0;
-  while (last < 400) {
-    ASSERT_EQ(read(fds[0], &last, sizeof last), static_cast<ssize_t>(sizeof last));
-  }
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  close(fds[0]);
-  ASSERT_TRUE(WIFSIGNALED(status));
+  const long last = testing::recordUntilKilled(path, scans);
+  ASSERT_GE(last, 400);
   ASSERT_FALSE(std::filesystem::exists(path));  // never renamed: it was killed
   auto rec = openRecording(path + ".active");
   ASSERT_TRUE(rec.ok()) << rec.error();
