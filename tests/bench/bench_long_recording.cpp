@@ -121,7 +121,11 @@ int main(int argc, char** argv) {
     for (const std::string ext : {".mcap", ".bag"}) {
       const std::string file = dir + "/lidarmap-" + tag + ext;
       const pid_t pid = fork();
-      if (pid == 0) _exit(read(file));
+      if (pid == 0) {
+        const int rc = read(file);
+        std::fflush(stdout);
+        _exit(rc);
+      }
       int status = 0;
       waitpid(pid, &status, 0);
       if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return 1;
