@@ -129,7 +129,7 @@ CompareWindow::CompareWindow(QWidget* parent) : QWidget(parent, Qt::Window) {
   recording_ = new QLineEdit(this);
   recording_->setObjectName(QStringLiteral("compareRecording"));
   recording_->setPlaceholderText(
-      tr("a ROS 1 bag or a CARMEN log (simulator bags carry ground truth)"));
+      tr("a ROS 2 (MCAP, SQLite) or ROS 1 bag or a CARMEN log (simulator bags carry ground truth)"));
   rec_row->addWidget(recording_, 1);
   auto* browse = new QPushButton(tr("Browse\u2026"), this);
   connect(browse, &QPushButton::clicked, this, &CompareWindow::browseRecording);

@@ -73,7 +73,7 @@ int main(int argc, char* argv[]) {
       QStringLiteral("NAME"), QStringLiteral("lab"));
   const QCommandLineOption open_opt(
       QStringLiteral("open"),
-      QStringLiteral("Replay a recording (ROS bag or CARMEN log) through the mapper at start-up."),
+      QStringLiteral("Replay a recording (ROS 2 or ROS 1 bag, or CARMEN log) through the mapper at start-up."),
       QStringLiteral("RECORDING"));
   const QCommandLineOption speed_opt(
       QStringLiteral("speed"),

@@ -228,7 +228,7 @@ void MainWindow::createActions() {
   open_action_ = new QAction(openIcon(), tr("&Open Recording\u2026"), this);
   open_action_->setIconText(tr("Open"));
   open_action_->setShortcut(QKeySequence::Open);
-  open_action_->setToolTip(tr("Replay a recording (ROS bag or CARMEN log) through the mapper"));
+  open_action_->setToolTip(tr("Replay a recording (ROS 2 or ROS 1 bag, or CARMEN log) through the mapper"));
   connect(open_action_, &QAction::triggered, this, &MainWindow::openRecordingDialog);
 
   save_map_action_ = new QAction(saveIcon(), tr("&Save Map\u2026"), this);
@@ -245,7 +245,7 @@ void MainWindow::createActions() {
   record_action_ = new QAction(recordingIcon(false), tr("Re&cord\u2026"), this);
   record_action_->setIconText(tr("Record"));
   record_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_R));
-  record_action_->setToolTip(tr("Record the scans of the live source to a ROS bag"));
+  record_action_->setToolTip(tr("Record the scans of the live source to a ROS 2 bag (MCAP) or a ROS 1 bag"));
   connect(record_action_, &QAction::triggered, this, &MainWindow::recordDialog);
   stop_record_action_ = new QAction(recordingIcon(true), tr("S&top Recording"), this);
   stop_record_action_->setIconText(tr("Stop"));
@@ -1601,7 +1601,7 @@ void MainWindow::showAbout() {
          "<p>Maps indoor spaces with a SICK LMS100 laser scanner.</p>"
          "<p>Connect to a device by its address (HOST:PORT, CoLa-A on port 2111), or use the "
          "built-in emulator, which serves a simulated LMS100 on this computer. Recordings "
-         "(ROS bags, CARMEN logs) replay through the same mapper (File \u25b8 Open "
+         "(ROS 2 and ROS 1 bags, CARMEN logs) replay through the same mapper (File \u25b8 Open "
          "Recording).</p>"
          "<p>The map is built with a Hector-style scan matcher and saved as a map_server map "
          "(File \u25b8 Save Map).</p>"

@@ -55,7 +55,7 @@ const Rule kRules[] = {
     {ProblemKind::kFolderMissing, "", {"does not exist", "cannot create"}},
     {ProblemKind::kRecordingUnreadable,
      "Recording",
-     {"cannot read", "not a", "unsupported", "malformed", "invalid"}},
+     {"cannot read", "not a", "unsupported", "malformed", "invalid", "do not decode"}},
     // Map files (io/map_file).
     {ProblemKind::kMapYamlInvalid, "", {"key '", "malformed yaml", "yaml at line"}},
     {ProblemKind::kMapImageInvalid, "", {"image"}, "map"},
@@ -167,11 +167,11 @@ QString problemHint(ProblemKind kind, const QString& text) {
     case ProblemKind::kRecordingNoScans:
       return tr(
           "The file holds no laser scans LidarMap can use (sensor_msgs/LaserScan in a ROS "
-          "1 bag, or FLASER/ROBOTLASER1/RAWLASER lines in a CARMEN log); "
+          "2 or ROS 1 bag, or FLASER/ROBOTLASER1/RAWLASER lines in a CARMEN log); "
           "`lidarmap-cli info FILE` shows what it contains.");
     case ProblemKind::kRecordingUnreadable:
       return tr(
-          "The file is neither a ROS 1 bag nor a CARMEN log, or it is damaged; "
+          "The file is neither a ROS 2 bag (MCAP, SQLite), a ROS 1 bag nor a CARMEN log, or it is damaged; "
           "`lidarmap-cli info FILE` says what it finds.");
     case ProblemKind::kRecordingNotLive:
       return tr(

@@ -69,7 +69,7 @@ int runMap(const std::vector<std::string>& argv) {
         "                        [--topic T] [--mode trinary|scale|raw] [--image-format pgm|png]\n"
         "                        [--costmap DIR [--costmap-options COSTMAP_PARAMS.yaml]]\n"
         "                        [--pcd OUT.pcd [--pcd-z-per-second V] [--pcd-voxel S]]\n"
-        "Maps a recording (ROS 1 bag or CARMEN log) as the window does (the same mapping\n"
+        "Maps a recording (ROS 2 or ROS 1 bag, or CARMEN log) as the window does (the same mapping\n"
         "pipeline) and writes a map_server map (pgm + yaml) and the trajectory, one line per\n"
         "scan: 'timestamp x y theta' (s, m, rad; timestamps as in the input). The mappers\n"
         "(--mapper, default hector) and the parameter names of their --options files:\n");
