@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "io/ros_bag_reader.h"
 
@@ -27,6 +28,12 @@ class StreamedScans : public ScanStore {
   std::size_t size() const override { return entries_.size(); }
   double hostStamp(std::size_t i) const override { return entries_[i].host; }
   bool hasTelegram(std::size_t i) const override { return entries_[i].has_telegram; }
+  double duration() const override {
+    std::call_once(duration_once_, [this] {
+      duration_ = entries_.size() < 2 ? 0.0 : at(entries_.size() - 1).scan.stamp - at(0).scan.stamp;
+    });
+    return duration_;
+  }
 
   RecordedScan at(std::size_t i) const override {
     const Entry& e = entries_[i];
@@ -48,6 +55,8 @@ class StreamedScans : public ScanStore {
   std::shared_ptr<const PayloadSource> payloads_;
   MessageDialect dialect_;
   std::vector<PoseSample> odometry_, truth_;
+  mutable std::once_flag duration_once_;
+  mutable double duration_ = 0.0;
 };
 
 std::string joined(const std::vector<std::string>& v) {

@@ -37,10 +37,8 @@ struct Recording {
   uint64_t skipped = 0;           // how many lines/records were skipped in all
   bool truncated = false;         // the file ended in the middle of a record
 
-  // Seconds from the first to the last scan (decodes those two when streamed).
-  double duration() const {
-    return scans.size() < 2 ? 0.0 : scans.back().scan.stamp - scans.front().scan.stamp;
-  }
+  // Seconds from the first to the last scan (streamed: decoded once).
+  double duration() const { return scans.duration(); }
 };
 
 // Readers keep at most this many issues with their text; `skipped` counts them all.

@@ -34,6 +34,8 @@ class ScanStore {
   // What is known from the index alone, without decoding (for summaries of long recordings).
   virtual double hostStamp(std::size_t i) const = 0;
   virtual bool hasTelegram(std::size_t i) const = 0;
+  // Seconds from the first scan's stamp to the last's (decoded once, then kept).
+  virtual double duration() const = 0;
 };
 
 // The scans of a recording: either in memory (readers of small text formats, tests, the
@@ -103,6 +105,11 @@ class ScanList {
   }
   bool hasTelegram(std::size_t i) const {
     return store_ ? store_->hasTelegram(i) : !memory_[i].raw_telegram.empty();
+  }
+  // Seconds from the first scan to the last (0 for fewer than two).
+  double duration() const {
+    if (store_) return store_->duration();
+    return memory_.size() < 2 ? 0.0 : memory_.back().scan.stamp - memory_.front().scan.stamp;
   }
 
   // In memory only (checked in debug builds).

@@ -29,7 +29,17 @@ void RecordingPlayer::stop() {
 
 void RecordingPlayer::rebaseLocked() {
   wall_base_ = Clock::now();
-  stamp_base_ = index_ < recording_->scans.size() ? recording_->scans[index_].scan.stamp : 0.0;
+  stamp_base_ = index_ < recording_->scans.size() ? pendingLocked().scan.stamp : 0.0;
+}
+
+const io::RecordedScan& RecordingPlayer::pendingLocked() {
+  // Streamed recordings decode on every access: decode the next scan once, for its stamp and
+  // for delivery.
+  if (!pending_ || pending_index_ != index_) {
+    pending_ = recording_->scans[index_];
+    pending_index_ = index_;
+  }
+  return *pending_;
 }
 
 std::optional<LaserScan> RecordingPlayer::next(std::chrono::milliseconds timeout) {
@@ -57,7 +67,7 @@ std::optional<io::RecordedScan> RecordingPlayer::nextRecord(std::chrono::millise
         continue;
       }
     } else if (speed_ > 0) {
-      const double dt = (recording_->scans[index_].scan.stamp - stamp_base_) / speed_;
+      const double dt = (pendingLocked().scan.stamp - stamp_base_) / speed_;
       due = wall_base_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(0.0, dt)));
     }
     if (due > Clock::now()) {
@@ -67,7 +77,10 @@ std::optional<io::RecordedScan> RecordingPlayer::nextRecord(std::chrono::millise
       if (Clock::now() >= deadline && Clock::now() < due) return std::nullopt;
       continue;
     }
-    io::RecordedScan out = recording_->scans[index_++];
+    pendingLocked();
+    io::RecordedScan out = std::move(*pending_);
+    pending_.reset();
+    ++index_;
     ++delivered_;
     if (paused_) rebaseLocked();  // stepping: resume later from here
     return out;

@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include "io/recording.h"
 #include "session/scan_source.h"
@@ -53,6 +54,7 @@ class RecordingPlayer : public ScanSource {
 
  private:
   void rebaseLocked();  // restart the wall clock at the current index
+  const io::RecordedScan& pendingLocked();  // the scan at index_, decoded once
 
   std::shared_ptr<const io::Recording> recording_;
   mutable std::mutex mutex_;
@@ -67,6 +69,8 @@ class RecordingPlayer : public ScanSource {
   uint64_t delivered_ = 0;
   std::chrono::steady_clock::time_point wall_base_;
   double stamp_base_ = 0.0;
+  std::optional<io::RecordedScan> pending_;
+  std::size_t pending_index_ = 0;
 };
 
 }  // namespace lidarmap::session

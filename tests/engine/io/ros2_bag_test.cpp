@@ -167,6 +167,28 @@ TEST(Ros2Bag, McapKilledWithSigkillOpensWithAllButItsLastChunk) {
   EXPECT_GE(rec->scans.back().scan.stamp, 1000.0 + last * 0.005 - 1.0);
 }
 
+TEST(Ros2Bag, SqliteKilledWithSigkillOpensWithItsCommittedScans) {
+  testing::TempDir dir;
+  const std::string path = dir.file("killed.db3");
+  const auto scans = testing::streamFromEmulator(50);
+  ASSERT_EQ(scans.size(), 50u);
+  const long last = testing::recordUntilKilled(path, scans);
+  ASSERT_GE(last, 400);
+  ASSERT_FALSE(std::filesystem::exists(path));
+  auto rec = openRecording(path + ".active");
+  ASSERT_TRUE(rec.ok()) << rec.error();
+  EXPECT_EQ(rec->format, "sqlite3");
+  // Transactions of 64 messages (a scan is 3: scan, telegram, odometry): all but the last ~21.
+  EXPECT_GE(rec->scans.size(), 400u - 200u);
+  EXPECT_LE(rec->scans.size(), static_cast<std::size_t>(last) + 1);
+  for (std::size_t i = 0; i < rec->scans.size(); ++i) {
+    const RecordedScan r = rec->scans[i];
+    ASSERT_NEAR(r.scan.stamp, 1000.0 + i * 0.005, 1e-6) << i;
+    ASSERT_EQ(r.raw_telegram, scans[i % scans.size()].raw) << i;
+    ASSERT_TRUE(r.odometry);
+  }
+}
+
 // A small MCAP of ours, for damaging.
 std::string smallMcap(const testing::TempDir& dir, ChunkCompression c = ChunkCompression::kZstd) {
   Recording rec = testing::recordingOf(testing::streamFromEmulator(20), false);
