@@ -48,7 +48,7 @@ add_subdirectory(fuzz)
 # lidarmap-cli's commands run in-process (the commands' library), with a mapper that only the
 # tests register: the CLI's code path for a new mapper, and the CLI against the session and
 # Compare.
-add_executable(cli_tests cli/cli_map_test.cpp testing/odometry_replay_mapper.cpp)
+add_executable(cli_tests cli/cli_map_test.cpp cli/cli_recording_test.cpp testing/odometry_replay_mapper.cpp)
 target_include_directories(cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cli_tests PRIVATE lidarmap_cli GTest::gtest GTest::gtest_main)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS cli)
