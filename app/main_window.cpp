@@ -232,7 +232,7 @@ void MainWindow::createActions() {
   open_action_ = new QAction(openIcon(), tr("&Open Recording\u2026"), this);
   open_action_->setIconText(tr("Open"));
   open_action_->setShortcut(QKeySequence::Open);
-  open_action_->setToolTip(tr("Replay a recording (ROS bag or CARMEN log) through the mapper"));
+  open_action_->setToolTip(tr("Replay a recording (ROS 2 or ROS 1 bag, or CARMEN log) through the mapper"));
   connect(open_action_, &QAction::triggered, this, &MainWindow::openRecordingDialog);
 
   save_map_action_ = new QAction(saveIcon(), tr("&Save Map\u2026"), this);
@@ -249,7 +249,7 @@ void MainWindow::createActions() {
   record_action_ = new QAction(recordingIcon(false), tr("Re&cord\u2026"), this);
   record_action_->setIconText(tr("Record"));
   record_action_->setShortcut(QKeySequence(Qt::CTRL | Qt::ALT | Qt::Key_R));
-  record_action_->setToolTip(tr("Record the scans of the live source to a ROS bag"));
+  record_action_->setToolTip(tr("Record the scans of the live source to a ROS 2 bag (MCAP) or a ROS 1 bag"));
   connect(record_action_, &QAction::triggered, this, &MainWindow::recordDialog);
   stop_record_action_ = new QAction(recordingIcon(true), tr("S&top Recording"), this);
   stop_record_action_->setIconText(tr("Stop"));
@@ -644,7 +644,8 @@ void MainWindow::rebuildRecentMenu() {
 
 bool MainWindow::looksLikeRecording(const QString& path) {
   const QString name = QFileInfo(path).fileName().toLower();
-  for (const char* suffix : {".bag", ".bag.active", ".log", ".clf", ".txt", ".gfs"}) {
+  for (const char* suffix : {".bag", ".bag.active", ".mcap", ".mcap.active", ".db3", ".db3.active",
+                             "metadata.yaml", ".log", ".clf", ".txt", ".gfs"}) {
     if (name.endsWith(QLatin1String(suffix))) return true;
   }
   return false;
@@ -681,14 +682,22 @@ void MainWindow::dropEvent(QDropEvent* event) {
 }
 
 void MainWindow::recordDialog() {
-  const QString suggested = QDir::home().filePath(
-      QStringLiteral("lidarmap-%1.bag")
-          .arg(QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"))));
+  // MCAP (a ROS 2 bag in one file) is the default for new recordings; a ROS 1 bag stays a choice.
+  const QString mcap = tr("ROS 2 bag, MCAP (*.mcap)");
+  const QString ros1 = tr("ROS 1 bag (*.bag)");
+  const QString stamp = QDateTime::currentDateTime().toString(QStringLiteral("yyyyMMdd-HHmmss"));
+  const QString suggested = QDir::home().filePath(QStringLiteral("lidarmap-%1.mcap").arg(stamp));
+  QString filter = mcap;
   QString path = QFileDialog::getSaveFileName(this, tr("Record"), suggested,
-                                              tr("ROS bags (*.bag)"));
+                                              mcap + QStringLiteral(";;") + ros1, &filter);
   if (path.isEmpty()) return;
-  if (QFileInfo(path).suffix().toLower() != QLatin1String("bag")) path += QStringLiteral(".bag");
-  startRecording(path);
+  startRecording(withRecordingSuffix(path, filter == ros1));
+}
+
+QString MainWindow::withRecordingSuffix(const QString& path, bool ros1) {
+  const QString suffix = QFileInfo(path).suffix().toLower();
+  if (ros1) return suffix == QLatin1String("bag") ? path : path + QStringLiteral(".bag");
+  return suffix == QLatin1String("mcap") ? path : path + QStringLiteral(".mcap");
 }
 
 void MainWindow::startRecording(const QString& path) {
@@ -1232,7 +1241,8 @@ void MainWindow::openRecordingDialog() {
                             : QFileInfo(options_.open_recording).absolutePath();
   const QString path = QFileDialog::getOpenFileName(
       this, tr("Open Recording"), start,
-      tr("Recordings (*.bag *.bag.active *.log *.clf *.txt *.gfs);;ROS bags (*.bag *.bag.active);;"
+      tr("Recordings (*.mcap *.mcap.active *.db3 metadata.yaml *.bag *.bag.active *.log *.clf *.txt *.gfs);;"
+         "ROS 2 bags (*.mcap *.mcap.active *.db3 metadata.yaml);;ROS 1 bags (*.bag *.bag.active);;"
          "CARMEN logs (*.log *.clf *.txt *.gfs);;All files (*)"));
   if (path.isEmpty()) return;
   options_.open_recording = path;
@@ -1604,7 +1614,7 @@ void MainWindow::showAbout() {
          "<p>Maps indoor spaces with a SICK LMS100 laser scanner.</p>"
          "<p>Connect to a device by its address (HOST:PORT, CoLa-A on port 2111), or use the "
          "built-in emulator, which serves a simulated LMS100 on this computer. Recordings "
-         "(ROS bags, CARMEN logs) replay through the same mapper (File \u25b8 Open "
+         "(ROS 2 and ROS 1 bags, CARMEN logs) replay through the same mapper (File \u25b8 Open "
          "Recording).</p>"
          "<p>The map is built with a Hector-style scan matcher and saved as a map_server map "
          "(File \u25b8 Save Map).</p>"
