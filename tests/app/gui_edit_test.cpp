@@ -54,7 +54,8 @@ double rayCircle(double ox, double oy, double dx, double dy) {
 
 bool writeRoomWithPerson(const QString& path, double seconds, Pose2D* first) {
   auto rec = lidarmap::testing::simulatedRecording("room", seconds, {true, true, 1.7e9, {}});
-  for (auto& s : rec->scans) {
+  for (std::size_t k = 0; k < rec->scans.size(); ++k) {
+    lidarmap::io::RecordedScan& s = rec->scans.mutableAt(k);
     const Pose2D& p = *s.truth;
     for (std::size_t i = 0; i < s.scan.ranges.size(); ++i) {
       const double a = p.theta + s.scan.angle(i);
@@ -63,7 +64,7 @@ bool writeRoomWithPerson(const QString& path, double seconds, Pose2D* first) {
       if (std::isfinite(t) && (r <= 0.0f || t < r)) r = static_cast<float>(t);
     }
   }
-  *first = *rec->scans.front().truth;
+  *first = *rec->scans[0].truth;
   return lidarmap::io::writeRosBag(*rec, path.toStdString()).ok();
 }
 
