@@ -82,7 +82,9 @@ TEST(MappingPipeline, SessionAndCompareGiveThePipelinesTrajectories) {
   const auto rec = testing::labRecording(6.0);
   for (const slam::MapperType* t : slam::MapperRegistry::global().types()) {
     slam::MapperConfig config = *slam::MapperRegistry::global().defaults(t->name);
-    if (config.options().spec("particles")) ASSERT_TRUE(config.options().set("particles", 6.0));
+    if (config.options().spec("particles")) {
+      ASSERT_TRUE(config.options().set("particles", 6.0));
+    }
     PipelineOptions po;
     po.mappers = settingsFor(config);
     po.costmap = po.detect_objects = po.point_cloud = false;
