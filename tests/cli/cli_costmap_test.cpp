@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_capture.h"
 #include "commands.h"
 #include "io/map_file.h"
 #include "testing/temp_dir.h"
@@ -26,13 +27,7 @@ const std::string kMap =
     std::string(LIDARMAP_SHARED_DIR) + "/data/maps/turtlebot3_navigation2_map/map.yaml";
 
 int runCostmapCommand(const std::vector<std::string>& args, std::string* out = nullptr) {
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  const int rc = runCostmap(args);
-  const std::string text = ::testing::internal::GetCapturedStdout();
-  const std::string err = ::testing::internal::GetCapturedStderr();
-  if (out) *out = text + err;
-  return rc;
+  return captured(runCostmap, args, out, /*with_stderr=*/true);
 }
 
 // The reference master costmap of `map` (values -1, 0, 100), from costmap_2d's rules.
@@ -219,10 +214,9 @@ TEST(CliEdit, WritesTheNavigationSetAndTheCostmapOfTheEditedMap) {
                        << "  - {kind: paint_polygon, value: 0, points: [[-1, -1], [-0.5, -1], [-0.5, -0.5], [-1, -0.5]]}\n"
                        << "  - {kind: keepout_zone, points: [[0.5, 0.5], [1.5, 0.5], [1.5, 1.5], [0.5, 1.5]]}\n"
                        << "  - {kind: speed_zone, speed: 40, points: [[-2, 1], [-1, 1], [-1, 2], [-2, 2]]}\n";
-  ::testing::internal::CaptureStdout();
-  const int rc = runEdit({"--map", kMap, "--edits", edits, "--out", dir.file("site.yaml"), "--costmap",
-                          dir.file("costmap")});
-  const std::string out = ::testing::internal::GetCapturedStdout();
+  std::string out;
+  const int rc = captured(runEdit, {"--map", kMap, "--edits", edits, "--out", dir.file("site.yaml"),
+                                    "--costmap", dir.file("costmap")}, &out);
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("1 keepout and 1 speed zones"), std::string::npos) << out;
   auto original = io::loadMap(kMap);

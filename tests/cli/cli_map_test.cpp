@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_capture.h"
 #include "cli_args.h"
 #include "commands.h"
 #include "io/recording_io.h"
@@ -26,17 +27,7 @@ using testing::kOdometryReplayMapper;
 
 // Runs `lidarmap-cli map ARGS`; its stdout goes to `out`.
 int runMapCommand(const std::vector<std::string>& args, std::string* out = nullptr) {
-  ::testing::internal::CaptureStdout();
-  int rc = -1;
-  try {
-    rc = runMap(args);
-  } catch (...) {
-    ::testing::internal::GetCapturedStdout();
-    throw;
-  }
-  const std::string text = ::testing::internal::GetCapturedStdout();
-  if (out) *out = text;
-  return rc;
+  return captured(runMap, args, out);
 }
 
 std::vector<std::string> lines(const std::string& path) {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/cli_capture.h"
 #include "cli_args.h"
 #include "commands.h"
 #include "io/recording_io.h"
@@ -13,22 +14,6 @@
 
 namespace lidarmap::cli {
 namespace {
-
-// Runs a command with its stdout captured into `out`.
-template <typename F>
-int captured(F&& command, const std::vector<std::string>& args, std::string* out = nullptr) {
-  ::testing::internal::CaptureStdout();
-  int rc = -1;
-  try {
-    rc = command(args);
-  } catch (...) {
-    ::testing::internal::GetCapturedStdout();
-    throw;
-  }
-  const std::string text = ::testing::internal::GetCapturedStdout();
-  if (out) *out = text;
-  return rc;
-}
 
 std::string formatOf(const std::string& path) {
   auto r = io::openRecording(path);
