@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <ostream>
+#include <string>
+
 #include <cmath>
 #include <random>
 
@@ -72,6 +75,16 @@ TEST(Measurement, RejectsBadInput) {
 // each on both axes.
 class MonteCarlo : public ::testing::TestWithParam<Measurement> {};
 
+}  // namespace
+
+// How gtest (and CTest's test names) print a measurement: its kind and points.
+void PrintTo(const Measurement& m, std::ostream* os) {
+  *os << kindName(m.kind);
+  for (const MapPoint& p : m.points) *os << " (" << p.x << "," << p.y << ")";
+}
+
+namespace {
+
 TEST_P(MonteCarlo, PropagatedSigmaMatchesTheSpread) {
   const Measurement m = GetParam();
   const UncertaintyModel model;
@@ -109,7 +122,11 @@ INSTANTIATE_TEST_SUITE_P(
                       Measurement{MeasurementKind::kDistance, {{0.0, 0.0}, {0.8, 0.6}}},
                       Measurement{MeasurementKind::kPolyline, {{0, 0}, {2, 0}, {2, 3}, {-1, 4}}},
                       Measurement{MeasurementKind::kAngle, {{3, 0}, {0, 0}, {0, 2}}},
-                      Measurement{MeasurementKind::kAngle, {{2, 0.5}, {0, 0}, {-1.5, 1.5}}}));
+                      Measurement{MeasurementKind::kAngle, {{2, 0.5}, {0, 0}, {-1.5, 1.5}}}),
+    // Stable test names (the default prints the parameter's bytes, pointers included).
+    [](const ::testing::TestParamInfo<Measurement>& info) {
+      return std::string(kindName(info.param.kind)) + "_" + std::to_string(info.index);
+    });
 
 }  // namespace
 }  // namespace lidarmap::measure
