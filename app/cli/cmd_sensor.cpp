@@ -126,7 +126,7 @@ int runEmulate(const std::vector<std::string>& argv) {
     return 1;
   }
   installSignalHandlers();
-  std::printf("LMS100 emulator listening on %s:%u (%s%s, speed %g)\n", o.host.c_str(), emu.port(),
+  std::printf("LMS100 emulator listening on %s:%u (%s%s, speed %g)\n", emu.address().c_str(), emu.port(),
               o.recording ? "recording " : "world ", o.recording ? a.get("recording").c_str() : o.world.c_str(), o.speed);
   std::fflush(stdout);
   uint64_t last_connections = 0;

@@ -168,6 +168,7 @@ Status Lms100Emulator::start() {
   impl->stats.config = options_.config;
   if (auto s = impl->listener.listen(options_.host, options_.port); !s) return s;
   port_ = impl->listener.port();
+  address_ = impl->listener.address();
   impl_ = std::move(impl);
   impl_->thread = std::thread([this] { impl_->run(); });
   return Status::success();

@@ -94,6 +94,8 @@ class Lms100Emulator {
   Status start();
   void stop();
   uint16_t port() const { return port_; }
+  // The address it listens on: 127.0.0.1 unless EmulatorOptions::host says otherwise.
+  const std::string& address() const { return address_; }
   EmulatorStats stats() const;
   void setFaults(const EmulatorFaults& f);
   // The simulated scanner behind the device (ground truth for tests).
@@ -105,6 +107,7 @@ class Lms100Emulator {
   std::unique_ptr<sim::SimulatedScanner> scanner_;
   std::unique_ptr<Impl> impl_;
   uint16_t port_ = 0;
+  std::string address_;
 };
 
 }  // namespace lidarmap::sensor

@@ -142,6 +142,7 @@ void TcpListener::close() {
     ::close(fd_);
     fd_ = -1;
   }
+  address_.clear();
 }
 
 Status TcpListener::listen(const std::string& host, uint16_t port) {
@@ -170,6 +171,8 @@ Status TcpListener::listen(const std::string& host, uint16_t port) {
   socklen_t len = sizeof addr;
   getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
   port_ = ntohs(addr.sin_port);
+  char text[INET_ADDRSTRLEN] = {};
+  address_ = inet_ntop(AF_INET, &addr.sin_addr, text, sizeof text) ? text : "";
   fd_ = fd;
   return Status::success();
 }

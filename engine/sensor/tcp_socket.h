@@ -48,11 +48,15 @@ class TcpListener {
   // Waits up to `timeout` for a connection; an invalid socket on timeout.
   Result<TcpSocket> accept(std::chrono::milliseconds timeout);
   uint16_t port() const { return port_; }
+  // The IPv4 address it is bound to, as the system reports it (e.g. "127.0.0.1"); empty when
+  // not listening.
+  const std::string& address() const { return address_; }
   void close();
 
  private:
   int fd_ = -1;
   uint16_t port_ = 0;
+  std::string address_;
 };
 
 }  // namespace lidarmap::sensor

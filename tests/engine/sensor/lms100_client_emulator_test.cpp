@@ -1,11 +1,18 @@
 // Client <-> emulator over loopback: the integration tests of the sensor link.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
+
 #include <chrono>
+#include <cstdio>
+#include <string>
 #include <thread>
 
 #include "sensor/lms100_client.h"
 #include "sensor/lms100_emulator.h"
+#include "sensor/tcp_socket.h"
 
 namespace lidarmap::sensor {
 namespace {
@@ -39,6 +46,57 @@ std::vector<ReceivedScan> collect(Lms100Client& c, std::size_t n, milliseconds b
     if (auto s = c.nextScan(milliseconds(100))) out.push_back(std::move(*s));
   }
   return out;
+}
+
+// An IPv4 address of this machine other than the loopback's, or empty.
+std::string nonLoopbackAddress() {
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return {};
+  std::string found;
+  for (ifaddrs* i = list; i && found.empty(); i = i->ifa_next) {
+    if (!i->ifa_addr || i->ifa_addr->sa_family != AF_INET) continue;
+    const in_addr a = reinterpret_cast<const sockaddr_in*>(i->ifa_addr)->sin_addr;
+    if ((ntohl(a.s_addr) >> 24) == 127) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    if (inet_ntop(AF_INET, &a, text, sizeof text)) found = text;
+  }
+  freeifaddrs(list);
+  return found;
+}
+
+// The emulator serves the loopback interface only, unless told another address: a simulated
+// scanner must not appear on the robot's network by accident.
+TEST(Lms100Emulator, ListensOnLoopbackUnlessToldOtherwise) {
+  EXPECT_EQ(EmulatorOptions{}.host, "127.0.0.1");
+  Lms100Emulator emu(fastEmulator());
+  ASSERT_TRUE(emu.start());
+  EXPECT_EQ(emu.address(), "127.0.0.1");
+  TcpSocket local;
+  EXPECT_TRUE(local.connect("127.0.0.1", emu.port(), milliseconds(1000)));
+  const std::string other = nonLoopbackAddress();
+  if (other.empty()) {
+    std::printf("no IPv4 address but the loopback's here: the refusal from outside is not checked\n");
+  } else {
+    TcpSocket outside;
+    EXPECT_FALSE(outside.connect(other, emu.port(), milliseconds(1000))) << other;
+  }
+  // Told every interface, it listens on every one.
+  EmulatorOptions all = fastEmulator();
+  all.host = "0.0.0.0";
+  Lms100Emulator wide(all);
+  ASSERT_TRUE(wide.start());
+  EXPECT_EQ(wide.address(), "0.0.0.0");
+  if (!other.empty()) {
+    TcpSocket outside;
+    EXPECT_TRUE(outside.connect(other, wide.port(), milliseconds(1000))) << other;
+  }
+  // An address that is not IPv4 is refused with a message.
+  EmulatorOptions bad = fastEmulator();
+  bad.host = "not-an-address";
+  Lms100Emulator nowhere(bad);
+  const Status s = nowhere.start();
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().find("IPv4"), std::string::npos) << s.error();
 }
 
 TEST(Lms100ClientEmulator, LoginIdentityAndConfiguration) {
