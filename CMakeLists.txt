@@ -21,6 +21,15 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 option(LIDARMAP_BUILD_TESTS "Build tests and benchmarks" ON)
 option(LIDARMAP_BUILD_GUI "Build the Qt GUI (widgets, lidarmap)" ON)
 
+# Sanitizers for every target, e.g. -DLIDARMAP_SANITIZE=address,undefined or =thread (in a
+# build folder of its own). A report fails the test that made it (no recovery).
+set(LIDARMAP_SANITIZE "" CACHE STRING "Sanitizers: address,undefined or thread (empty: none)")
+if(LIDARMAP_SANITIZE)
+  add_compile_options(-fsanitize=${LIDARMAP_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${LIDARMAP_SANITIZE})
+endif()
+
 # Debian's ROS CMake configs (rosbag_storage) run Python with the ROS modules: that is
 # /usr/bin/python3, not another python3 that may come first on PATH.
 if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
