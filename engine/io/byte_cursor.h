@@ -20,6 +20,7 @@ class ByteCursor {
 
   bool raw(void* dst, std::size_t n) {
     if (left() < n) return false;
+    if (n == 0) return true;  // dst may be an empty string's or vector's null data()
     std::memcpy(dst, p_, n);
     p_ += n;
     return true;
