@@ -39,12 +39,7 @@ Pose2D HectorMapper::gaussNewton(const OccupancyGrid& g, const std::vector<doubl
       dx *= inv_res;  // per metre
       dy *= inv_res;
       if (project && sparse_[k]) continue;  // texture, not structure (see computeNormals)
-      if (project && (nx_[k] != 0.0 || ny_[k] != 0.0)) {
-        const double wnx = c * nx_[k] - s * ny_[k], wny = s * nx_[k] + c * ny_[k];
-        const double along = dx * wnx + dy * wny;
-        dx = along * wnx;
-        dy = along * wny;
-      }
+      if (project) projectOnNormal(nx_[k], ny_[k], c, s, dx, dy);
       const double r = 1.0 - m;
       const double dtheta = dx * (-s * px[k] - c * py[k]) + dy * (c * px[k] - s * py[k]);
       const Eigen::Vector3d J(dx, dy, dtheta);
@@ -88,29 +83,12 @@ double HectorMapper::translationalConditioning(const std::vector<double>& px, co
     // faces such as door jambs) constrain every direction.
     if (sparse_[k]) continue;
     double gx = dx, gy = dy;
-    if (nx_[k] != 0.0 || ny_[k] != 0.0) {
-      const double wnx = c * nx_[k] - s * ny_[k], wny = s * nx_[k] + c * ny_[k];
-      const double along = dx * wnx + dy * wny;
-      gx = along * wnx;
-      gy = along * wny;
-    }
+    projectOnNormal(nx_[k], ny_[k], c, s, gx, gy);
     a += gx * gx;
     b += gx * gy;
     d += gy * gy;
   }
-  const double tr = a + d, det = a * d - b * b;
-  const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
-  const double lmax = tr / 2 + disc, lmin = tr / 2 - disc;
-  if (weak_x && weak_y) {
-    // Eigenvector of lmin: (b, lmin - a) or (lmin - d, b).
-    double vx = b, vy = lmin - a;
-    if (std::hypot(vx, vy) < 1e-12) vx = lmin - d, vy = b;
-    if (std::hypot(vx, vy) < 1e-12) vx = a <= d ? 1.0 : 0.0, vy = a <= d ? 0.0 : 1.0;
-    const double n = std::hypot(vx, vy);
-    *weak_x = vx / n;
-    *weak_y = vy / n;
-  }
-  return lmax > 0 ? std::max(0.0, lmin) / lmax : 0.0;
+  return translationalConditioningOf(a, b, d, weak_x, weak_y);
 }
 
 Pose2D HectorMapper::match(const std::vector<double>& px, const std::vector<double>& py, const Pose2D& start,

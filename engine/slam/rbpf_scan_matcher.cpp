@@ -82,14 +82,8 @@ Pose2D RbpfScanMatcher::gaussNewtonLevel(const TiledGrid& map, const RbpfBeams& 
       double gx, gy;
       const double m = map.interpolate(pose.x + rx, pose.y + ry, &gx, &gy, level);
       if (gx == 0.0 && gy == 0.0) continue;
-      const double nx = k < beams.nx.size() ? beams.nx[k] : 0.0;
-      const double ny = k < beams.ny.size() ? beams.ny[k] : 0.0;
-      if (nx != 0.0 || ny != 0.0) {
-        const double wnx = c * nx - s * ny, wny = s * nx + c * ny;
-        const double along = gx * wnx + gy * wny;
-        gx = along * wnx;
-        gy = along * wny;
-      }
+      projectOnNormal(k < beams.nx.size() ? beams.nx[k] : 0.0,
+                      k < beams.ny.size() ? beams.ny[k] : 0.0, c, s, gx, gy);
       const double gt = -gx * ry + gy * rx;  // d/dtheta of the rotated endpoint, dotted
       const double r = 1.0 - m;
       h00 += gx * gx, h01 += gx * gy, h02 += gx * gt;
@@ -136,28 +130,13 @@ double RbpfScanMatcher::translationalConditioning(const TiledGrid& map, const Rb
     double gx, gy;
     map.interpolate(pose.x + c * beams.x[k] - s * beams.y[k],
                     pose.y + s * beams.x[k] + c * beams.y[k], &gx, &gy, 0);
-    const double nx = k < beams.nx.size() ? beams.nx[k] : 0.0;
-    const double ny = k < beams.ny.size() ? beams.ny[k] : 0.0;
-    if (nx != 0.0 || ny != 0.0) {
-      const double wnx = c * nx - s * ny, wny = s * nx + c * ny;
-      const double along = gx * wnx + gy * wny;
-      gx = along * wnx;
-      gy = along * wny;
-    }
+    projectOnNormal(k < beams.nx.size() ? beams.nx[k] : 0.0,
+                    k < beams.ny.size() ? beams.ny[k] : 0.0, c, s, gx, gy);
     a += gx * gx;
     b += gx * gy;
     d += gy * gy;
   }
-  const double tr = a + d, det = a * d - b * b;
-  const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
-  const double lmax = tr / 2 + disc, lmin = tr / 2 - disc;
-  double vx = b, vy = lmin - a;
-  if (std::hypot(vx, vy) < 1e-12) vx = lmin - d, vy = b;
-  if (std::hypot(vx, vy) < 1e-12) vx = a <= d ? 1.0 : 0.0, vy = a <= d ? 0.0 : 1.0;
-  const double n = std::hypot(vx, vy);
-  *weak_x = vx / n;
-  *weak_y = vy / n;
-  return lmax > 0 ? std::max(0.0, lmin) / lmax : 0.0;
+  return translationalConditioningOf(a, b, d, weak_x, weak_y);
 }
 
 double RbpfScanMatcher::smoothScore(const TiledGrid& map, const RbpfBeams& beams,

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace lidarmap::slam {
@@ -15,5 +17,36 @@ namespace lidarmap::slam {
 void estimateScanNormals(const std::vector<double>& px, const std::vector<double>& py,
                          std::vector<double>& nx, std::vector<double>& ny,
                          std::vector<char>* sparse = nullptr);
+
+// Keeps of a map gradient (gx, gy) only its part along the point's surface normal (nx, ny) in the
+// laser frame, turned into the map by the pose's (c, s) = (cos, sin) of theta: along a wall only
+// the distance to it is structure. A point without a normal ((0, 0)) keeps its full gradient.
+inline void projectOnNormal(double nx, double ny, double c, double s, double& gx, double& gy) {
+  if (nx == 0.0 && ny == 0.0) return;
+  const double wnx = c * nx - s * ny, wny = s * nx + c * ny;
+  const double along = gx * wnx + gy * wny;
+  gx = along * wnx;
+  gy = along * wny;
+}
+
+// The conditioning of a match's translational information [[a, b], [b, d]] (sums of gx^2, gx gy,
+// gy^2): smallest over largest eigenvalue (0 without information), and, when weak_x and weak_y
+// are given, the unit direction of the smallest one (the direction the scan leaves open).
+inline double translationalConditioningOf(double a, double b, double d, double* weak_x,
+                                          double* weak_y) {
+  const double tr = a + d, det = a * d - b * b;
+  const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - det));
+  const double lmax = tr / 2 + disc, lmin = tr / 2 - disc;
+  if (weak_x && weak_y) {
+    // Eigenvector of lmin: (b, lmin - a) or (lmin - d, b).
+    double vx = b, vy = lmin - a;
+    if (std::hypot(vx, vy) < 1e-12) vx = lmin - d, vy = b;
+    if (std::hypot(vx, vy) < 1e-12) vx = a <= d ? 1.0 : 0.0, vy = a <= d ? 0.0 : 1.0;
+    const double n = std::hypot(vx, vy);
+    *weak_x = vx / n;
+    *weak_y = vy / n;
+  }
+  return lmax > 0 ? std::max(0.0, lmin) / lmax : 0.0;
+}
 
 }  // namespace lidarmap::slam
